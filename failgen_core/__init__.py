@@ -1,0 +1,1 @@
+"""failgen_core package."""
