@@ -1,1 +1,1 @@
-"""explorer/commands package."""
+"""CLI verbs; each module exposes ``register(subparsers)``."""
