@@ -1,0 +1,27 @@
+# FailAtlas: `make demo` sets everything up and runs the main job; `make test` runs lint and tests.
+VENV ?= .venv
+PY := $(VENV)/bin/python
+DEMO_DIR ?= data/demo
+
+.PHONY: setup demo test lint bench clean
+
+$(VENV)/.installed: pyproject.toml
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -e '.[dev]'
+	touch $@
+
+setup: $(VENV)/.installed
+
+demo: setup
+	$(VENV)/bin/failatlas tasks check --seeds 2 --workers 2
+
+lint: setup
+	$(VENV)/bin/ruff check .
+
+test: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/pytest
+
+clean:
+	rm -rf $(VENV) data build *.egg-info
