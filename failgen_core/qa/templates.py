@@ -1,0 +1,509 @@
+"""Answer templates: the explanation text of each QA pair, loaded from YAML.
+
+A template set gives, for each of the 11 failure types, a ``terse`` and a ``descriptive``
+sentence, plus the answers for a successful sub-task (``success``) and for a sub-task that comes
+after the failed one (``after_failure``). Sentences are ``str.format`` templates with named
+placeholders; which names a template may use depends on its key (:data:`PLACEHOLDERS`), and a
+template naming anything else is refused when the file is loaded, not when the first answer is
+written.
+
+Label convention: AHA's evaluation reads the label as the word before the first comma. Failure
+answers must therefore start with "No," and success answers with "Yes," (or be exactly "Yes");
+"Yes." would read as "yes." and is refused at load time. See :func:`~failgen_core.qa.labels.answer_label`.
+
+The packaged ``default.yaml`` writes parameters (distance, direction, angle, objects) into the
+descriptive variant; ``terse_only.yaml`` is a fixed-sentence set in the style of AHA's answers.
+Users load their own file with ``load_templates(path)``.
+
+Geometry words assume the world frame of DESIGN.md: the robot base at the origin facing +x, +y to
+its left, +z up. Rotation senses follow the right-hand rule about the named axis ("counter-clockwise"
+for a positive angle); for yaw this is counter-clockwise seen from above.
+"""
+
+from __future__ import annotations
+
+import math
+import string
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError, create_model
+
+from failgen_core.qa._text import as_clause
+from failgen_core.qa.labels import answer_label
+
+__all__ = [
+    "DEFAULT_TEMPLATES_PATH",
+    "FAILURE_TYPES",
+    "PLACEHOLDERS",
+    "AnswerContext",
+    "TemplateError",
+    "TemplateSet",
+    "Variants",
+    "describe_object",
+    "format_angle",
+    "format_distance",
+    "load_templates",
+    "placeholder_values",
+]
+
+DEFAULT_TEMPLATES_PATH = Path(__file__).with_name("default.yaml")
+
+FAILURE_TYPES: tuple[str, ...] = (
+    "grasp",
+    "slip",
+    "translation_x",
+    "translation_y",
+    "translation_z",
+    "rotation_x",
+    "rotation_y",
+    "rotation_z",
+    "no_rotation",
+    "wrong_sequence",
+    "wrong_object",
+)
+
+Variant = Literal["terse", "descriptive"]
+VARIANTS: tuple[str, ...] = ("terse", "descriptive")
+
+_COMMON = ("subtask_text", "object")
+_TRANSLATION = (*_COMMON, "axis", "distance", "direction")
+_ROTATION = (*_COMMON, "axis", "angle_name", "angle", "rotation_direction")
+
+#: Placeholder names each template key may use. Failure types are keyed by name; "success" and
+#: "after_failure" are the two non-failure answers.
+PLACEHOLDERS: Mapping[str, frozenset[str]] = {
+    "success": frozenset(_COMMON),
+    "after_failure": frozenset((*_COMMON, "failed_subtask_text")),
+    "grasp": frozenset(_COMMON),
+    "slip": frozenset((*_COMMON, "fail_after", "fail_after_steps")),
+    "translation_x": frozenset(_TRANSLATION),
+    "translation_y": frozenset(_TRANSLATION),
+    "translation_z": frozenset(_TRANSLATION),
+    "rotation_x": frozenset(_ROTATION),
+    "rotation_y": frozenset(_ROTATION),
+    "rotation_z": frozenset(_ROTATION),
+    "no_rotation": frozenset((*_COMMON, "previous_keyframe", "previous_subtask")),
+    "wrong_sequence": frozenset((*_COMMON, "first_subtask", "second_subtask")),
+    "wrong_object": frozenset((*_COMMON, "original", "alternative")),
+}
+
+# World frame: robot at the origin facing +x (DESIGN.md), so +y is the robot's left.
+_DIRECTIONS: Mapping[tuple[str, bool], str] = {
+    ("x", True): "forward (away from the robot)",
+    ("x", False): "backward (toward the robot)",
+    ("y", True): "to the left",
+    ("y", False): "to the right",
+    ("z", True): "up",
+    ("z", False): "down",
+}
+_ANGLE_NAMES: Mapping[str, str] = {"x": "roll", "y": "pitch", "z": "yaw"}
+_FALLBACK_OBJECT = "object"  # templates say "the {object}", so this reads "the object"
+
+
+class TemplateError(ValueError):
+    """A template file is malformed; the message names the file, the key path and the problem."""
+
+
+# --------------------------------------------------------------------------------------------
+# Answer context and the values of the placeholders
+
+
+@dataclass(frozen=True)
+class AnswerContext:
+    """What an answer may talk about: the sub-task, the objects and the sampled parameters.
+
+    The generator builds one per QA pair. Only ``subtask_text`` is always needed; the rest is
+    needed by the failure types that use it (a missing value raises ``ValueError`` naming it).
+    """
+
+    subtask_text: str  # paraphrase of the sub-task this answer is about (as chosen for the question)
+    object: str | None = None  # object involved (a description, or a name found in object_descriptions)
+    params: Mapping[str, Any] = field(default_factory=dict)  # the episode's sampled failure parameters
+    object_descriptions: Mapping[str, str] = field(default_factory=dict)  # object name -> "red block"
+    subtask_texts: Sequence[str] = ()  # chosen paraphrase of every sub-task, by index
+    subtask: int | None = None  # index of the sub-task answered
+    failed_subtask: int | None = None  # first failed sub-task of the episode; None for nominal
+
+    @property
+    def after_failure(self) -> bool:
+        """True when this sub-task comes after the failed one (its answer blames the earlier failure)."""
+        return (
+            self.subtask is not None
+            and self.failed_subtask is not None
+            and self.subtask > self.failed_subtask
+        )
+
+
+def describe_object(name: str | None, descriptions: Mapping[str, str]) -> str | None:
+    """Words for an object name: its description, else the name with underscores as spaces.
+
+    Args:
+        name: Object name as used in the task file, or ``None``.
+        descriptions: Object name to description ("red_block" -> "red block").
+
+    Returns:
+        The description, or ``None`` when ``name`` is ``None``.
+    """
+    if name is None:
+        return None
+    if name in descriptions:
+        return descriptions[name]
+    return name.replace("_", " ").strip()
+
+
+def format_distance(delta_m: float) -> str:
+    """Human text for a distance: "7 mm", "4.5 cm", "35 cm", "1.2 m" (sign ignored).
+
+    Args:
+        delta_m: Distance in metres.
+
+    Returns:
+        The magnitude rounded to a readable unit.
+    """
+    mm = round(abs(delta_m) * 1000)
+    if mm < 1:
+        return "less than 1 mm"
+    if mm < 10:
+        return f"{mm} mm"
+    if mm < 100:
+        return f"{mm / 10:.1f}".removesuffix(".0") + " cm"
+    cm = round(mm / 10)
+    if cm < 100:
+        return f"{cm} cm"
+    return f"{mm / 1000:.2f}".rstrip("0").rstrip(".") + " m"
+
+
+def format_angle(delta_rad: float) -> str:
+    """Human text for an angle in whole degrees: "35 degrees", "1 degree" (sign ignored).
+
+    Args:
+        delta_rad: Angle in radians.
+
+    Returns:
+        The magnitude in degrees.
+    """
+    degrees = round(abs(math.degrees(delta_rad)))
+    if degrees < 1:
+        return "less than 1 degree"
+    return "1 degree" if degrees == 1 else f"{degrees} degrees"
+
+
+def _param(context: AnswerContext, failure_type: str, key: str) -> Any:
+    if key not in context.params or context.params[key] is None:
+        raise ValueError(f"{failure_type}: params lack {key!r} (got {dict(context.params)})")
+    return context.params[key]
+
+
+def _subtask_text(context: AnswerContext, index: Any, what: str) -> str:
+    if not isinstance(index, int) or isinstance(index, bool):
+        raise ValueError(f"{what}: expected a sub-task index, got {index!r}")
+    if not 0 <= index < len(context.subtask_texts):
+        raise ValueError(
+            f"{what}: sub-task {index} has no text (context.subtask_texts has {len(context.subtask_texts)} entries)"
+        )
+    return as_clause(context.subtask_texts[index])
+
+
+def _axis(context: AnswerContext, failure_type: str) -> str:
+    # The type name fixes the axis; params may repeat it, and a disagreement is a generator bug.
+    axis = failure_type.rsplit("_", 1)[1]
+    given = context.params.get("axis", axis)
+    if given != axis:
+        raise ValueError(f"{failure_type}: params axis {given!r} contradicts the failure type")
+    return axis
+
+
+def placeholder_values(key: str, context: AnswerContext) -> dict[str, str]:
+    """The values of every placeholder that templates of ``key`` may use.
+
+    Args:
+        key: A failure type, ``"success"`` or ``"after_failure"``.
+        context: The answer context.
+
+    Returns:
+        Placeholder name to text; its keys are exactly ``PLACEHOLDERS[key]``.
+
+    Raises:
+        ValueError: ``key`` is unknown, or the context lacks a value that ``key`` needs.
+    """
+    if key not in PLACEHOLDERS:
+        raise ValueError(f"unknown template key {key!r} (known: {', '.join(PLACEHOLDERS)})")
+    params = context.params
+    object_name = params.get("object") if key in ("grasp", "slip") or key.startswith("translation_") else None
+    obj = describe_object(object_name, context.object_descriptions) or describe_object(
+        context.object, context.object_descriptions
+    )
+    values: dict[str, str] = {
+        "subtask_text": as_clause(context.subtask_text),
+        "object": obj or _FALLBACK_OBJECT,
+    }
+    if key == "after_failure":
+        if context.failed_subtask is None:
+            raise ValueError("after_failure: context.failed_subtask is None")
+        values["failed_subtask_text"] = _subtask_text(context, context.failed_subtask, "after_failure")
+    elif key == "slip":
+        steps = int(_param(context, key, "fail_after"))
+        values["fail_after"] = str(steps)
+        values["fail_after_steps"] = "1 step" if steps == 1 else f"{steps} steps"
+    elif key.startswith("translation_"):
+        axis = _axis(context, key)
+        delta = float(_param(context, key, "delta_m"))
+        values.update(axis=axis, distance=format_distance(delta), direction=_DIRECTIONS[axis, delta >= 0])
+    elif key.startswith("rotation_"):
+        axis = _axis(context, key)
+        delta = float(_param(context, key, "delta_rad"))
+        values.update(
+            axis=axis,
+            angle_name=_ANGLE_NAMES[axis],
+            angle=format_angle(delta),
+            rotation_direction="counter-clockwise" if delta >= 0 else "clockwise",
+        )
+    elif key == "no_rotation":
+        previous = _param(context, key, "previous_keyframe")
+        values["previous_keyframe"] = str(previous)
+        values["previous_subtask"] = _subtask_text(context, previous, "no_rotation previous_keyframe")
+    elif key == "wrong_sequence":
+        pair = _param(context, key, "pair")
+        if not isinstance(pair, Sequence) or isinstance(pair, str) or len(pair) != 2:
+            raise ValueError(f"wrong_sequence: params pair must be [a, b], got {pair!r}")
+        values["first_subtask"] = _subtask_text(context, pair[0], "wrong_sequence pair[0]")
+        values["second_subtask"] = _subtask_text(context, pair[1], "wrong_sequence pair[1]")
+    elif key == "wrong_object":
+        original = describe_object(str(_param(context, key, "original")), context.object_descriptions)
+        alternative = describe_object(str(_param(context, key, "alternative")), context.object_descriptions)
+        assert original is not None and alternative is not None
+        values.update(original=original, alternative=alternative, object=original)
+    return values
+
+
+# --------------------------------------------------------------------------------------------
+# The YAML schema
+
+
+class _VariantsModel(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    terse: str
+    descriptive: str
+
+
+_FailuresModel = create_model(
+    "_FailuresModel",
+    __config__=ConfigDict(extra="forbid", strict=True),
+    **{name: (_VariantsModel, ...) for name in FAILURE_TYPES},
+)
+
+
+class _TemplateFileModel(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    name: str
+    description: str = ""
+    success: _VariantsModel
+    after_failure: _VariantsModel
+    failures: _FailuresModel  # type: ignore[valid-type]
+
+
+_TOP_KEYS = ("name", "description", "success", "after_failure", "failures")
+
+
+def _describe_error(error: Mapping[str, Any]) -> str:
+    loc = ".".join(str(part) for part in error["loc"]) or "<top level>"
+    kind = error["type"]
+    parent = error["loc"][:-1]
+    if kind == "missing":
+        return f"{loc}: missing key"
+    if kind == "extra_forbidden":
+        if parent == ("failures",):
+            return f"{loc}: unknown failure type (expected one of: {', '.join(FAILURE_TYPES)})"
+        if not parent:
+            return f"{loc}: unknown key (expected one of: {', '.join(_TOP_KEYS)})"
+        return f"{loc}: unknown key (expected: {', '.join(VARIANTS)})"
+    got = error.get("input")
+    if kind in ("string_type", "model_type", "model_attributes_type", "dict_type"):
+        expected = "a string" if kind == "string_type" else "a mapping"
+        return f"{loc}: expected {expected}, got {type(got).__name__} {got!r}"
+    return f"{loc}: {error['msg']}"
+
+
+@dataclass(frozen=True)
+class Variants:
+    """The terse and descriptive template of one answer key."""
+
+    terse: str
+    descriptive: str
+
+    def get(self, variant: str) -> str:
+        """The template of ``variant`` ("terse" or "descriptive")."""
+        if variant == "terse":
+            return self.terse
+        if variant == "descriptive":
+            return self.descriptive
+        raise ValueError(f"unknown answer variant {variant!r} (expected one of: {', '.join(VARIANTS)})")
+
+
+_FORMATTER = string.Formatter()
+
+
+def _check_template(source: str, key_path: str, key: str, text: str) -> None:
+    """Refuse unknown placeholders, format syntax errors and answers whose label would misparse."""
+    expected_label = "yes" if key == "success" else "no"
+    try:
+        parts = list(_FORMATTER.parse(text))
+    except ValueError as exc:
+        raise TemplateError(f"{source}: {key_path}: bad placeholder syntax ({exc}) in {text!r}") from None
+    allowed = PLACEHOLDERS[key]
+    for _, name, spec, conversion in parts:
+        if name is None:
+            continue
+        if not name.isidentifier():
+            raise TemplateError(
+                f"{source}: {key_path}: placeholder {{{name}}} must be a plain name "
+                f"(allowed: {', '.join(sorted(allowed))})"
+            )
+        if name not in allowed:
+            raise TemplateError(
+                f"{source}: {key_path}: unknown placeholder {{{name}}} (allowed for {key}: {', '.join(sorted(allowed))})"
+            )
+        if spec or conversion:
+            raise TemplateError(
+                f"{source}: {key_path}: placeholder {{{name}}} must not have a format spec or conversion "
+                "(values are already text)"
+            )
+    # The label word must be literal text, before any placeholder, or a value could change it.
+    literal_head = parts[0][0] if parts else ""
+    has_placeholder = any(name is not None for _, name, _, _ in parts)
+    if "," not in literal_head and has_placeholder:
+        ok = False
+    else:
+        ok = answer_label(literal_head) == expected_label
+    if not ok:
+        word = expected_label.capitalize()
+        raise TemplateError(
+            f"{source}: {key_path}: a {'success' if key == 'success' else 'failure'} answer must start with "
+            f'"{word}," so that the word before the first comma reads "{expected_label}"; got {text!r}'
+        )
+
+
+@dataclass(frozen=True)
+class TemplateSet:
+    """A validated set of answer templates (see the module docstring for the file layout)."""
+
+    name: str  # set name, recorded in dataset.json
+    description: str  # free text from the file
+    source: str  # file it was loaded from
+    success: Variants
+    after_failure: Variants
+    failures: Mapping[str, Variants]  # one entry per failure type
+
+    def template(self, key: str, variant: str = "descriptive") -> str:
+        """The raw template of a key ("success", "after_failure" or a failure type) and variant."""
+        if key == "success":
+            return self.success.get(variant)
+        if key == "after_failure":
+            return self.after_failure.get(variant)
+        if key not in self.failures:
+            raise ValueError(f"unknown failure type {key!r} (known: {', '.join(FAILURE_TYPES)})")
+        return self.failures[key].get(variant)
+
+    def answer(
+        self, *, label: str, failure_type: str, context: AnswerContext, variant: str = "descriptive"
+    ) -> str:
+        """The answer text of one QA pair.
+
+        "yes" gives the success answer. "no" gives the failure type's answer, or the
+        ``after_failure`` answer when ``context.subtask > context.failed_subtask``.
+
+        Args:
+            label: "yes" or "no" (see :func:`~failgen_core.qa.labels.label_for`).
+            failure_type: The episode's failure type; ignored for "yes" ("none" is fine there).
+            context: What the answer talks about.
+            variant: "descriptive" (with parameters) or "terse".
+
+        Returns:
+            The filled answer; its :func:`answer_label` equals ``label``.
+
+        Raises:
+            ValueError: Unknown label, variant or failure type, or the context lacks a value the
+                template needs.
+        """
+        if label == "yes":
+            key = "success"
+        elif label == "no":
+            if context.after_failure:
+                key = "after_failure"
+            elif failure_type in self.failures:
+                key = failure_type
+            else:
+                raise ValueError(
+                    f"label 'no' needs a failure type, got {failure_type!r} (known: {', '.join(FAILURE_TYPES)})"
+                )
+        else:
+            raise ValueError(f"label must be 'yes' or 'no', got {label!r}")
+        return self.template(key, variant).format_map(placeholder_values(key, context))
+
+    def terse(self, *, label: str, failure_type: str, context: AnswerContext) -> str:
+        """The terse variant of :meth:`answer`."""
+        return self.answer(label=label, failure_type=failure_type, context=context, variant="terse")
+
+    def answer_pair(self, *, label: str, failure_type: str, context: AnswerContext) -> tuple[str, str]:
+        """Both variants at once: ``(descriptive, terse)``, as ``QARecord.explanation`` and ``terse_explanation``."""
+        return (
+            self.answer(label=label, failure_type=failure_type, context=context, variant="descriptive"),
+            self.answer(label=label, failure_type=failure_type, context=context, variant="terse"),
+        )
+
+
+def load_templates(path: str | Path | None = None) -> TemplateSet:
+    """Load and validate a template set from YAML.
+
+    Args:
+        path: A YAML file; ``None`` loads the packaged ``default.yaml``.
+
+    Returns:
+        The validated template set.
+
+    Raises:
+        TemplateError: The file cannot be read or parsed, a key is missing or unknown, a value has
+            the wrong type, a template uses an unknown placeholder, or an answer does not start with
+            its label word. The message names the file and the key path.
+    """
+    file = DEFAULT_TEMPLATES_PATH if path is None else Path(path)
+    source = str(file)
+    try:
+        raw = yaml.safe_load(file.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise TemplateError(f"{source}: cannot read template file ({exc.strerror or exc})") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise TemplateError(
+            f"{source}: invalid YAML{where}: {getattr(exc, 'problem', None) or exc}"
+        ) from None
+    if not isinstance(raw, dict):
+        raise TemplateError(f"{source}: <top level>: expected a mapping with keys {', '.join(_TOP_KEYS)}")
+    try:
+        model = _TemplateFileModel.model_validate(raw)
+    except ValidationError as exc:
+        problems = "; ".join(_describe_error(error) for error in exc.errors())
+        raise TemplateError(f"{source}: {problems}") from None
+
+    def variants(key: str, key_path: str, value: _VariantsModel) -> Variants:
+        for variant in VARIANTS:
+            _check_template(source, f"{key_path}.{variant}", key, getattr(value, variant))
+        return Variants(terse=value.terse, descriptive=value.descriptive)
+
+    return TemplateSet(
+        name=model.name,
+        description=model.description,
+        source=source,
+        success=variants("success", "success", model.success),
+        after_failure=variants("after_failure", "after_failure", model.after_failure),
+        failures={
+            name: variants(name, f"failures.{name}", getattr(model.failures, name)) for name in FAILURE_TYPES
+        },
+    )
