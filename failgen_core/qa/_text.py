@@ -34,11 +34,3 @@ def stable_index(*, seed: int, subtask: int, count: int, salt: str) -> int:
     digest = hashlib.sha256(f"{salt}:{seed}:{subtask}".encode()).digest()
     return int.from_bytes(digest[:8], "big") % count
 
-
-def ordinal(n: int) -> str:
-    """English ordinal of a positive integer: 1st, 2nd, 3rd, 4th, 11th, 21st."""
-    if 10 <= n % 100 <= 20:
-        suffix = "th"
-    else:
-        suffix = {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
-    return f"{n}{suffix}"
