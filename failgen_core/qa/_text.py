@@ -33,4 +33,3 @@ def stable_index(*, seed: int, subtask: int, count: int, salt: str) -> int:
         raise ValueError(f"count must be positive, got {count}")
     digest = hashlib.sha256(f"{salt}:{seed}:{subtask}".encode()).digest()
     return int.from_bytes(digest[:8], "big") % count
-

@@ -94,15 +94,13 @@ def build_question(
     last = num_frames - 1
     if shown == last:
         observed = f"All frames, 0 to {last}, have been observed."
-    elif shown + 1 == last:
-        observed = (
-            f"Frames 0 to {shown} have been observed; the white column (frame {last}) is not observed yet."
-        )
     else:
-        observed = (
-            f"Frames 0 to {shown} have been observed; the white columns (frames {shown + 1} to {last}) "
-            "are not observed yet."
-        )
+        seen = "Frames 0 and 1 have" if shown == 1 else f"Frames 0 to {shown} have"
+        if shown + 1 == last:
+            future = f"the white column (frame {last}) is"
+        else:
+            future = f"the white columns (frames {shown + 1} to {last}) are"
+        observed = f"{seen} been observed; {future} not observed yet."
     return " ".join(
         (
             "The image is a grid of camera views of a robot arm doing a manipulation task.",
