@@ -27,6 +27,7 @@ import string
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any, Literal
 
 import yaml
@@ -503,7 +504,10 @@ def load_templates(path: str | Path | None = None) -> TemplateSet:
         source=source,
         success=variants("success", "success", model.success),
         after_failure=variants("after_failure", "after_failure", model.after_failure),
-        failures={
-            name: variants(name, f"failures.{name}", getattr(model.failures, name)) for name in FAILURE_TYPES
-        },
+        failures=MappingProxyType(
+            {
+                name: variants(name, f"failures.{name}", getattr(model.failures, name))
+                for name in FAILURE_TYPES
+            }
+        ),
     )
