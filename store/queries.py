@@ -1,0 +1,331 @@
+"""Query building for the QA browser: filters, keyset pages, facets, stats.
+
+Every query here reads the *effective* values of a QA pair: a QA with a ``current_label`` row of
+status ``corrected`` shows the corrected label / failure type / explanation, any other QA shows
+the generator's. A QA without a ``current_label`` row is ``unreviewed``.
+
+Pages are keyset-paged on ``qa_id`` (``qa_id > after ORDER BY qa_id``); the ``qa`` table is kept
+physically clustered by ``qa_id`` (see :func:`store.ingest.recluster_qa`), so that a page only
+reads the row groups it needs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import duckdb
+
+REVIEW_STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
+
+EFF_LABEL = "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.label, q.label) ELSE q.label END"
+EFF_FAILURE_TYPE = (
+    "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.failure_type, q.failure_type) ELSE q.failure_type END"
+)
+EFF_EXPLANATION = (
+    "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.explanation, q.explanation) ELSE q.explanation END"
+)
+REVIEW_STATUS = "coalesce(cl.status, 'unreviewed')"
+
+# The columns of a QA row as returned by pages, qa() and episode_detail().
+ROW_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
+  {EFF_LABEL} AS label, {EFF_FAILURE_TYPE} AS failure_type, {EFF_EXPLANATION} AS explanation,
+  q.terse_explanation, q.failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
+  q.label AS original_label, q.failure_type AS original_failure_type,
+  q.explanation AS original_explanation,
+  {REVIEW_STATUS} AS review_status, cl.revision AS label_revision, cl.updated_by, cl.updated_at"""
+
+Choice = str | tuple[str, ...] | None
+
+
+@dataclass(frozen=True)
+class QAFilter:
+    """A filter over QA pairs; every field left ``None`` matches everything.
+
+    Fields marked "one or several" take a string or a sequence of strings (matched with IN).
+    """
+
+    task: Choice = None  # task name(s), one or several
+    failure_type: Choice = None  # effective failure type(s) ("none" for nominal), one or several
+    failure_mode: Choice = None  # the generator's failure mode(s), one or several
+    keyframe: int | None = None  # the episode's failure keyframe
+    subtask: int | None = None  # sub-task index k
+    label: Choice = None  # effective label(s): "yes" / "no"
+    split: str | None = None  # split name; its latest version unless split_version is given
+    split_part: Choice = None  # "train" / "val" / "test", one or several; needs split
+    split_version: int | None = None  # a specific version of the split
+    review_status: Choice = None  # unreviewed / accepted / corrected / rejected, one or several
+    prediction_run: str | None = None  # only QAs with a prediction in this run
+    correct: bool | None = None  # that prediction was (in)correct; needs prediction_run
+    text: str | None = None  # case-insensitive substring of the effective explanation
+    finding_rule: str | None = None  # QAs flagged by this rule in the latest check run
+    episode_id: str | None = None  # QAs of one episode
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, Sequence) and not isinstance(value, str):
+                object.__setattr__(self, f.name, tuple(value))
+        if self.correct is not None and self.prediction_run is None:
+            raise ValueError("QAFilter.correct needs prediction_run")
+        if (self.split_part is not None or self.split_version is not None) and self.split is None:
+            raise ValueError("QAFilter.split_part / split_version need split")
+        statuses = (self.review_status,) if isinstance(self.review_status, str) else self.review_status or ()
+        unknown = [s for s in statuses if s not in REVIEW_STATUSES]
+        if unknown:
+            raise ValueError(f"unknown review status {unknown}; expected one of {list(REVIEW_STATUSES)}")
+
+    def replace(self, **changes: Any) -> QAFilter:
+        """A copy with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+
+@dataclass(frozen=True)
+class Page:
+    """One keyset page of QA rows."""
+
+    rows: list[dict[str, Any]]  # QA rows (ROW_COLUMNS, plus split_part / prediction_* when filtered)
+    next_after: str | None  # pass as ``after_qa_id`` for the next page; None on the last page
+
+
+@dataclass
+class SqlParts:
+    """FROM/WHERE of a filtered QA query with its parameters."""
+
+    joins: list[str] = field(default_factory=list)
+    where: list[str] = field(default_factory=list)
+    params: list[Any] = field(default_factory=list)
+    extra_columns: list[str] = field(default_factory=list)
+
+    @property
+    def from_sql(self) -> str:
+        """``FROM qa q LEFT JOIN current_label cl ...`` with the filter's joins."""
+        return " ".join(["FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id", *self.joins])
+
+    @property
+    def where_sql(self) -> str:
+        """``WHERE ...`` (or ``WHERE true``)."""
+        return "WHERE " + (" AND ".join(self.where) if self.where else "true")
+
+
+def _choice(parts: SqlParts, expr: str, value: Choice) -> None:
+    if value is None:
+        return
+    values = (value,) if isinstance(value, str) else value
+    if len(values) == 1:
+        parts.where.append(f"{expr} = ?")
+    else:
+        parts.where.append(f"{expr} IN ({', '.join('?' for _ in values)})")
+    parts.params.extend(values)
+
+
+def escape_like(text: str) -> str:
+    r"""Escape ``\``, ``%`` and ``_`` for ``ILIKE ... ESCAPE '\'``."""
+    return text.replace("\\", "\\\\").replace("%", "\\%").replace("_", "\\_")
+
+
+def latest_split_version(cur: duckdb.DuckDBPyConnection, name: str) -> int | None:
+    """The latest version of split ``name`` (from ``split`` or ``split_assignment``), None if unknown."""
+    row = cur.execute(
+        "SELECT max(v) FROM (SELECT max(version) AS v FROM split WHERE name = ? "
+        "UNION ALL SELECT max(version) FROM split_assignment WHERE name = ?)",
+        [name, name],
+    ).fetchone()
+    return None if row is None or row[0] is None else int(row[0])
+
+
+def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> SqlParts:
+    """Translate a :class:`QAFilter` into joins, conditions and parameters (in placeholder order)."""
+    parts = SqlParts()
+    if flt.split is not None:
+        version = flt.split_version if flt.split_version is not None else latest_split_version(cur, flt.split)
+        parts.joins.append(
+            "JOIN split_assignment sa ON sa.episode_id = q.episode_id AND sa.name = ? AND sa.version = ?"
+        )
+        parts.params.extend([flt.split, version])
+        parts.extra_columns += ["sa.name AS split", "sa.version AS split_version", "sa.part AS split_part"]
+    if flt.prediction_run is not None:
+        parts.joins.append("JOIN prediction p ON p.qa_id = q.qa_id AND p.run_id = ?")
+        parts.params.append(flt.prediction_run)
+        parts.extra_columns += [
+            "p.run_id AS prediction_run",
+            "p.text AS prediction_text",
+            "p.label AS prediction_label",
+            "p.correct AS prediction_correct",
+        ]
+    _choice(parts, "q.task", flt.task)
+    _choice(parts, EFF_FAILURE_TYPE, flt.failure_type)
+    _choice(parts, "q.failure_mode", flt.failure_mode)
+    if flt.keyframe is not None:
+        parts.where.append("q.failure_keyframe = ?")
+        parts.params.append(flt.keyframe)
+    if flt.subtask is not None:
+        parts.where.append("q.subtask = ?")
+        parts.params.append(flt.subtask)
+    _choice(parts, EFF_LABEL, flt.label)
+    if flt.split is not None:
+        _choice(parts, "sa.part", flt.split_part)
+    _choice(parts, REVIEW_STATUS, flt.review_status)
+    if flt.correct is not None:
+        parts.where.append("p.correct = ?")
+        parts.params.append(flt.correct)
+    if flt.text:
+        parts.where.append(f"{EFF_EXPLANATION} ILIKE ? ESCAPE '\\'")
+        parts.params.append(f"%{escape_like(flt.text)}%")
+    if flt.finding_rule is not None:
+        parts.where.append(
+            "q.qa_id IN (SELECT qa_id FROM finding WHERE rule = ? "
+            "AND check_run = (SELECT max(check_run) FROM finding))"
+        )
+        parts.params.append(flt.finding_rule)
+    if flt.episode_id is not None:
+        parts.where.append("q.episode_id = ?")
+        parts.params.append(flt.episode_id)
+    return parts
+
+
+def fetch_dicts(cur: duckdb.DuckDBPyConnection, sql: str, params: Sequence[Any] = ()) -> list[dict[str, Any]]:
+    """Run ``sql`` and fetch every row as a dict keyed by column name."""
+    cur.execute(sql, list(params))
+    names = [d[0] for d in cur.description or []]
+    return [dict(zip(names, row, strict=True)) for row in cur.fetchall()]
+
+
+def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int) -> Page:
+    """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id."""
+    if limit < 1:
+        raise ValueError(f"limit must be >= 1, got {limit}")
+    parts = build_filter(cur, flt)
+    where, params = list(parts.where), list(parts.params)
+    if after_qa_id is not None:
+        where.append("q.qa_id > ?")
+        params.append(after_qa_id)
+    cols = ",\n  ".join([ROW_COLUMNS, *parts.extra_columns])
+    where_sql = "WHERE " + (" AND ".join(where) if where else "true")
+    sql = f"SELECT {cols}\n{parts.from_sql}\n{where_sql}\nORDER BY q.qa_id LIMIT ?"
+    rows = fetch_dicts(cur, sql, [*params, limit + 1])
+    more = len(rows) > limit
+    rows = rows[:limit]
+    return Page(rows=rows, next_after=rows[-1]["qa_id"] if more and rows else None)
+
+
+FACET_DIMENSIONS = {
+    "task": "q.task",
+    "failure_type": EFF_FAILURE_TYPE,
+    "failure_mode": "q.failure_mode",
+    "keyframe": "q.failure_keyframe",
+    "label": EFF_LABEL,
+    "review_status": REVIEW_STATUS,
+}
+
+
+def facets(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> dict[str, Any]:
+    """Counts of the QA pairs matching ``flt`` per value of each dimension.
+
+    Returns:
+        ``{"total": n, "task": {..}, "failure_type": {..}, "failure_mode": {..}, "keyframe": {..},
+        "label": {..}, "review_status": {..}, "split": {name: {part: n}}, "correct": {..}}``.
+        ``split`` covers the filter's split, or else the latest version of every split;
+        ``correct`` (``{"correct", "incorrect", "unscored"}``) is filled only with a prediction run.
+    """
+    parts = build_filter(cur, flt)
+    dims = list(FACET_DIMENSIONS)
+    select = ", ".join(f"{expr} AS {name}" for name, expr in FACET_DIMENSIONS.items())
+    correct_expr = "NULL::BOOLEAN"
+    if flt.prediction_run is not None:
+        correct_expr = "p.correct"
+    sets = ", ".join(f"({d})" for d in [*dims, "correct"])
+    sql = (
+        f"WITH f AS (SELECT q.episode_id, {select}, {correct_expr} AS correct {parts.from_sql} {parts.where_sql}) "
+        f"SELECT {', '.join(f'GROUPING({d}) = 0 AS g_{d}' for d in [*dims, 'correct'])}, "
+        f"{', '.join([*dims, 'correct'])}, count(*) AS n FROM f GROUP BY GROUPING SETS ({sets}, ())"
+    )
+    cur.execute(sql, parts.params)
+    out: dict[str, Any] = {d: {} for d in dims}
+    out["correct"] = {}
+    out["total"] = 0
+    ndim = len(dims) + 1
+    for row in cur.fetchall():
+        flags, values, n = row[:ndim], row[ndim : 2 * ndim], row[-1]
+        if not any(flags):
+            out["total"] = int(n)
+            continue
+        i = flags.index(True)
+        if i < len(dims):
+            out[dims[i]][values[i]] = int(n)
+        elif flt.prediction_run is not None:
+            key = {True: "correct", False: "incorrect", None: "unscored"}[values[i]]
+            out["correct"][key] = int(n)
+    out["split"] = _split_facet(cur, flt, parts)
+    return out
+
+
+def _split_facet(cur: duckdb.DuckDBPyConnection, flt: QAFilter, parts: SqlParts) -> dict[str, dict[str, int]]:
+    if flt.split is not None:
+        sql = f"SELECT sa.name, sa.part, count(*) {parts.from_sql} {parts.where_sql} GROUP BY ALL"
+        rows = cur.execute(sql, parts.params).fetchall()
+    else:
+        has_splits = cur.execute("SELECT count(*) FROM (SELECT 1 FROM split_assignment LIMIT 1)").fetchone()
+        if not has_splits or not has_splits[0]:
+            return {}
+        sql = (
+            f"WITH latest AS (SELECT name, max(version) AS version FROM split_assignment GROUP BY name), "
+            f"f AS (SELECT q.episode_id {parts.from_sql} {parts.where_sql}) "
+            "SELECT sa.name, sa.part, count(*) FROM f JOIN split_assignment sa ON sa.episode_id = f.episode_id "
+            "JOIN latest USING (name, version) GROUP BY ALL"
+        )
+        rows = cur.execute(sql, parts.params).fetchall()
+    result: dict[str, dict[str, int]] = {}
+    for name, part, n in rows:
+        result.setdefault(name, {})[part] = int(n)
+    return result
+
+
+def _counts(cur: duckdb.DuckDBPyConnection, sql: str) -> dict[Any, int]:
+    return {key: int(n) for key, n in cur.execute(sql).fetchall()}
+
+
+def stats(cur: duckdb.DuckDBPyConnection) -> dict[str, Any]:
+    """Dataset statistics (what ``failatlas stats --json`` prints).
+
+    ``by_*`` count QA pairs (the generator's failure type); ``episodes_by_*`` count episodes;
+    ``by_split`` is ``{split: {part: qa count}}`` over each split's latest version.
+    """
+    one = cur.execute(
+        "SELECT (SELECT count(*) FROM episode), (SELECT count(*) FROM qa), (SELECT count(*) FROM shard), "
+        "(SELECT coalesce(max(event_id), 0) FROM annotation_event)"
+    ).fetchone()
+    assert one is not None
+    by_split: dict[str, dict[str, int]] = {}
+    episodes_by_split: dict[str, dict[str, int]] = {}
+    split_sql = (
+        "WITH latest AS (SELECT name, max(version) AS version FROM split_assignment GROUP BY name), "
+        "sa AS (SELECT s.* FROM split_assignment s JOIN latest USING (name, version)) "
+    )
+    for name, part, n in cur.execute(
+        split_sql + "SELECT sa.name, sa.part, count(*) FROM qa q JOIN sa ON sa.episode_id = q.episode_id GROUP BY ALL"
+    ).fetchall():
+        by_split.setdefault(name, {})[part] = int(n)
+    for name, part, n in cur.execute(split_sql + "SELECT name, part, count(*) FROM sa GROUP BY ALL").fetchall():
+        episodes_by_split.setdefault(name, {})[part] = int(n)
+    status_sql = (
+        "SELECT coalesce(cl.status, 'unreviewed'), count(*) FROM qa q "
+        "LEFT JOIN current_label cl ON cl.qa_id = q.qa_id GROUP BY ALL"
+    )
+    return {
+        "episodes": int(one[0]),
+        "qa": int(one[1]),
+        "shards": int(one[2]),
+        "revision": int(one[3]),
+        "by_failure_type": _counts(cur, "SELECT failure_type, count(*) FROM qa GROUP BY ALL ORDER BY 1"),
+        "by_failure_mode": _counts(cur, "SELECT failure_mode, count(*) FROM qa GROUP BY ALL ORDER BY 1"),
+        "by_task": _counts(cur, "SELECT task, count(*) FROM qa GROUP BY ALL ORDER BY 1"),
+        "by_label": _counts(cur, "SELECT label, count(*) FROM qa GROUP BY ALL ORDER BY 1"),
+        "by_split": by_split,
+        "by_review_status": _counts(cur, status_sql),
+        "episodes_by_failure_type": _counts(cur, "SELECT failure_type, count(*) FROM episode GROUP BY ALL ORDER BY 1"),
+        "episodes_by_task": _counts(cur, "SELECT task, count(*) FROM episode GROUP BY ALL ORDER BY 1"),
+        "episodes_by_split": episodes_by_split,
+    }

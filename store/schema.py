@@ -1,0 +1,232 @@
+"""The store's schema: derived from :mod:`failgen_core.records` in one place, plus forward migrations.
+
+The ``episode``, ``keyframe`` and ``qa`` tables take their columns from the record dataclasses
+(through :func:`failgen_core.records.arrow_schema` and :func:`duckdb_type`); the store adds a few
+columns of its own (:data:`EXTRA_COLUMNS`). Every schema change is a new entry of
+:data:`MIGRATIONS`; the ``schema_version`` table records which have run. A store whose version
+is newer than :data:`SCHEMA_VERSION` is refused; an older one is migrated forward, one
+transaction and one CHECKPOINT per step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import duckdb
+import pyarrow as pa
+
+from failgen_core.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
+from store.errors import StoreVersionError
+
+# Tables that hold rows of a record type, keyed by table name.
+RECORD_TABLES: dict[str, type] = {"episode": EpisodeRecord, "keyframe": KeyframeRecord, "qa": QARecord}
+
+# The shard file each record table is ingested from.
+TABLE_FILES: dict[str, str] = {"episode": "episodes.parquet", "keyframe": "keyframes.parquet", "qa": "qa.parquet"}
+
+# Columns the store adds to record tables: (name, DuckDB type); ingest fills them.
+# qa.failure_keyframe is denormalised from the episode so that keyframe filters need no join.
+EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
+    "episode": [],
+    "keyframe": [],
+    "qa": [("failure_keyframe", "BIGINT")],
+}
+
+
+def duckdb_type(arrow: pa.DataType) -> str:
+    """The DuckDB column type of an Arrow type used by the record schemas.
+
+    Args:
+        arrow: an Arrow type (string, int16/32/64, float32/64, bool, fixed-size or plain lists).
+
+    Returns:
+        A DuckDB type name such as ``VARCHAR``, ``BIGINT`` or ``FLOAT[3]``.
+
+    Raises:
+        TypeError: the type has no mapping here.
+    """
+    if pa.types.is_string(arrow) or pa.types.is_large_string(arrow):
+        return "VARCHAR"
+    if pa.types.is_boolean(arrow):
+        return "BOOLEAN"
+    integers = {8: "TINYINT", 16: "SMALLINT", 32: "INTEGER", 64: "BIGINT"}
+    if pa.types.is_signed_integer(arrow):
+        return integers[arrow.bit_width]
+    if pa.types.is_float32(arrow):
+        return "FLOAT"
+    if pa.types.is_float64(arrow):
+        return "DOUBLE"
+    if pa.types.is_fixed_size_list(arrow):
+        return f"{duckdb_type(arrow.value_type)}[{arrow.list_size}]"
+    if pa.types.is_list(arrow):
+        return f"{duckdb_type(arrow.value_type)}[]"
+    raise TypeError(f"no DuckDB type for Arrow type {arrow}")
+
+
+@dataclass(frozen=True)
+class Column:
+    """A column of a store table."""
+
+    name: str  # column name
+    sql_type: str  # DuckDB type
+    not_null: bool  # NOT NULL constraint
+    from_record: bool  # True when the column comes from the record dataclass
+
+
+def record_columns(table: str) -> list[Column]:
+    """The columns of a record table: the record's fields in order, then the store's extras."""
+    schema = arrow_schema(RECORD_TABLES[table])
+    cols = [Column(f.name, duckdb_type(f.type), not f.nullable, True) for f in schema]
+    cols += [Column(name, sql_type, False, False) for name, sql_type in EXTRA_COLUMNS[table]]
+    return cols
+
+
+def record_table_ddl(table: str) -> str:
+    """``CREATE TABLE`` for a record table."""
+    body = ",\n  ".join(
+        f"{c.name} {c.sql_type}{' NOT NULL' if c.not_null else ''}" for c in record_columns(table)
+    )
+    return f"CREATE TABLE {table} (\n  {body}\n)"
+
+
+_V1_CORE = [
+    """CREATE TABLE dataset (
+  root VARCHAR NOT NULL,           -- absolute dataset root at the last ingest
+  dataset_json VARCHAR,            -- content of dataset.json (JSON text), NULL when absent
+  updated_at TIMESTAMP NOT NULL
+)""",
+    """CREATE TABLE shard (
+  shard_id VARCHAR PRIMARY KEY,    -- the shard folder name
+  path VARCHAR NOT NULL,           -- relative to the dataset root, e.g. shards/<shard_id>
+  ingested_at TIMESTAMP NOT NULL,
+  rows BIGINT NOT NULL,            -- QA rows ingested
+  episodes BIGINT NOT NULL,
+  keyframes BIGINT NOT NULL,
+  manifest VARCHAR                 -- content of shard.json (JSON text)
+)""",
+    # Internal counters of the store (e.g. qa rows appended since the last clustering by qa_id).
+    "CREATE TABLE store_state (key VARCHAR PRIMARY KEY, value BIGINT NOT NULL)",
+]
+
+_V2_ANNOTATIONS = [
+    """CREATE TABLE annotation_event (
+  event_id BIGINT PRIMARY KEY,
+  qa_id VARCHAR NOT NULL,
+  author VARCHAR NOT NULL,
+  created_at TIMESTAMP NOT NULL,
+  base_revision BIGINT NOT NULL,
+  action VARCHAR NOT NULL,         -- 'edit', 'accept', 'reject', 'undo', 'import'
+  old_label VARCHAR, new_label VARCHAR,
+  old_failure_type VARCHAR, new_failure_type VARCHAR,
+  old_explanation VARCHAR, new_explanation VARCHAR,
+  old_status VARCHAR, new_status VARCHAR,
+  note VARCHAR
+)""",
+    """CREATE TABLE current_label (
+  qa_id VARCHAR PRIMARY KEY,
+  label VARCHAR,
+  failure_type VARCHAR,
+  explanation VARCHAR,
+  status VARCHAR NOT NULL,         -- 'unreviewed', 'accepted', 'corrected', 'rejected'
+  revision BIGINT NOT NULL,        -- event_id of the last event
+  updated_by VARCHAR,
+  updated_at TIMESTAMP
+)""",
+    """CREATE TABLE split (
+  name VARCHAR, version INTEGER, created_at TIMESTAMP,
+  params VARCHAR,                  -- JSON
+  PRIMARY KEY (name, version)
+)""",
+    """CREATE TABLE split_assignment (
+  name VARCHAR, version INTEGER, episode_id VARCHAR,
+  part VARCHAR,                    -- 'train', 'val', 'test'
+  PRIMARY KEY (name, version, episode_id)
+)""",
+    "CREATE TABLE finding (check_run BIGINT, rule VARCHAR, qa_id VARCHAR, message VARCHAR, created_at TIMESTAMP)",
+    """CREATE TABLE prediction_run (
+  run_id VARCHAR PRIMARY KEY, name VARCHAR, model VARCHAR, created_at TIMESTAMP,
+  settings VARCHAR                 -- JSON
+)""",
+    """CREATE TABLE prediction (
+  run_id VARCHAR, qa_id VARCHAR, text VARCHAR, label VARCHAR, correct BOOLEAN,
+  PRIMARY KEY (run_id, qa_id)
+)""",
+    """CREATE TABLE metric (
+  run_id VARCHAR, metric VARCHAR, scope_kind VARCHAR, scope_value VARCHAR,
+  value DOUBLE, settings VARCHAR
+)""",
+]
+
+
+def _v1(cur: duckdb.DuckDBPyConnection) -> None:
+    """Dataset tables: dataset, shard, store_state, episode, keyframe, qa."""
+    for ddl in _V1_CORE:
+        cur.execute(ddl)
+    for table in RECORD_TABLES:
+        cur.execute(record_table_ddl(table))
+
+
+def _v2(cur: duckdb.DuckDBPyConnection) -> None:
+    """Curation and evaluation tables: annotations, current labels, splits, findings, predictions, metrics."""
+    for ddl in _V2_ANNOTATIONS:
+        cur.execute(ddl)
+
+
+# MIGRATIONS[i] takes a store from version i to version i + 1.
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2]
+SCHEMA_VERSION = len(MIGRATIONS)
+
+
+def current_version(cur: duckdb.DuckDBPyConnection) -> int:
+    """The schema version recorded in a store (0 for a new, empty database)."""
+    exists = cur.execute(
+        "SELECT count(*) FROM duckdb_tables() WHERE schema_name = 'main' AND table_name = 'schema_version'"
+    ).fetchone()
+    if not exists or not exists[0]:
+        return 0
+    row = cur.execute("SELECT max(version) FROM schema_version").fetchone()
+    return int(row[0]) if row and row[0] is not None else 0
+
+
+def migrate(conn: duckdb.DuckDBPyConnection, *, path: str, target: int = SCHEMA_VERSION) -> int:
+    """Bring a store to ``target``: refuse a newer store, run the missing forward migrations.
+
+    Args:
+        conn: the owner's connection.
+        path: the store file, for messages.
+        target: the version to reach (tests use a lower one to build an old store).
+
+    Returns:
+        The version the store had before migrating.
+
+    Raises:
+        StoreVersionError: the store's version is newer than this FailAtlas knows.
+    """
+    with conn.cursor() as cur:
+        found = current_version(cur)
+        if found > SCHEMA_VERSION:
+            raise StoreVersionError(
+                f"store {path} has schema version {found}, written by a newer FailAtlas; this version "
+                f"reads schema versions up to {SCHEMA_VERSION}. Upgrade failatlas to open it."
+            )
+        for version in range(found, target):
+            cur.execute("BEGIN TRANSACTION")
+            try:
+                if version == 0:
+                    cur.execute(
+                        "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, "
+                        "applied_at TIMESTAMP NOT NULL, note VARCHAR)"
+                    )
+                step = MIGRATIONS[version]
+                step(cur)
+                cur.execute(
+                    "INSERT INTO schema_version VALUES (?, now()::TIMESTAMP, ?)",
+                    [version + 1, (step.__doc__ or "").strip()],
+                )
+                cur.execute("COMMIT")
+            except BaseException:
+                cur.execute("ROLLBACK")
+                raise
+            cur.execute("CHECKPOINT")
+    return found

@@ -1,0 +1,360 @@
+"""The :class:`Store`: one long-lived, locked DuckDB connection over a dataset folder.
+
+Open it with :meth:`Store.open` (a context manager); every request takes its own cursor under a
+re-entrant lock, so threads of the UI may share one Store. Only one process may open a store at a
+time (DESIGN.md section 4): a second opener fails at once with the owner's pid and command.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+import duckdb
+
+from store import queries
+from store.detail import EpisodeDetail, build_detail
+from store.errors import ReadOnlyQueryError, StoreError, StoreNotFoundError
+from store.ingest import RECLUSTER_MIN_ROWS, IngestReport, ingest
+from store.lock import OwnerLock
+from store.paths import resolve_inside
+from store.queries import Page, QAFilter
+from store.schema import SCHEMA_VERSION, current_version, migrate
+
+STORE_FILENAME = "store.duckdb"
+
+# Extensions are never downloaded: parquet, json and icu are built in (PITFALLS.md, DuckDB).
+CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False}
+
+READ_ONLY_STATEMENTS = (duckdb.StatementType.SELECT, duckdb.StatementType.EXPLAIN)
+
+
+@dataclass(frozen=True)
+class SqlResult:
+    """Rows of a read-only query."""
+
+    columns: list[str]
+    rows: list[tuple[Any, ...]]
+
+    def dicts(self) -> list[dict[str, Any]]:
+        """The rows as dicts keyed by column name."""
+        return [dict(zip(self.columns, row, strict=True)) for row in self.rows]
+
+
+def default_store_path(root: Path) -> Path:
+    """The default store file of a dataset root: ``ROOT/store.duckdb``."""
+    return Path(root) / STORE_FILENAME
+
+
+class Store:
+    """The DuckDB index of one dataset folder. Create with :meth:`Store.open`."""
+
+    def __init__(self, conn: duckdb.DuckDBPyConnection, lock: OwnerLock, path: Path, root: Path, migrated_from: int):
+        self._conn: duckdb.DuckDBPyConnection | None = conn
+        self._owner_lock = lock
+        self._lock = threading.RLock()
+        self.path = path
+        self._root = root
+        self.migrated_from = migrated_from  # schema version found on open (0 for a new store)
+
+    # ----------------------------------------------------------------- lifecycle
+
+    @classmethod
+    def open(cls, path: str | Path, *, root: str | Path | None = None, create: bool = True) -> Store:
+        """Open (and lock) a store, creating or migrating it as needed.
+
+        Args:
+            path: the store file, e.g. ``ROOT/store.duckdb``.
+            root: the dataset root. Defaults to the root recorded at the last ingest when that
+                folder exists, else the store file's folder.
+            create: create the store when the file does not exist; with False a missing file raises.
+
+        Returns:
+            The open store; close it (or use it as a context manager) to release the lock.
+
+        Raises:
+            StoreNotFoundError: the file is missing and ``create`` is False.
+            StoreLockedError: another process owns the store.
+            StoreVersionError: the store was written by a newer FailAtlas.
+            StoreError: the file is not a readable DuckDB database.
+        """
+        path = Path(path).expanduser().absolute()
+        if not path.exists() and not create:
+            raise StoreNotFoundError(f"no store at {path}")
+        if not path.parent.is_dir():
+            raise StoreNotFoundError(f"folder {path.parent} does not exist (store {path})")
+        lock = OwnerLock(path)
+        lock.acquire()
+        conn: duckdb.DuckDBPyConnection | None = None
+        try:
+            try:
+                conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
+            except duckdb.Error as exc:
+                raise StoreError(f"cannot open store {path}: {exc}") from None
+            migrated_from = migrate(conn, path=str(path))
+            resolved_root = Path(root).expanduser().resolve() if root is not None else cls._recorded_root(conn, path)
+            return cls(conn, lock, path, resolved_root, migrated_from)
+        except BaseException:
+            if conn is not None:
+                conn.close()
+            lock.release()
+            raise
+
+    @staticmethod
+    def _recorded_root(conn: duckdb.DuckDBPyConnection, path: Path) -> Path:
+        with conn.cursor() as cur:
+            row = cur.execute("SELECT root FROM dataset LIMIT 1").fetchone()
+        if row and row[0] and Path(row[0]).is_dir():
+            return Path(row[0])
+        return path.parent.resolve()
+
+    def close(self) -> None:
+        """Close the connection (DuckDB checkpoints on close) and release the owner lock. Idempotent."""
+        with self._lock:
+            conn, self._conn = self._conn, None
+            try:
+                if conn is not None:
+                    conn.close()
+            finally:
+                self._owner_lock.release()
+
+    @property
+    def closed(self) -> bool:
+        """Whether :meth:`close` was called."""
+        return self._conn is None
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"Store({str(self.path)!r}, root={str(self._root)!r}{', closed' if self.closed else ''})"
+
+    # ----------------------------------------------------------------- primitives
+
+    @property
+    def root(self) -> Path:
+        """The dataset root folder (absolute)."""
+        return self._root
+
+    @contextmanager
+    def cursor(self) -> Iterator[duckdb.DuckDBPyConnection]:
+        """A fresh DuckDB cursor for one request, held under the store's lock; closed on exit.
+
+        Fetch results fully inside the ``with`` block (a second ``execute`` on one cursor ends the
+        previous result).
+        """
+        with self._lock:
+            if self._conn is None:
+                raise StoreError(f"store {self.path} is closed")
+            cur = self._conn.cursor()
+            try:
+                yield cur
+            finally:
+                cur.close()
+
+    @contextmanager
+    def transaction(self) -> Iterator[duckdb.DuckDBPyConnection]:
+        """A cursor inside ``BEGIN``; ``COMMIT`` on normal exit (durable), ``ROLLBACK`` on an exception.
+
+        Do not nest transactions: a nested one runs on its own cursor and may conflict.
+        """
+        with self.cursor() as cur:
+            cur.execute("BEGIN TRANSACTION")
+            try:
+                yield cur
+            except BaseException:
+                cur.execute("ROLLBACK")
+                raise
+            cur.execute("COMMIT")
+
+    def checkpoint(self) -> None:
+        """Write the WAL into the database file (``CHECKPOINT``)."""
+        with self.cursor() as cur:
+            cur.execute("CHECKPOINT")
+
+    def revision(self) -> int:
+        """The store's annotation revision: the largest ``annotation_event.event_id``, 0 when none."""
+        with self.cursor() as cur:
+            row = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchone()
+        return int(row[0]) if row else 0
+
+    def info(self) -> dict[str, Any]:
+        """Path, root, schema version, revision and row counts of the store."""
+        with self.cursor() as cur:
+            version = current_version(cur)
+            row = cur.execute(
+                "SELECT (SELECT count(*) FROM shard), (SELECT count(*) FROM episode), (SELECT count(*) FROM qa)"
+            ).fetchone()
+        assert row is not None
+        return {
+            "path": str(self.path),
+            "root": str(self.root),
+            "schema_version": version,
+            "supported_schema_version": SCHEMA_VERSION,
+            "revision": self.revision(),
+            "shards": int(row[0]),
+            "episodes": int(row[1]),
+            "qa": int(row[2]),
+        }
+
+    def resolve_path(self, rel: str) -> Path:
+        """Resolve a dataset-relative path inside :attr:`root`.
+
+        Raises:
+            PathEscapeError: the path is absolute or resolves outside the root (the message names it).
+        """
+        return resolve_inside(self.root, rel)
+
+    # ----------------------------------------------------------------- ingest
+
+    def ingest(self, *, progress: bool = False, recluster_min_rows: int = RECLUSTER_MIN_ROWS) -> IngestReport:
+        """Ingest the new shards under ``root/shards`` (see :func:`store.ingest.ingest`)."""
+        return ingest(self, progress=progress, recluster_min_rows=recluster_min_rows)
+
+    # ----------------------------------------------------------------- queries
+
+    def page(self, filter: QAFilter | None = None, after_qa_id: str | None = None, limit: int = 50) -> Page:
+        """One keyset page of QA rows matching ``filter``, ordered by qa_id.
+
+        Args:
+            filter: the filter (None matches everything).
+            after_qa_id: the previous page's ``next_after`` (None for the first page).
+            limit: rows per page.
+
+        Returns:
+            The rows (dicts with effective label / failure_type / explanation, the generator's
+            ``original_*`` values, review_status, label_revision; split_* and prediction_* columns
+            when the filter names a split or a prediction run) and the next cursor.
+        """
+        with self.cursor() as cur:
+            return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit)
+
+    def facets(self, filter: QAFilter | None = None) -> dict[str, Any]:
+        """Counts per task, failure type, mode, keyframe, label, review status, split part, correctness.
+
+        See :func:`store.queries.facets` for the shape.
+        """
+        with self.cursor() as cur:
+            return queries.facets(cur, filter or QAFilter())
+
+    def qa(self, qa_id: str) -> dict[str, Any] | None:
+        """One QA row (same columns as a page row), or None when unknown."""
+        with self.cursor() as cur:
+            rows = queries.fetch_dicts(
+                cur,
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+                "WHERE q.qa_id = ?",
+                [qa_id],
+            )
+        return rows[0] if rows else None
+
+    def predictions(self, qa_id: str) -> list[dict[str, Any]]:
+        """The predictions of every run for one QA pair, with the run's name and model."""
+        with self.cursor() as cur:
+            return queries.fetch_dicts(
+                cur,
+                "SELECT p.*, r.name AS run_name, r.model, r.created_at AS run_created_at FROM prediction p "
+                "LEFT JOIN prediction_run r USING (run_id) WHERE p.qa_id = ? ORDER BY r.created_at, p.run_id",
+                [qa_id],
+            )
+
+    def next_unreviewed(self, filter: QAFilter | None = None, after: str | None = None) -> dict[str, Any] | None:
+        """The first unreviewed QA matching ``filter`` with qa_id after ``after``, wrapping around.
+
+        Returns:
+            The QA row, or None when no unreviewed QA matches.
+        """
+        flt = (filter or QAFilter()).replace(review_status="unreviewed")
+        with self.cursor() as cur:
+            found = queries.page(cur, flt, after_qa_id=after, limit=1)
+            if not found.rows and after is not None:
+                found = queries.page(cur, flt, after_qa_id=None, limit=1)
+        return found.rows[0] if found.rows else None
+
+    def episode(self, episode_id: str) -> dict[str, Any] | None:
+        """One episode row, or None when unknown."""
+        with self.cursor() as cur:
+            rows = queries.fetch_dicts(cur, "SELECT * FROM episode WHERE episode_id = ?", [episode_id])
+        return rows[0] if rows else None
+
+    def episode_detail(self, episode_id: str) -> EpisodeDetail | None:
+        """Episode row, keyframes, QA pairs, trajectory and object poses, image paths; None if unknown.
+
+        Trajectory and object poses are read from the shard's Parquet by episode id; every path is
+        resolved inside :attr:`root` and a path escaping it is refused (see ``problems``).
+        """
+        with self.cursor() as cur:
+            episodes = queries.fetch_dicts(cur, "SELECT * FROM episode WHERE episode_id = ?", [episode_id])
+            if not episodes:
+                return None
+            keyframes = queries.fetch_dicts(cur, "SELECT * FROM keyframe WHERE episode_id = ? ORDER BY k", [episode_id])
+            qa_rows = queries.fetch_dicts(
+                cur,
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+                "WHERE q.episode_id = ? ORDER BY q.subtask",
+                [episode_id],
+            )
+            shard = cur.execute("SELECT path FROM shard WHERE shard_id = ?", [episodes[0]["shard_id"]]).fetchone()
+        # Parquet and image files are read outside the lock: they need no connection.
+        return build_detail(
+            episode=episodes[0],
+            keyframes=keyframes,
+            qa=qa_rows,
+            shard_rel=shard[0] if shard else None,
+            resolve=self.resolve_path,
+        )
+
+    def stats(self) -> dict[str, Any]:
+        """Dataset statistics; what ``failatlas stats --json`` prints (see :func:`store.queries.stats`)."""
+        with self.cursor() as cur:
+            return queries.stats(cur)
+
+    def prediction_runs(self) -> list[dict[str, Any]]:
+        """All prediction runs, newest first, with their prediction counts."""
+        with self.cursor() as cur:
+            return queries.fetch_dicts(
+                cur,
+                "SELECT r.*, (SELECT count(*) FROM prediction p WHERE p.run_id = r.run_id) AS predictions "
+                "FROM prediction_run r ORDER BY r.created_at DESC NULLS LAST, r.run_id",
+            )
+
+    def splits(self) -> list[dict[str, Any]]:
+        """All split versions, newest first."""
+        with self.cursor() as cur:
+            return queries.fetch_dicts(cur, "SELECT * FROM split ORDER BY name, version DESC")
+
+    def sql(self, query: str, params: Sequence[Any] | None = None) -> SqlResult:
+        """Run one read-only statement (SELECT / WITH / FROM / DESCRIBE / SHOW / SUMMARIZE / EXPLAIN).
+
+        The statement type is checked with DuckDB's parser, and the query runs inside a READ ONLY
+        transaction that is rolled back, so nothing it does can persist.
+
+        Raises:
+            ReadOnlyQueryError: more than one statement, or one that is not a read.
+            duckdb.Error: the query itself failed.
+        """
+        statements = duckdb.extract_statements(query)
+        if len(statements) != 1:
+            raise ReadOnlyQueryError(f"expected exactly one SQL statement, got {len(statements)}")
+        kind = statements[0].type
+        if kind not in READ_ONLY_STATEMENTS:
+            raise ReadOnlyQueryError(f"only read-only queries are allowed (SELECT, EXPLAIN, ...); got {kind.name}")
+        with self.cursor() as cur:
+            cur.execute("BEGIN TRANSACTION READ ONLY")
+            try:
+                cur.execute(query, list(params or []))
+                columns = [d[0] for d in cur.description or []]
+                rows = cur.fetchall()
+            finally:
+                cur.execute("ROLLBACK")
+        return SqlResult(columns=columns, rows=rows)
