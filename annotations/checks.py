@@ -1,0 +1,375 @@
+"""Consistency checks: curated labels that contradict the generator's own metadata.
+
+Rules (each finding has a rule id, the QA id and a message):
+
+* ``explanation_type_mismatch``: the explanation names a failure type other than the episode's
+  and does not name the episode's own (a keyword map per type, :data:`TYPE_PATTERNS`; only clear
+  phrases count, so an explanation is flagged only when it plainly describes another failure).
+* ``yes_after_failure``: label "yes" on a sub-task at or after the episode's failed sub-task.
+* ``no_before_failure``: label "no" on a sub-task before the failed sub-task of a failure episode.
+* ``no_on_nominal``: label "no" on a nominal episode.
+* ``answer_label_mismatch``: the answer text starts with "yes" while the label is "no", or the
+  other way round (trainers learn the text, metrics read the label).
+* ``grid_missing`` / ``grid_unreadable``: the grid image is absent, escapes the dataset root, or
+  is not a readable image.
+
+Rejected pairs are not checked (exports leave them out). Each run gets a new ``check_run`` number
+and its findings are stored in the ``finding`` table, so the UI can filter on the latest run.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+
+RULES: dict[str, str] = {
+    "explanation_type_mismatch": "the explanation names another failure type than the episode's",
+    "yes_after_failure": "a 'yes' at or after the failed sub-task",
+    "no_before_failure": "a 'no' before the failed sub-task",
+    "no_on_nominal": "a 'no' on a nominal episode",
+    "answer_label_mismatch": "the answer text starts with the opposite of the label",
+    "grid_missing": "the grid image is missing",
+    "grid_unreadable": "the grid image cannot be read",
+}
+IMAGE_MODES = ("quick", "full", "skip")
+
+# Phrases that clearly name a failure type in an answer text (lower-cased). They cover the
+# default templates (failgen_core/qa/default.yaml) and common paraphrases; a test checks that
+# every default template names its own type and no other.
+TYPE_PATTERNS: dict[str, tuple[str, ...]] = {
+    "grasp": (
+        r"never (?:closed|closes|grasped|grasps|gripped)", r"(?:did not|didn't|does not|doesn't) (?:close|grasp|grip)\b",
+        r"without (?:closing|grasping|gripping)", r"\bno grasp\b", r"came away empty", r"empty[- ]handed",
+        r"(?:stayed|remained) open",
+    ),
+    "slip": (
+        r"\bslip", r"slid (?:out|from|off)", r"\bdropped\b", r"\bfell\b", r"lost (?:its |the )?(?:grip|hold)",
+        r"\blet go\b", r"released .{0,40}too (?:early|soon)",
+    ),
+    "translation_x": (
+        r"(?:along|in|on) (?:the )?x(?:[- ]?axis| direction)?\b", r"\bx[- ]offset", r"offset in x\b",
+        r"\b(?:mm|cm|m) (?:forward|backward)s?\b", r"too far (?:forward|backward|back)s?\b",
+    ),
+    "translation_y": (
+        r"(?:along|in|on) (?:the )?y(?:[- ]?axis| direction)?\b", r"\by[- ]offset", r"offset in y\b",
+        r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
+    ),
+    "translation_z": (
+        r"(?:along|in|on) (?:the )?z(?:[- ]?axis| direction)?\b", r"\bz[- ]offset", r"offset in z\b",
+        r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
+    ),
+    "rotation_x": (
+        r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?\d", r"(?:about|around) (?:the )?x(?:[- ]?axis)?\b",
+    ),
+    "rotation_y": (r"\bpitch(?:ed)?\b", r"(?:about|around) (?:the )?y(?:[- ]?axis)?\b"),
+    "rotation_z": (
+        r"\byaw(?:ed)?\b", r"(?:about|around) (?:the )?(?:z(?:[- ]?axis)?|vertical axis)\b",
+    ),
+    "no_rotation": (
+        r"(?:did not|didn't|does not|doesn't|never) (?:rotate|turn|re-?orient)", r"instead of (?:rotating|turning)",
+        r"without (?:rotating|turning|re-?orienting)", r"\bno rotation\b",
+        r"kept (?:its|the) (?:previous |old |earlier |same |last |prior )?(?:orientation|rotation)",
+        r"(?:orientation|rotation) (?:was )?(?:unchanged|not changed|not updated)",
+    ),
+    "wrong_sequence": (
+        r"wrong (?:order|sequence)", r"out of (?:order|sequence)", r"\bswapped\b", r"before it had (?:done|finished)",
+        r"in (?:the )?(?:reverse|incorrect) order",
+    ),
+    "wrong_object": (
+        r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
+        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
+    ),
+}
+_COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_PNG_TRAILER = b"IEND\xaeB`\x82"
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One flagged QA pair."""
+
+    rule: str  # a key of RULES
+    qa_id: str
+    message: str
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """The result of one check run."""
+
+    check_run: int  # run number stored with the findings
+    checked: int  # QA pairs checked (rejected ones are not)
+    findings: tuple[Finding, ...]  # sorted by rule then qa_id
+
+    def counts(self) -> dict[str, int]:
+        """Findings per rule, every rule present."""
+        out = dict.fromkeys(RULES, 0)
+        for f in self.findings:
+            out[f.rule] += 1
+        return out
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready dict (``failatlas check --json``)."""
+        return {
+            "check_run": self.check_run,
+            "checked": self.checked,
+            "counts": self.counts(),
+            "findings": [f.__dict__ for f in self.findings],
+        }
+
+
+# Sub-task texts are quoted or follow these verbs in answers ("failed to pick up the cube"); they
+# can contain words of a failure phrase ("let go of the cube"), so they are masked before looking
+# for a type other than the episode's.
+_SUBTASK_CLAUSE = re.compile(
+    r'"[^"]*"|\b(?:failed to|fails to|could not|couldn\'t|managed to|tried to|was unable to|able to)\s[^,.;:!?"]*?'
+    r"(?=\s+because\b|\s+so\b|\s+and\b|\s+but\b|[,.;:!?\"]|$)"
+)
+
+
+def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
+    """The failure types an answer text clearly names (see :data:`TYPE_PATTERNS`).
+
+    Args:
+        text: An answer text.
+        mask_subtasks: Ignore quoted text and the clause after "failed to" / "could not" /
+            "managed to" (where answers quote sub-task texts).
+    """
+    lowered = text.lower()
+    if mask_subtasks:
+        lowered = _SUBTASK_CLAUSE.sub(" ", lowered)
+    return {t for t, rx in _COMPILED.items() if rx.search(lowered)}
+
+
+def type_mismatch(explanation: str, episode_type: str) -> str | None:
+    """The message of an ``explanation_type_mismatch`` finding, or None when consistent.
+
+    Consistent means: the text names the episode's own type anywhere, or names no type outside
+    the sub-task clauses.
+    """
+    if episode_type in named_failure_types(explanation):
+        return None
+    named = named_failure_types(explanation, mask_subtasks=True) - {episode_type}
+    if not named:
+        return None
+    names = ", ".join(sorted(named))
+    if episode_type == "none":
+        return f"explanation names failure type {names} but the episode is nominal"
+    return f"explanation names failure type {names} but the episode's failure type is {episode_type}"
+
+
+def answer_word(text: str) -> str:
+    """The leading yes/no word of an answer ("No, the ..." -> "no"; "Yes." -> "yes"), else ""."""
+    match = re.match(r"\s*(yes|no)\b", text, flags=re.IGNORECASE)
+    return match.group(1).lower() if match else ""
+
+
+def image_problem(path: Path, mode: str = "quick") -> tuple[str, str] | None:
+    """(rule, message) when a grid image is missing or unreadable, else None.
+
+    ``quick`` checks the PNG signature and trailer (any other format is opened with Pillow),
+    ``full`` decodes the image, ``skip`` checks nothing.
+    """
+    if mode == "skip":
+        return None
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        return ("grid_missing", "grid image not found")
+    except OSError as exc:
+        return ("grid_unreadable", f"grid image cannot be read: {exc.strerror or exc}")
+    try:
+        if mode == "quick" and path.suffix.lower() == ".png":
+            with open(path, "rb") as fh:
+                head = fh.read(8)
+                fh.seek(max(size - 8, 0))
+                tail = fh.read(8)
+            if head != _PNG_SIGNATURE:
+                return ("grid_unreadable", "grid image is not a PNG file")
+            if tail != _PNG_TRAILER:
+                return ("grid_unreadable", "grid image is truncated (no PNG end marker)")
+            return None
+        from PIL import Image
+
+        with Image.open(path) as img:
+            img.load()
+    except OSError as exc:
+        return ("grid_unreadable", f"grid image cannot be read: {exc}")
+    except Exception as exc:  # Pillow raises many types on corrupt data
+        return ("grid_unreadable", f"grid image cannot be decoded: {type(exc).__name__}")
+    return None
+
+
+_BASE = """
+    FROM qa q
+    JOIN episode e ON e.episode_id = q.episode_id
+    LEFT JOIN current_label c ON c.qa_id = q.qa_id
+    WHERE coalesce(c.status, 'unreviewed') <> 'rejected'
+"""
+
+_LABEL_RULES_SQL = f"""
+    WITH t AS (
+      SELECT q.qa_id, coalesce(c.label, q.label) AS label, q.subtask, e.failed_subtask, e.failure_type AS ep_type
+      {_BASE}
+    )
+    SELECT 'yes_after_failure', qa_id,
+           'label is ''yes'' on sub-task ' || subtask || ', at or after the failed sub-task ' || failed_subtask
+    FROM t WHERE label = 'yes' AND failed_subtask IS NOT NULL AND subtask >= failed_subtask
+    UNION ALL
+    SELECT 'no_before_failure', qa_id,
+           'label is ''no'' on sub-task ' || subtask || ', before the failed sub-task ' || failed_subtask
+    FROM t WHERE label = 'no' AND failed_subtask IS NOT NULL AND subtask < failed_subtask
+    UNION ALL
+    SELECT 'no_on_nominal', qa_id, 'label is ''no'' on sub-task ' || subtask || ' of a nominal episode'
+    FROM t WHERE label = 'no' AND ep_type = 'none' AND failed_subtask IS NULL
+"""
+
+
+def _label_findings(cur: Any) -> list[Finding]:
+    rows = cur.execute(_LABEL_RULES_SQL).fetchall()
+    return [Finding(r, q, m) for r, q, m in rows]
+
+
+def _text_findings(cur: Any) -> list[Finding]:
+    """Explanation and answer-word rules, evaluated once per distinct (text, label, type)."""
+    combos = cur.execute(
+        f"""SELECT DISTINCT coalesce(c.explanation, q.explanation), coalesce(c.label, q.label), e.failure_type
+            {_BASE}"""
+    ).fetchall()
+    flagged: dict[str, list[str]] = {"expl": [], "label": [], "type": [], "rule": [], "message": []}
+    for expl, label, ep_type in combos:
+        problems = []
+        msg = type_mismatch(expl or "", ep_type)
+        if msg:
+            problems.append(("explanation_type_mismatch", msg))
+        word = answer_word(expl or "")
+        if word and word != label:
+            problems.append(("answer_label_mismatch", f"answer text starts with '{word}' but the label is '{label}'"))
+        for rule, message in problems:
+            for key, value in zip(("expl", "label", "type", "rule", "message"),
+                                  (expl, label, ep_type, rule, message), strict=True):
+                flagged[key].append(value)
+    if not flagged["rule"]:
+        return []
+    cur.register("_flagged_text", pa.table(flagged))
+    try:
+        rows = cur.execute(
+            f"""SELECT f.rule, q.qa_id, f.message
+                {_BASE.replace('WHERE', 'JOIN _flagged_text f ON f.expl = coalesce(c.explanation, q.explanation) '
+                               'AND f.label = coalesce(c.label, q.label) AND f.type = e.failure_type WHERE')}"""
+        ).fetchall()
+    finally:
+        cur.unregister("_flagged_text")
+    return [Finding(r, q, m) for r, q, m in rows]
+
+
+def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Finding]:
+    rows = cur.execute(f"SELECT q.qa_id, q.grid_path {_BASE}").fetchall()
+    by_path: dict[str, list[str]] = {}
+    for qa_id, rel in rows:
+        by_path.setdefault(rel or "", []).append(qa_id)
+
+    def check(rel: str) -> tuple[str, str] | None:
+        try:
+            path = store.resolve_path(rel)
+        except ValueError as exc:  # PathEscapeError is a ValueError
+            return ("grid_unreadable", f"grid path refused: {exc}")
+        return image_problem(Path(path), mode)
+
+    paths = sorted(by_path)
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+        results = list(pool.map(check, paths, chunksize=256))
+    out = []
+    for rel, problem in zip(paths, results, strict=True):
+        if problem is not None:
+            rule, message = problem
+            out.extend(Finding(rule, qa_id, f"{message}: {rel}") for qa_id in by_path[rel])
+    return out
+
+
+def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = "quick", workers: int = 8,
+               save: bool = True, now: datetime | None = None) -> CheckReport:
+    """Run the consistency rules over every non-rejected QA pair and store the findings.
+
+    Args:
+        store: An open :class:`store.Store`.
+        rules: Rule ids to run (default: all of :data:`RULES`).
+        images: How grid images are checked: ``quick``, ``full`` or ``skip`` (see :func:`image_problem`).
+        workers: Threads checking image files.
+        save: Store the findings as a new check run.
+        now: Time stored with the findings.
+
+    Returns:
+        The run number, the number of pairs checked and the findings (sorted by rule, then QA id).
+
+    Raises:
+        ValueError: An unknown rule id or image mode.
+    """
+    selected = set(RULES if rules is None else rules)
+    unknown = selected - set(RULES)
+    if unknown:
+        raise ValueError(f"unknown rule(s) {', '.join(sorted(unknown))}; known: {', '.join(RULES)}")
+    if images not in IMAGE_MODES:
+        raise ValueError(f"unknown image check mode {images!r}; expected one of {', '.join(IMAGE_MODES)}")
+    found: list[Finding] = []
+    with store.cursor() as cur:
+        checked = int(cur.execute(f"SELECT count(*) {_BASE}").fetchall()[0][0])
+        if selected & {"yes_after_failure", "no_before_failure", "no_on_nominal"}:
+            found += _label_findings(cur)
+        if selected & {"explanation_type_mismatch", "answer_label_mismatch"}:
+            found += _text_findings(cur)
+        if selected & {"grid_missing", "grid_unreadable"} and images != "skip":
+            found += _image_findings(store, cur, images, workers)
+    findings = tuple(sorted((f for f in found if f.rule in selected), key=lambda f: (f.rule, f.qa_id, f.message)))
+    run = save_findings(store, findings, now=now) if save else 0
+    return CheckReport(check_run=run, checked=checked, findings=findings)
+
+
+def save_findings(store: Any, findings: Sequence[Finding], *, now: datetime | None = None) -> int:
+    """Store findings as a new check run; returns its number (1, 2, ...)."""
+    created_at = (now or datetime.now(UTC)).replace(tzinfo=None)
+    with store.transaction() as cur:
+        run = int(cur.execute("SELECT coalesce(max(check_run), 0) + 1 FROM finding").fetchall()[0][0])
+        if findings:
+            table = pa.table({
+                "check_run": pa.array([run] * len(findings), pa.int64()),
+                "rule": [f.rule for f in findings],
+                "qa_id": [f.qa_id for f in findings],
+                "message": [f.message for f in findings],
+                "created_at": pa.array([created_at] * len(findings), pa.timestamp("us")),
+            })
+            cur.register("_new_findings", table)
+            try:
+                cur.execute("INSERT INTO finding (check_run, rule, qa_id, message, created_at) "
+                            "SELECT check_run, rule, qa_id, message, created_at FROM _new_findings")
+            finally:
+                cur.unregister("_new_findings")
+        else:
+            # A run without findings still needs its number recorded, or the previous run's
+            # findings would read as the latest: a marker row (rule '_run', no QA id).
+            cur.execute("INSERT INTO finding VALUES (?, '_run', NULL, 'no findings', ?)", [run, created_at])
+    return run
+
+
+def latest_findings(store: Any, *, rule: str | None = None, qa_id: str | None = None) -> list[Finding]:
+    """Findings of the latest check run, optionally of one rule or one QA pair."""
+    sql = ("SELECT rule, qa_id, message FROM finding WHERE check_run = (SELECT max(check_run) FROM finding) "
+           "AND qa_id IS NOT NULL")
+    params: list[Any] = []
+    if rule is not None:
+        sql += " AND rule = ?"
+        params.append(rule)
+    if qa_id is not None:
+        sql += " AND qa_id = ?"
+        params.append(qa_id)
+    with store.cursor() as cur:
+        rows = cur.execute(sql + " ORDER BY rule, qa_id, message", params).fetchall()
+    return [Finding(r, q, m) for r, q, m in rows]

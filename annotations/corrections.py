@@ -1,0 +1,452 @@
+"""Label corrections and review: append-only events plus the current label, one transaction each.
+
+Every change of a QA pair (edit, accept, reject, undo, import) appends one ``annotation_event``
+row with the old and new values and upserts the pair's ``current_label`` row in the same
+transaction (DESIGN.md section 5). A pair's *revision* is the id of its last event (0 while it
+has none); every single-item save carries the revision it was based on and a stale one is refused
+with a :class:`ConflictError` that names who changed the pair and when.
+
+Status rules: reject gives ``rejected``; edit, accept and import give ``corrected`` when the
+resulting values differ from the generator's, else ``accepted`` (so ``accepted`` and
+``unreviewed`` always carry the generator's values, as :mod:`store.queries` reads them); undo restores the values and
+status from before the latest event not yet undone (undos stack: undo twice reverts two events).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, fields, replace
+from datetime import UTC, datetime
+from typing import Any
+
+import pyarrow as pa
+
+from annotations.text import (
+    TextError,
+    clean_author,
+    clean_explanation,
+    clean_failure_type,
+    clean_label,
+    clean_note,
+)
+
+# One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
+# update" for two cursors touching one row, and event ids are allocated as max + 1.
+_WRITE_LOCK = threading.RLock()
+
+
+class AnnotationError(ValueError):
+    """A correction that cannot be applied (unknown QA pair, nothing to change or to undo)."""
+
+
+class ConflictError(AnnotationError):
+    """A save based on a stale revision: someone else changed the pair since it was read.
+
+    Attributes:
+        qa_id: the pair.
+        base_revision: the revision the refused save was based on.
+        revision: the pair's current revision.
+        updated_by: who made the current revision.
+        updated_at: when (UTC).
+    """
+
+    def __init__(self, qa_id: str, *, base_revision: int, revision: int, updated_by: str | None,
+                 updated_at: datetime | None) -> None:
+        when = f"{updated_at:%Y-%m-%d %H:%M:%S} UTC" if updated_at else "an unknown time"
+        super().__init__(
+            f"conflict on QA pair {qa_id}: it was changed by {updated_by or 'someone'} at {when} "
+            f"(revision {revision}) after the revision {base_revision} your change was based on; "
+            f"reload it and apply your change again"
+        )
+        self.qa_id = qa_id
+        self.base_revision = base_revision
+        self.revision = revision
+        self.updated_by = updated_by
+        self.updated_at = updated_at
+
+
+@dataclass(frozen=True)
+class LabelState:
+    """The current curated label of one QA pair, with the generator's original values."""
+
+    qa_id: str
+    label: str  # "yes" / "no"
+    failure_type: str  # failure type named by the curated label
+    explanation: str  # curated answer text
+    status: str  # unreviewed / accepted / corrected / rejected
+    revision: int  # event id of the last event, 0 when never touched
+    updated_by: str | None
+    updated_at: datetime | None
+    original_label: str  # as generated
+    original_failure_type: str
+    original_explanation: str
+
+    @property
+    def values(self) -> tuple[str, str, str]:
+        """(label, failure_type, explanation)."""
+        return (self.label, self.failure_type, self.explanation)
+
+    @property
+    def original_values(self) -> tuple[str, str, str]:
+        """The generator's (label, failure_type, explanation)."""
+        return (self.original_label, self.original_failure_type, self.original_explanation)
+
+
+@dataclass(frozen=True)
+class AnnotationEvent:
+    """One row of ``annotation_event`` (field order is the table's column order)."""
+
+    event_id: int
+    qa_id: str
+    author: str
+    created_at: datetime
+    base_revision: int
+    action: str  # edit / accept / reject / undo / import
+    old_label: str
+    new_label: str
+    old_failure_type: str
+    new_failure_type: str
+    old_explanation: str
+    new_explanation: str
+    old_status: str
+    new_status: str
+    note: str | None
+
+
+@dataclass(frozen=True)
+class Change:
+    """A requested change of one QA pair; ``None`` values keep the current value."""
+
+    qa_id: str
+    action: str  # edit / accept / reject / undo / import
+    label: str | None = None
+    failure_type: str | None = None
+    explanation: str | None = None
+    status: str | None = None  # explicit new status (imports only); derived when None
+    note: str | None = None
+    author: str | None = None  # overrides the caller's author (imports keep the line's author)
+    base_revision: int | None = None  # checked when not None
+
+
+EVENT_COLUMNS = tuple(f.name for f in fields(AnnotationEvent))
+_EVENT_SCHEMA = pa.schema([
+    ("event_id", pa.int64()), ("qa_id", pa.string()), ("author", pa.string()),
+    ("created_at", pa.timestamp("us")), ("base_revision", pa.int64()), ("action", pa.string()),
+    *[(name, pa.string()) for name in EVENT_COLUMNS[6:]],
+])
+
+_STATE_SQL = """
+    SELECT q.qa_id, coalesce(c.label, q.label), coalesce(c.failure_type, q.failure_type),
+           coalesce(c.explanation, q.explanation), coalesce(c.status, 'unreviewed'),
+           coalesce(c.revision, 0), c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
+    FROM qa q LEFT JOIN current_label c ON c.qa_id = q.qa_id
+"""
+
+
+def _now() -> datetime:
+    return datetime.now(UTC).replace(tzinfo=None)
+
+
+def _states(cur: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
+    """Current states of ``qa_ids`` (unknown ids are absent from the result)."""
+    unique = sorted(set(qa_ids))
+    if not unique:
+        return {}
+    if len(unique) <= 64:
+        marks = ", ".join("?" * len(unique))
+        rows = cur.execute(f"{_STATE_SQL} WHERE q.qa_id IN ({marks})", unique).fetchall()
+    else:
+        ids = pa.table({"qa_id": pa.array(unique, pa.string())})
+        cur.register("_wanted_ids", ids)
+        try:
+            rows = cur.execute(f"{_STATE_SQL} JOIN _wanted_ids w ON w.qa_id = q.qa_id").fetchall()
+        finally:
+            cur.unregister("_wanted_ids")
+    return {r[0]: LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10]) for r in rows}
+
+
+def get_label(store: Any, qa_id: str) -> LabelState:
+    """The current label of one QA pair.
+
+    Raises:
+        AnnotationError: When the store has no such QA pair.
+    """
+    with store.cursor() as cur:
+        state = _states(cur, [qa_id]).get(qa_id)
+    if state is None:
+        raise AnnotationError(f"unknown QA pair {qa_id!r}")
+    return state
+
+
+def get_labels(store: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
+    """Current labels of several QA pairs, keyed by id (unknown ids are left out)."""
+    with store.cursor() as cur:
+        return _states(cur, qa_ids)
+
+
+def history(store: Any, qa_id: str) -> list[AnnotationEvent]:
+    """Every event of one QA pair, oldest first."""
+    cols = ", ".join(EVENT_COLUMNS)
+    with store.cursor() as cur:
+        rows = cur.execute(f"SELECT {cols} FROM annotation_event WHERE qa_id = ? ORDER BY event_id", [qa_id]).fetchall()
+    return [AnnotationEvent(*r) for r in rows]
+
+
+def _undo_target(events: Sequence[AnnotationEvent]) -> AnnotationEvent | None:
+    """The latest event not yet undone (undo events cancel the latest live event before them)."""
+    pending = 0
+    for event in reversed(events):
+        if event.action == "undo":
+            pending += 1
+        elif pending:
+            pending -= 1
+        else:
+            return event
+    return None
+
+
+def _derive_status(values: tuple[str, str, str], state: LabelState) -> str:
+    return "accepted" if values == state.original_values else "corrected"
+
+
+def _plan(change: Change, state: LabelState, *, event_id: int, author: str, created_at: datetime,
+          events_of: dict[str, list[AnnotationEvent]], check_revision: bool) -> AnnotationEvent | None:
+    """The event a change produces on ``state``; None when it changes nothing (bulk and import)."""
+    if check_revision and change.base_revision is not None and change.base_revision != state.revision:
+        raise ConflictError(state.qa_id, base_revision=change.base_revision, revision=state.revision,
+                            updated_by=state.updated_by, updated_at=state.updated_at)
+    note = change.note
+    if change.action == "undo":
+        target = _undo_target(events_of.get(state.qa_id, []))
+        if target is None:
+            raise AnnotationError(f"nothing to undo on QA pair {state.qa_id}")
+        new = (target.old_label, target.old_failure_type, target.old_explanation)
+        status = target.old_status
+        note = note or f"undo of event {target.event_id} ({target.action})"
+    else:
+        new = (
+            change.label if change.label is not None else state.label,
+            change.failure_type if change.failure_type is not None else state.failure_type,
+            change.explanation if change.explanation is not None else state.explanation,
+        )
+        if change.action == "reject" or change.status == "rejected":
+            status = "rejected"
+        elif change.status == "unreviewed" and new == state.original_values:
+            status = "unreviewed"
+        else:
+            # accepted/unreviewed always mean "the generator's values", corrected means "other
+            # values": the store's queries read the current_label values only when corrected.
+            status = _derive_status(new, state)
+        if change.action == "edit" and new == state.values:
+            raise AnnotationError(f"nothing to change on QA pair {state.qa_id}: the values are the current ones")
+        if change.action == "import" and new == state.values and status == state.status:
+            return None
+    return AnnotationEvent(
+        event_id=event_id, qa_id=state.qa_id, author=change.author or author, created_at=created_at,
+        base_revision=state.revision, action=change.action,
+        old_label=state.label, new_label=new[0], old_failure_type=state.failure_type, new_failure_type=new[1],
+        old_explanation=state.explanation, new_explanation=new[2], old_status=state.status, new_status=status,
+        note=note,
+    )
+
+
+def _write(cur: Any, events: Sequence[AnnotationEvent]) -> None:
+    """Append events and upsert the current labels they lead to (inside the caller's transaction)."""
+    final: dict[str, AnnotationEvent] = {}
+    for e in events:
+        final[e.qa_id] = e
+    if len(events) <= 8:
+        marks = ", ".join("?" * len(EVENT_COLUMNS))
+        for e in events:
+            cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) VALUES ({marks})",
+                        [getattr(e, c) for c in EVENT_COLUMNS])
+        for e in final.values():
+            cur.execute(
+                "INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
+                "updated_by, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                [e.qa_id, e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id,
+                 e.author, e.created_at],
+            )
+        return
+    table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
+    cur.register("_new_events", table)
+    try:
+        cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) SELECT * FROM _new_events")
+        cur.execute(
+            """
+            INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision,
+                                                  updated_by, updated_at)
+            SELECT qa_id, new_label, new_failure_type, new_explanation, new_status, event_id, author, created_at
+            FROM _new_events QUALIFY row_number() OVER (PARTITION BY qa_id ORDER BY event_id DESC) = 1
+            """
+        )
+    finally:
+        cur.unregister("_new_events")
+
+
+def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict: bool = True,
+                  now: datetime | None = None) -> list[AnnotationEvent]:
+    """Apply changes in order, in one transaction: all or nothing.
+
+    Args:
+        store: An open :class:`store.Store`.
+        changes: The changes; several may touch one pair (each sees the previous one's result).
+        author: Author of the events (a change's own ``author`` wins).
+        strict: Check ``base_revision`` of changes that carry one (raise :class:`ConflictError`).
+        now: Event time (defaults to the current UTC time).
+
+    Returns:
+        The events written (changes that changed nothing write none).
+
+    Raises:
+        AnnotationError: Unknown pair, nothing to change or undo, or (ConflictError) a stale base.
+        TextError: A value is invalid.
+    """
+    author = clean_author(author)
+    created_at = (now or _now()).replace(tzinfo=None)
+    with _WRITE_LOCK, store.transaction() as cur:
+        states = _states(cur, [c.qa_id for c in changes])
+        missing = sorted({c.qa_id for c in changes} - set(states))
+        if missing:
+            more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
+            raise AnnotationError(f"unknown QA pair {missing[0]!r}{more}")
+        events_of: dict[str, list[AnnotationEvent]] = {}
+        undo_ids = sorted({c.qa_id for c in changes if c.action == "undo"})
+        if undo_ids:
+            cols = ", ".join(EVENT_COLUMNS)
+            marks = ", ".join("?" * len(undo_ids))
+            rows = cur.execute(
+                f"SELECT {cols} FROM annotation_event WHERE qa_id IN ({marks}) ORDER BY event_id", undo_ids
+            ).fetchall()
+            for r in rows:
+                events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
+        next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
+        written: list[AnnotationEvent] = []
+        for change in changes:
+            state = states[change.qa_id]
+            event = _plan(change, state, event_id=next_id, author=author, created_at=created_at,
+                          events_of=events_of, check_revision=strict)
+            if event is None:
+                continue
+            written.append(event)
+            events_of.setdefault(event.qa_id, []).append(event)
+            states[event.qa_id] = replace(
+                state, label=event.new_label, failure_type=event.new_failure_type,
+                explanation=event.new_explanation, status=event.new_status, revision=event.event_id,
+                updated_by=event.author, updated_at=created_at,
+            )
+            next_id += 1
+        if written:
+            _write(cur, written)
+    return written
+
+
+def _single(store: Any, change: Change, author: str, now: datetime | None) -> LabelState:
+    events = apply_changes(store, [change], author=author, now=now)
+    return get_label(store, events[-1].qa_id)
+
+
+def edit(store: Any, qa_id: str, *, author: str, base_revision: int, label: str | None = None,
+         failure_type: str | None = None, explanation: str | None = None, note: str | None = None,
+         now: datetime | None = None) -> LabelState:
+    """Correct a pair's label, failure type and/or explanation.
+
+    Args:
+        store: An open :class:`store.Store`.
+        qa_id: The pair.
+        author: Who makes the change.
+        base_revision: The revision the change is based on (``LabelState.revision`` as read).
+        label: New label (``"yes"``/``"no"``), or None to keep it.
+        failure_type: New failure type, or None to keep it.
+        explanation: New explanation (plain text, sanitised, at most 2,000 characters), or None.
+        note: Optional note kept with the event.
+        now: Event time (defaults to now, UTC).
+
+    Returns:
+        The pair's new state.
+
+    Raises:
+        ConflictError: ``base_revision`` is stale.
+        TextError: A value is invalid or too long.
+        AnnotationError: Unknown pair, or nothing would change.
+    """
+    change = Change(
+        qa_id=qa_id, action="edit",
+        label=None if label is None else clean_label(label),
+        failure_type=None if failure_type is None else clean_failure_type(failure_type),
+        explanation=None if explanation is None else clean_explanation(explanation),
+        note=clean_note(note), base_revision=int(base_revision),
+    )
+    return _single(store, change, author, now)
+
+
+def accept(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+           now: datetime | None = None) -> LabelState:
+    """Mark the pair's current label as reviewed and right (see :func:`edit` for the arguments)."""
+    change = Change(qa_id=qa_id, action="accept", note=clean_note(note), base_revision=int(base_revision))
+    return _single(store, change, author, now)
+
+
+def reject(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+           now: datetime | None = None) -> LabelState:
+    """Mark the pair as rejected: exports leave it out (see :func:`edit` for the arguments)."""
+    change = Change(qa_id=qa_id, action="reject", note=clean_note(note), base_revision=int(base_revision))
+    return _single(store, change, author, now)
+
+
+def undo(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+         now: datetime | None = None) -> LabelState:
+    """Append an event restoring the values from before the latest event not yet undone.
+
+    Raises:
+        AnnotationError: The pair has nothing left to undo.
+        ConflictError: ``base_revision`` is stale.
+    """
+    change = Change(qa_id=qa_id, action="undo", note=clean_note(note), base_revision=int(base_revision))
+    return _single(store, change, author, now)
+
+
+def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, note: str | None = None,
+                now: datetime | None = None) -> list[AnnotationEvent]:
+    """Accept or reject many pairs in one transaction; pairs already in that state are skipped.
+
+    Args:
+        store: An open :class:`store.Store`.
+        qa_ids: The pairs (e.g. every id of a filter, see :func:`annotations.queries.matching_ids`).
+        action: ``"accept"`` or ``"reject"``.
+        author: Who makes the change.
+        note: Optional note kept with each event.
+        now: Event time.
+
+    Returns:
+        The events written.
+    """
+    if action not in ("accept", "reject"):
+        raise TextError(f"bulk action must be 'accept' or 'reject', got {action!r}")
+    ids = sorted(set(qa_ids))
+    note = clean_note(note)
+    with _WRITE_LOCK:
+        states = get_labels(store, ids)
+        missing = sorted(set(ids) - set(states))
+        if missing:
+            raise AnnotationError(f"unknown QA pair {missing[0]!r}" + (f" and {len(missing) - 1} more" if len(missing) > 1 else ""))
+        changes = []
+        for qa_id in ids:
+            state = states[qa_id]
+            target = "rejected" if action == "reject" else _derive_status(state.values, state)
+            if state.status != target:
+                changes.append(Change(qa_id=qa_id, action=action, note=note, base_revision=state.revision))
+        return apply_changes(store, changes, author=author, now=now) if changes else []
+
+
+def status_counts(store: Any) -> dict[str, int]:
+    """Number of QA pairs per review status (every status present, zero included)."""
+    with store.cursor() as cur:
+        rows = cur.execute(
+            "SELECT coalesce(c.status, 'unreviewed'), count(*) FROM qa q "
+            "LEFT JOIN current_label c ON c.qa_id = q.qa_id GROUP BY 1"
+        ).fetchall()
+    out = dict.fromkeys(("unreviewed", "accepted", "corrected", "rejected"), 0)
+    out.update({str(s): int(n) for s, n in rows})
+    return out

@@ -1,0 +1,377 @@
+"""Exports: materialise a split of the curated labels for trainers (DESIGN.md section 5).
+
+Formats (files under the output folder ``DIR``; ``<part>`` is ``train``, ``val`` or ``test``):
+
+* ``llava``: ``<part>.json``, a LLaVA conversation list (``id`` = qa_id, ``image`` relative to
+  ``DIR``, ``conversations`` with a human turn ``"<image>\\n" + question`` and a gpt turn = answer).
+* ``vqa``: ``questions_<part>.jsonl`` (LLaVA ``model_vqa`` input: ``question_id`` 0, 1, ... in
+  qa_id order, ``image``, ``text``, plus ``qa_id``) and ``answers_<part>.jsonl`` (ground truth:
+  ``question_id``, ``text``, ``label``, ``qa_id``).
+* ``parquet``: ``<part>.parquet`` with qa_id, episode_id, task, seed, subtask, question, answer,
+  label, failure_type, failure_mode, status, image (relative path), split, and ``image_bytes``
+  when asked.
+* ``hf``: a Hugging Face datasets folder: ``data/<split>-00000-of-00001.parquet`` with the grid
+  embedded in an ``Image`` feature (``{"bytes", "path"}``) and a ``README.md`` whose YAML header
+  declares the splits and features, so ``datasets.load_dataset(DIR)`` loads it offline. The
+  ``val`` part is named ``validation`` there, as HF trainers expect.
+
+For ``llava``, ``vqa`` and ``parquet`` the grids are hard-linked under ``DIR`` at their dataset
+path (copied when linking fails; ``images="copy"`` always copies; ``images="none"`` writes no
+images and the paths stay relative to the dataset root). Rejected pairs are left out, corrected
+pairs carry their corrected label, failure type and text, and pairs whose grid is missing are left
+out and counted. ``manifest.json`` holds counts per split, task, failure type and status, the
+store revision, the options and a sha256 of every data file. Rows are sorted by qa_id and no file
+holds a wall-clock time, so the same store revision and options give byte-identical files.
+The folder is written under a temporary name and renamed when complete.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.compute as pc
+import pyarrow.parquet as pq
+
+from annotations.splits import PARTS, SplitError, parse_split_ref, resolve_version
+from annotations.text import FAILURE_MODES
+
+FORMATS = ("llava", "vqa", "parquet", "hf")
+IMAGE_MODES = ("link", "copy", "none")
+HF_SPLIT_NAMES = {"train": "train", "val": "validation", "test": "test"}
+MANIFEST_VERSION = 1
+
+
+class ExportError(ValueError):
+    """An export that cannot run (bad format or split, output folder in the way)."""
+
+
+@dataclass(frozen=True)
+class ExportOptions:
+    """What to export and how; part of the manifest."""
+
+    format: str  # one of FORMATS
+    split: str  # NAME, NAME:PART, NAME@VERSION or NAME@VERSION:PART
+    images: str = "link"  # link (fall back to copy), copy, none; ignored by hf (images are embedded)
+    with_image_bytes: bool = False  # parquet: add an image_bytes column
+
+
+@dataclass(frozen=True)
+class ExportResult:
+    """A finished export."""
+
+    out_dir: Path
+    rows: int  # QA pairs written, all parts together
+    manifest: dict[str, Any]
+
+
+_MODE_CASE = "CASE ft " + " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in FAILURE_MODES.items()) + " ELSE NULL END"
+
+_SELECT_SQL = f"""
+    SELECT qa_id, episode_id, task, seed, subtask, question, answer, label, ft AS failure_type,
+           coalesce({_MODE_CASE}, failure_mode) AS failure_mode, status, image, part AS split
+    FROM (
+      SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask,
+             regexp_replace(q.question, '^\\s*<image>\\s*', '') AS question,
+             coalesce(c.explanation, q.explanation) AS answer,
+             coalesce(c.label, q.label) AS label,
+             coalesce(c.failure_type, q.failure_type) AS ft,
+             q.failure_mode, coalesce(c.status, 'unreviewed') AS status, q.grid_path AS image, a.part
+      FROM qa q
+      JOIN split_assignment a ON a.episode_id = q.episode_id AND a.name = ? AND a.version = ?
+      LEFT JOIN current_label c ON c.qa_id = q.qa_id
+      WHERE coalesce(c.status, 'unreviewed') <> 'rejected' AND (? IS NULL OR a.part = ?)
+    )
+    ORDER BY qa_id
+"""
+
+_REJECTED_SQL = """
+    SELECT a.part, count(*) FROM qa q
+    JOIN split_assignment a ON a.episode_id = q.episode_id AND a.name = ? AND a.version = ?
+    JOIN current_label c ON c.qa_id = q.qa_id
+    WHERE c.status = 'rejected' AND (? IS NULL OR a.part = ?)
+    GROUP BY 1
+"""
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _prepare_out(out_dir: Path, force: bool) -> Path:
+    """Check the output folder and return the temporary folder to write into."""
+    if out_dir.exists():
+        if not out_dir.is_dir():
+            raise ExportError(f"output {out_dir} exists and is not a folder")
+        if any(out_dir.iterdir()):
+            if not (out_dir / "manifest.json").is_file():
+                raise ExportError(f"output folder {out_dir} is not empty and holds no FailAtlas export; "
+                                  f"choose an empty or new folder")
+            if not force:
+                raise ExportError(f"output folder {out_dir} holds an export; pass --force to replace it")
+    tmp = out_dir.with_name(f".{out_dir.name}.tmp-{os.getpid()}")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    return tmp
+
+
+def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, workers: int = 8) -> set[str]:
+    """Link or copy grids under ``dest`` (``None``: only check they exist); return the missing paths."""
+    dirs = sorted({os.path.dirname(p) for p in paths}) if dest is not None else []
+    for d in dirs:
+        (dest / d).mkdir(parents=True, exist_ok=True)  # type: ignore[operator]
+
+    def place(rel: str) -> bool:
+        try:
+            src = Path(store.resolve_path(rel))
+        except ValueError:
+            return False
+        if dest is None:
+            return src.is_file()
+        target = dest / rel
+        if mode == "link":
+            try:
+                os.link(src, target)
+                return True
+            except FileNotFoundError:
+                return False
+            except OSError:
+                pass  # another file system, or links not allowed: copy instead
+        try:
+            shutil.copyfile(src, target)
+        except (FileNotFoundError, IsADirectoryError):
+            return False
+        return True
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        ok = list(pool.map(place, paths, chunksize=512))
+    return {p for p, good in zip(paths, ok, strict=True) if not good}
+
+
+def _read_images(store: Any, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
+    def read(rel: str) -> bytes | None:
+        try:
+            return Path(store.resolve_path(rel)).read_bytes()
+        except (ValueError, OSError):
+            return None
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return dict(zip(paths, pool.map(read, paths, chunksize=256), strict=True))
+
+
+def _json_lines(cur: Any, table: pa.Table, select: str) -> list[str]:
+    """Render each row of ``table`` (registered as ``rows``) to one JSON text with DuckDB's to_json."""
+    cur.register("rows", table)
+    try:
+        out = cur.execute(f"SELECT to_json({select}) FROM rows ORDER BY qa_id").to_arrow_table()
+    finally:
+        cur.unregister("rows")
+    return out.column(0).to_pylist()
+
+
+def _write_llava(cur: Any, table: pa.Table, path: Path) -> None:
+    lines = _json_lines(
+        cur, table,
+        "{'id': qa_id, 'image': image, 'conversations': [{'from': 'human', 'value': '<image>' || chr(10) || question},"
+        " {'from': 'gpt', 'value': answer}]}",
+    )
+    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write("[\n" + ",\n".join(lines) + "\n]\n" if lines else "[]\n")
+
+
+def _write_vqa(cur: Any, table: pa.Table, questions: Path, answers: Path) -> None:
+    numbered = table.append_column("question_id", pa.array(range(table.num_rows), pa.int64()))
+    q = _json_lines(cur, numbered, "{'question_id': question_id, 'image': image, 'text': question, "
+                                   "'category': failure_type, 'qa_id': qa_id}")
+    a = _json_lines(cur, numbered, "{'question_id': question_id, 'text': answer, 'label': label, 'qa_id': qa_id}")
+    for path, lines in ((questions, q), (answers, a)):
+        with open(path, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write("".join(line + "\n" for line in lines))
+
+
+def _write_parquet(store: Any, table: pa.Table, path: Path, with_bytes: bool) -> None:
+    if with_bytes:
+        paths = table.column("image").to_pylist()
+        data = _read_images(store, sorted(set(paths)))
+        table = table.append_column("image_bytes", pa.array([data[p] for p in paths], pa.binary()))
+    pq.write_table(table, path, compression="zstd", row_group_size=256_000)
+
+
+def _hf_features(schema: pa.Schema) -> dict[str, Any]:
+    dtypes = {pa.string(): "string", pa.int64(): "int64"}
+    features: dict[str, Any] = {"image": {"_type": "Image"}}
+    for f in schema:
+        if f.name != "image":
+            features[f.name] = {"dtype": dtypes[f.type], "_type": "Value"}
+    return features
+
+
+def _write_hf(store: Any, tables: dict[str, pa.Table], out: Path) -> dict[str, str]:
+    (out / "data").mkdir()
+    files: dict[str, str] = {}
+    features: dict[str, Any] = {}
+    split_infos = []
+    for part, table in tables.items():
+        name = HF_SPLIT_NAMES[part]
+        paths = table.column("image").to_pylist()
+        data = _read_images(store, sorted(set(paths)))
+        image = pa.StructArray.from_arrays(
+            [pa.array([data[p] for p in paths], pa.binary()), pa.array(paths, pa.string())], names=["bytes", "path"]
+        )
+        body = table.drop_columns(["image", "split"])
+        hf = pa.table({"image": image, **{n: body.column(n) for n in body.column_names}})
+        features = _hf_features(hf.schema)
+        meta = {"huggingface": json.dumps({"info": {"features": features}}, sort_keys=True)}
+        hf = hf.replace_schema_metadata(meta)
+        rel = f"data/{name}-00000-of-00001.parquet"
+        pq.write_table(hf, out / rel, compression="zstd", row_group_size=100)
+        files[name] = rel
+        split_infos.append((name, hf.num_rows))
+    _write_hf_readme(out / "README.md", files, features, split_infos)
+    return files
+
+
+def _write_hf_readme(path: Path, files: dict[str, str], features: dict[str, Any],
+                     splits: list[tuple[str, int]]) -> None:
+    lines = ["---", "configs:", "- config_name: default", "  data_files:"]
+    for name, rel in files.items():
+        lines += [f"  - split: {name}", f"    path: {rel}"]
+    lines += ["dataset_info:", "  features:"]
+    for fname, feat in features.items():
+        dtype = "image" if feat["_type"] == "Image" else feat["dtype"]
+        lines += [f"  - name: {fname}", f"    dtype: {dtype}"]
+    lines += ["  splits:"]
+    for name, n in splits:
+        lines += [f"  - name: {name}", f"    num_examples: {n}"]
+    lines += ["---", "", "# FailAtlas export", "",
+              "Robot-manipulation failure QA pairs (AHA-style), exported by `failatlas export --format hf`.",
+              "Each row is one sub-task: a grid image (rows = cameras, columns = frames), a question, the",
+              "yes/no label and the answer text. Counts and the store revision are in `manifest.json`.", ""]
+    path.write_text("\n".join(lines), encoding="utf-8")
+
+
+def _counts(tables: dict[str, pa.Table]) -> dict[str, Any]:
+    def tally(table: pa.Table, column: str) -> dict[str, int]:
+        vc = pc.value_counts(table.column(column)).to_pylist() if table.num_rows else []
+        return {str(d["values"]): int(d["counts"]) for d in sorted(vc, key=lambda d: str(d["values"]))}
+
+    return {
+        "total": sum(t.num_rows for t in tables.values()),
+        "per_split": {p: t.num_rows for p, t in tables.items()},
+        "per_task": {p: tally(t, "task") for p, t in tables.items()},
+        "per_failure_type": {p: tally(t, "failure_type") for p, t in tables.items()},
+        "per_status": {p: tally(t, "status") for p, t in tables.items()},
+    }
+
+
+def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = False,
+           progress: Callable[[str], None] | None = None) -> ExportResult:
+    """Export a split (or one part of it) of the store's curated labels.
+
+    Args:
+        store: An open :class:`store.Store`.
+        options: Format, split reference and image handling.
+        out_dir: The output folder; it must be new, empty, or (with ``force``) a previous export.
+        force: Replace a previous export in ``out_dir``.
+        progress: Called with a short message per stage (the CLI prints them).
+
+    Returns:
+        The folder, the number of rows and the manifest.
+
+    Raises:
+        ExportError: Bad options, unknown split, or an output folder that cannot be used.
+    """
+    say = progress or (lambda _msg: None)
+    if options.format not in FORMATS:
+        raise ExportError(f"unknown export format {options.format!r}; expected one of {', '.join(FORMATS)}")
+    if options.images not in IMAGE_MODES:
+        raise ExportError(f"unknown image mode {options.images!r}; expected one of {', '.join(IMAGE_MODES)}")
+    try:
+        ref = parse_split_ref(options.split)
+    except SplitError as exc:
+        raise ExportError(str(exc)) from None
+    out_dir = Path(out_dir)
+    with store.cursor() as cur:
+        try:
+            version = resolve_version(cur, ref.name, ref.version)
+        except SplitError as exc:
+            raise ExportError(str(exc)) from None
+        params = json.loads(cur.execute("SELECT params FROM split WHERE name = ? AND version = ?",
+                                        [ref.name, version]).fetchall()[0][0])
+        say(f"selecting split {ref.name}@{version}{':' + ref.part if ref.part else ''}")
+        rows = cur.execute(_SELECT_SQL, [ref.name, version, ref.part, ref.part]).to_arrow_table()
+        rejected = dict(cur.execute(_REJECTED_SQL, [ref.name, version, ref.part, ref.part]).fetchall())
+        last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
+    revision = store.revision()
+    tmp = _prepare_out(out_dir, force)
+    try:
+        image_mode = "embedded" if options.format == "hf" else options.images
+        paths = sorted(set(rows.column("image").to_pylist()))
+        say(f"{'checking' if image_mode in ('none', 'embedded') else image_mode + 'ing'} {len(paths):,} grid images")
+        if image_mode in ("link", "copy"):
+            missing = _place_images(store, paths, tmp, image_mode)
+        elif image_mode == "embedded":
+            missing = _place_images(store, paths, None, image_mode)
+        else:
+            missing = set()  # not checked: the paths stay relative to the dataset root
+        if missing:
+            keep = pc.invert(pc.is_in(rows.column("image"), value_set=pa.array(sorted(missing), pa.string())))
+            dropped = rows.filter(pc.invert(keep))
+            rows = rows.filter(keep)
+        else:
+            dropped = rows.slice(0, 0)
+        parts = [ref.part] if ref.part else list(PARTS)
+        tables = {p: rows.filter(pc.equal(rows.column("split"), p)) for p in parts}
+        files: dict[str, str] = {}
+        say(f"writing {rows.num_rows:,} rows as {options.format}")
+        with store.cursor() as cur:
+            for part, table in tables.items():
+                if options.format == "llava":
+                    _write_llava(cur, table, tmp / f"{part}.json")
+                    files[part] = f"{part}.json"
+                elif options.format == "vqa":
+                    _write_vqa(cur, table, tmp / f"questions_{part}.jsonl", tmp / f"answers_{part}.jsonl")
+                    files[part] = f"questions_{part}.jsonl"
+                    files[f"{part}_answers"] = f"answers_{part}.jsonl"
+                elif options.format == "parquet":
+                    _write_parquet(store, table, tmp / f"{part}.parquet", options.with_image_bytes)
+                    files[part] = f"{part}.parquet"
+        if options.format == "hf":
+            files = _write_hf(store, tables, tmp)
+        manifest = {
+            "manifest_version": MANIFEST_VERSION,
+            "format": options.format,
+            "options": asdict(options),
+            "image_mode": image_mode,
+            "split": {"name": ref.name, "version": version, "parts": parts, "params": params},
+            "store_revision": revision,
+            "last_annotation_event": int(last_event),
+            "counts": _counts(tables),
+            "left_out": {
+                "rejected": {p: int(rejected.get(p, 0)) for p in parts},
+                "missing_image": dropped.num_rows,
+                "missing_image_examples": sorted(dropped.column("qa_id").to_pylist())[:20],
+            },
+            "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},
+        }
+        (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+        if out_dir.exists():
+            shutil.rmtree(out_dir) if any(out_dir.iterdir()) else out_dir.rmdir()
+        tmp.rename(out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return ExportResult(out_dir=out_dir, rows=rows.num_rows, manifest=manifest)

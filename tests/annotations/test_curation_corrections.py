@@ -1,0 +1,144 @@
+"""Corrections: events plus current label in one transaction, conflicts, undo, history, bulk review."""
+
+from __future__ import annotations
+
+from datetime import datetime
+
+import pytest
+from curation_factory import Dataset
+
+from annotations import corrections as C
+from annotations.queries import matching_ids
+from annotations.text import TextError
+from store import QAFilter, Store
+
+T0 = datetime(2025, 1, 2, 3, 4, 5)
+
+
+def _failure_qa(dataset: Dataset, ftype: str = "grasp") -> str:
+    ep = next(e for e in dataset.episodes if e.failure_type == ftype)
+    return next(q.qa_id for q in dataset.qa if q.episode_id == ep.episode_id and q.subtask == ep.failed_subtask)
+
+
+def _count(store: Store, table: str) -> int:
+    with store.cursor() as cur:
+        return int(cur.execute(f"SELECT count(*) FROM {table}").fetchone()[0])
+
+
+def test_edit_appends_an_event_and_updates_the_current_label(store: Store, dataset: Dataset) -> None:
+    qa_id = _failure_qa(dataset)
+    before = C.get_label(store, qa_id)
+    assert (before.status, before.revision) == ("unreviewed", 0)
+    after = C.edit(store, qa_id, author="alice", base_revision=0, failure_type="slip",
+                   explanation="No, the red block slipped\x00 out.", note="looked at frame 2", now=T0)
+    assert after.status == "corrected"
+    assert after.explanation == "No, the red block slipped out."
+    assert after.failure_type == "slip" and after.label == "no"
+    assert after.revision >= 1 and after.updated_by == "alice" and after.updated_at == T0
+    [event] = C.history(store, qa_id)
+    assert event.event_id == after.revision
+    assert (event.action, event.base_revision, event.author, event.note) == ("edit", 0, "alice", "looked at frame 2")
+    assert (event.old_failure_type, event.new_failure_type) == ("grasp", "slip")
+    assert (event.old_explanation, event.new_explanation) == (before.explanation, after.explanation)
+    assert (event.old_status, event.new_status) == ("unreviewed", "corrected")
+    # The store's browse queries see the corrected values.
+    row = store.qa(qa_id)
+    assert row["failure_type"] == "slip" and row["review_status"] == "corrected"
+    assert store.revision() == after.revision
+
+
+def test_stale_save_is_refused_as_a_conflict_naming_who_and_when(store: Store, dataset: Dataset) -> None:
+    qa_id = _failure_qa(dataset)
+    first = C.edit(store, qa_id, author="alice", base_revision=0, label="yes", now=T0)
+    events = _count(store, "annotation_event")
+    with pytest.raises(C.ConflictError) as info:
+        C.edit(store, qa_id, author="bob", base_revision=0, explanation="No, something else.")
+    message = str(info.value)
+    assert "alice" in message and "2025-01-02 03:04:05" in message and f"revision {first.revision}" in message
+    assert info.value.revision == first.revision and info.value.updated_by == "alice"
+    for action in (C.accept, C.reject, C.undo):
+        with pytest.raises(C.ConflictError):
+            action(store, qa_id, author="bob", base_revision=0)
+    assert _count(store, "annotation_event") == events  # nothing written
+    assert C.get_label(store, qa_id).label == "yes"
+    # Based on the current revision, the save goes through.
+    assert C.accept(store, qa_id, author="bob", base_revision=first.revision).updated_by == "bob"
+
+
+def test_accept_reject_and_status_rules(store: Store, dataset: Dataset) -> None:
+    qa_id = _failure_qa(dataset)
+    s = C.accept(store, qa_id, author="a", base_revision=0)
+    assert s.status == "accepted" and s.values == s.original_values
+    s = C.reject(store, qa_id, author="a", base_revision=s.revision)
+    assert s.status == "rejected"
+    s = C.edit(store, qa_id, author="a", base_revision=s.revision, explanation="No, it never closed.")
+    assert s.status == "corrected"
+    s = C.accept(store, qa_id, author="a", base_revision=s.revision)
+    assert s.status == "corrected" and s.explanation == "No, it never closed."  # accepting keeps the correction
+    s = C.edit(store, qa_id, author="a", base_revision=s.revision, explanation=s.original_explanation)
+    assert s.status == "accepted"  # back to the generator's values
+    with pytest.raises(C.AnnotationError, match="nothing to change"):
+        C.edit(store, qa_id, author="a", base_revision=s.revision, explanation=s.original_explanation)
+    with pytest.raises(C.AnnotationError, match="unknown QA pair"):
+        C.accept(store, "nope", author="a", base_revision=0)
+
+
+def test_undo_restores_the_previous_value_and_stacks(store: Store, dataset: Dataset) -> None:
+    qa_id = _failure_qa(dataset)
+    original = C.get_label(store, qa_id)
+    with pytest.raises(C.AnnotationError, match="nothing to undo"):
+        C.undo(store, qa_id, author="a", base_revision=0)
+    s1 = C.edit(store, qa_id, author="a", base_revision=0, explanation="No, first.")
+    s2 = C.edit(store, qa_id, author="b", base_revision=s1.revision, explanation="No, second.", label="yes")
+    u1 = C.undo(store, qa_id, author="c", base_revision=s2.revision)
+    assert (u1.explanation, u1.label, u1.status) == ("No, first.", "no", "corrected")
+    u2 = C.undo(store, qa_id, author="c", base_revision=u1.revision)
+    assert u2.values == original.values and u2.status == "unreviewed"
+    with pytest.raises(C.AnnotationError, match="nothing to undo"):
+        C.undo(store, qa_id, author="c", base_revision=u2.revision)
+    # A new edit after undos is undone first; then the undo walks further back.
+    s3 = C.edit(store, qa_id, author="d", base_revision=u2.revision, explanation="No, third.")
+    assert C.undo(store, qa_id, author="d", base_revision=s3.revision).values == original.values
+    actions = [e.action for e in C.history(store, qa_id)]
+    assert actions == ["edit", "edit", "undo", "undo", "edit", "undo"]
+    notes = [e.note for e in C.history(store, qa_id) if e.action == "undo"]
+    assert notes[0] == f"undo of event {s2.revision} (edit)"
+
+
+def test_invalid_text_is_refused_and_nothing_is_written(store: Store, dataset: Dataset) -> None:
+    qa_id = _failure_qa(dataset)
+    with pytest.raises(TextError, match="limit is 2,000"):
+        C.edit(store, qa_id, author="a", base_revision=0, explanation="x" * 2001)
+    with pytest.raises(TextError, match="'yes' or 'no'"):
+        C.edit(store, qa_id, author="a", base_revision=0, label="perhaps")
+    assert _count(store, "annotation_event") == 0
+    html = "No, <i>the</i> gripper & <b>cube</b>."
+    assert C.edit(store, qa_id, author="a", base_revision=0, explanation=html).explanation == html
+
+
+def test_bulk_accept_and_reject_over_a_filter(store: Store, dataset: Dataset) -> None:
+    ids = matching_ids(store, QAFilter(task="pick_cube", label="no"))
+    expected = sorted(q.qa_id for q in dataset.qa if q.task == "pick_cube" and q.label == "no")
+    assert ids == expected
+    events = C.bulk_review(store, ids, action="reject", author="bulk", note="blurry")
+    assert len(events) == len(ids)
+    assert {e.new_status for e in events} == {"rejected"} and {e.note for e in events} == {"blurry"}
+    assert len({e.event_id for e in events}) == len(ids)
+    assert C.bulk_review(store, ids, action="reject", author="bulk") == []  # already rejected: skipped
+    counts = C.status_counts(store)
+    assert counts["rejected"] == len(ids) and counts["unreviewed"] == len(dataset.qa) - len(ids)
+    many = matching_ids(store, QAFilter(review_status="unreviewed"))
+    events = C.bulk_review(store, many, action="accept", author="bulk")
+    assert len(events) == len(many) > 64  # the Arrow path of the writer
+    assert C.status_counts(store) == {"unreviewed": 0, "accepted": len(many), "corrected": 0, "rejected": len(ids)}
+    latest = C.get_label(store, many[-1])
+    assert latest.revision == max(e.event_id for e in events)
+
+
+def test_corrections_survive_closing_and_reopening(dataset: Dataset, store: Store) -> None:
+    qa_id = _failure_qa(dataset)
+    C.edit(store, qa_id, author="a", base_revision=0, explanation="No, durable.")
+    store.close()
+    with Store.open(dataset.root / "store.duckdb", root=dataset.root) as again:
+        assert C.get_label(again, qa_id).explanation == "No, durable."
+        assert len(C.history(again, qa_id)) == 1
