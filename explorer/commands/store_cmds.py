@@ -1,0 +1,114 @@
+"""CLI verbs over the store: ``ingest``, ``stats``, ``sql``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import duckdb
+
+from explorer.commands.errors import fail
+from store import Store, StoreError, StoreNotFoundError, default_store_path
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the ``ingest``, ``stats`` and ``sql`` verbs."""
+    p = subparsers.add_parser("ingest", help="index a dataset folder's new shards into its DuckDB store")
+    _common(p)
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_ingest)
+
+    p = subparsers.add_parser("stats", help="counts of episodes and QA pairs by failure type, task and split")
+    _common(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=cmd_stats)
+
+    p = subparsers.add_parser("sql", help="run one read-only SQL query against the store and print its rows")
+    _common(p)
+    p.add_argument("query", help='a single read-only statement, e.g. "SELECT task, count(*) FROM qa GROUP BY 1"')
+    p.add_argument("--json", action="store_true", help="print rows as a JSON list of objects")
+    p.set_defaults(func=cmd_sql)
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("root", type=Path, help="dataset folder (holds dataset.json and shards/)")
+    p.add_argument("--store", type=Path, default=None, help="store file (default: ROOT/store.duckdb)")
+
+
+def _store_path(args: argparse.Namespace) -> Path:
+    return args.store if args.store is not None else default_store_path(args.root)
+
+
+def _open_existing(args: argparse.Namespace) -> Store:
+    path = _store_path(args)
+    try:
+        return Store.open(path, root=args.root, create=False)
+    except StoreNotFoundError:
+        raise StoreNotFoundError(f"no store at {path}; run `failatlas ingest {args.root}` first") from None
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, bytes):
+        return value.hex()
+    return str(value)
+
+
+def cmd_ingest(args: argparse.Namespace) -> int:
+    """``failatlas ingest ROOT [--store PATH]``: 0 when every shard ingested or was already in, else 1."""
+    if not args.root.is_dir():
+        return fail(f"dataset folder {args.root} does not exist")
+    try:
+        with Store.open(_store_path(args), root=args.root) as st:
+            report = st.ingest(progress=not args.no_progress and sys.stderr.isatty())
+            totals = st.info()
+    except StoreError as exc:
+        return fail(str(exc))
+    for failure in report.failed:
+        print(f"failatlas: shard failed: {failure.error}", file=sys.stderr)
+    if args.json:
+        print(json.dumps({**report.to_dict(), "store": totals}, default=_json_default))
+    else:
+        print(f"{report.summary()}; store {totals['path']} holds {totals['episodes']} episodes, {totals['qa']} QA pairs")
+    return 0 if report.ok else 1
+
+
+def cmd_stats(args: argparse.Namespace) -> int:
+    """``failatlas stats ROOT [--json]``."""
+    try:
+        with _open_existing(args) as st:
+            stats = st.stats()
+    except StoreError as exc:
+        return fail(str(exc))
+    if args.json:
+        print(json.dumps(stats, default=_json_default))
+        return 0
+    print(f"{stats['episodes']} episodes, {stats['qa']} QA pairs, {stats['shards']} shards, revision {stats['revision']}")
+    for key in ("by_failure_type", "by_task", "by_review_status"):
+        print(f"{key.removeprefix('by_')} (QA pairs):")
+        for name, n in stats[key].items():
+            print(f"  {name}: {n}")
+    for split, parts in stats["by_split"].items():
+        print(f"split {split} (QA pairs): " + ", ".join(f"{p}={n}" for p, n in parts.items()))
+    return 0
+
+
+def cmd_sql(args: argparse.Namespace) -> int:
+    """``failatlas sql ROOT "SELECT ..." [--json]``: prints rows (tab-separated with a header, or JSON)."""
+    try:
+        with _open_existing(args) as st:
+            result = st.sql(args.query)
+    except StoreError as exc:
+        return fail(str(exc))
+    except duckdb.Error as exc:
+        return fail(f"query failed: {exc}")
+    if args.json:
+        print(json.dumps(result.dicts(), default=_json_default))
+        return 0
+    print("\t".join(result.columns))
+    for row in result.rows:
+        print("\t".join("NULL" if v is None else str(v) for v in row))
+    return 0

@@ -1,0 +1,237 @@
+"""Filters, keyset pages, facets, stats, next-unreviewed and episode detail, checked against the shards."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from store import QAFilter, Store
+
+
+def _shard_rows(st: Store, name: str) -> list[dict[str, Any]]:
+    tables = [pq.read_table(p) for p in sorted((st.root / "shards").glob(f"*/{name}"))]
+    return pa.concat_tables(tables).to_pylist()
+
+
+@pytest.fixture
+def curated(ingested: Store) -> Store:
+    """The 240-row store plus current labels, a split, a prediction run and findings."""
+    st = ingested
+    qa = sorted(_shard_rows(st, "qa.parquet"), key=lambda r: r["qa_id"])
+    with st.transaction() as cur:
+        # qa 0..9 corrected (label flipped, new explanation), 10..14 accepted, 15..17 rejected.
+        for i, row in enumerate(qa[:18]):
+            status = "corrected" if i < 10 else "accepted" if i < 15 else "rejected"
+            label = ("yes" if row["label"] == "no" else "no") if status == "corrected" else row["label"]
+            cur.execute(
+                "INSERT INTO current_label VALUES (?, ?, ?, ?, ?, ?, 'tester', now()::TIMESTAMP)",
+                [row["qa_id"], label, "slip" if status == "corrected" else row["failure_type"],
+                 "Corrected: 100%_sure" if status == "corrected" else row["explanation"], status, i + 1],
+            )
+        episodes = sorted({r["episode_id"] for r in qa})
+        cur.execute("INSERT INTO split VALUES ('main', 1, now()::TIMESTAMP, '{}'), ('main', 2, now()::TIMESTAMP, '{}')")
+        for version in (1, 2):
+            for i, ep in enumerate(episodes):
+                part = ("train", "val", "test")[(i + version) % 3]
+                cur.execute("INSERT INTO split_assignment VALUES ('main', ?, ?, ?)", [version, ep, part])
+        cur.execute("INSERT INTO prediction_run VALUES ('run1', 'first', 'llava', now()::TIMESTAMP, '{}')")
+        for i, row in enumerate(qa[:100]):
+            cur.execute("INSERT INTO prediction VALUES ('run1', ?, 'Yes.', 'yes', ?)", [row["qa_id"], i % 3 != 0])
+        for run, ids in ((1, qa[:5]), (2, qa[5:8])):
+            for row in ids:
+                cur.execute("INSERT INTO finding VALUES (?, 'yes_after_failure', ?, 'msg', now()::TIMESTAMP)",
+                            [run, row["qa_id"]])
+    st.test_qa = qa  # type: ignore[attr-defined]
+    st.test_episodes = episodes  # type: ignore[attr-defined]
+    return st
+
+
+def _all(st: Store, flt: QAFilter, limit: int = 7) -> list[dict[str, Any]]:
+    rows: list[dict[str, Any]] = []
+    after = None
+    while True:
+        page = st.page(flt, after_qa_id=after, limit=limit)
+        rows += page.rows
+        if page.next_after is None:
+            return rows
+        assert len(page.rows) == limit
+        after = page.next_after
+
+
+def test_keyset_pages_cover_everything_once_in_order(ingested: Store) -> None:
+    rows = _all(ingested, QAFilter(), limit=13)
+    ids = [r["qa_id"] for r in rows]
+    assert ids == sorted(r["qa_id"] for r in _shard_rows(ingested, "qa.parquet"))
+    assert len(set(ids)) == 240
+
+
+def test_generator_filters_match_the_shards(ingested: Store) -> None:
+    qa = _shard_rows(ingested, "qa.parquet")
+    episodes = {r["episode_id"]: r for r in _shard_rows(ingested, "episodes.parquet")}
+    task = qa[0]["task"]
+    cases = [
+        (QAFilter(task=task), lambda r: r["task"] == task),
+        (QAFilter(task=[task, "lift_lid"]), lambda r: r["task"] in (task, "lift_lid")),
+        (QAFilter(failure_type="slip"), lambda r: r["failure_type"] == "slip"),
+        (QAFilter(failure_mode="translation", label="no"), lambda r: r["failure_mode"] == "translation" and r["label"] == "no"),
+        (QAFilter(keyframe=1), lambda r: episodes[r["episode_id"]]["failure_keyframe"] == 1),
+        (QAFilter(subtask=2, label="yes"), lambda r: r["subtask"] == 2 and r["label"] == "yes"),
+        (QAFilter(review_status="unreviewed"), lambda r: True),
+        (QAFilter(text="SLIPPED out"), lambda r: "slipped out" in r["explanation"]),
+        (QAFilter(episode_id=qa[0]["episode_id"]), lambda r: r["episode_id"] == qa[0]["episode_id"]),
+    ]
+    for flt, keep in cases:
+        expected = sorted(r["qa_id"] for r in qa if keep(r))
+        assert [r["qa_id"] for r in _all(ingested, flt)] == expected, flt
+        assert ingested.facets(flt)["total"] == len(expected), flt
+
+
+def test_effective_values_and_review_status(curated: Store) -> None:
+    qa = curated.test_qa  # type: ignore[attr-defined]
+    first = curated.qa(qa[0]["qa_id"])
+    assert first is not None
+    assert first["review_status"] == "corrected" and first["label"] != qa[0]["label"]
+    assert first["original_label"] == qa[0]["label"] and first["explanation"] == "Corrected: 100%_sure"
+    assert first["failure_type"] == "slip" and first["label_revision"] == 1
+    assert curated.qa(qa[12]["qa_id"])["review_status"] == "accepted"  # type: ignore[index]
+    assert curated.qa("nope") is None
+    rejected = [r["qa_id"] for r in _all(curated, QAFilter(review_status="rejected"))]
+    assert rejected == [r["qa_id"] for r in qa[15:18]]
+    reviewed = _all(curated, QAFilter(review_status=("accepted", "rejected")))
+    assert len(reviewed) == 8
+    effective_no = {r["qa_id"] for r in qa if r["label"] == "no"} ^ {r["qa_id"] for r in qa[:10]}
+    assert {r["qa_id"] for r in _all(curated, QAFilter(label="no"))} == effective_no
+    corrected_slip = _all(curated, QAFilter(failure_type="slip", review_status="corrected"))
+    assert len(corrected_slip) == 10
+
+
+def test_text_search_escapes_like_wildcards(curated: Store) -> None:
+    assert len(_all(curated, QAFilter(text="100%_sure"))) == 10
+    assert _all(curated, QAFilter(text="100%_surf")) == []
+    assert _all(curated, QAFilter(text="corrected: 1000")) == []
+    assert len(_all(curated, QAFilter(text="%"))) == 10  # a literal percent sign, not "anything"
+
+
+def test_split_filters_use_the_latest_version(curated: Store) -> None:
+    episodes = curated.test_episodes  # type: ignore[attr-defined]
+    qa = curated.test_qa  # type: ignore[attr-defined]
+    test_eps = {ep for i, ep in enumerate(episodes) if (i + 2) % 3 == 2}
+    rows = _all(curated, QAFilter(split="main", split_part="test"))
+    assert {r["episode_id"] for r in rows} == test_eps
+    assert all(r["split_part"] == "test" and r["split_version"] == 2 for r in rows)
+    old = _all(curated, QAFilter(split="main", split_version=1, split_part="test"))
+    assert {r["episode_id"] for r in old} == {ep for i, ep in enumerate(episodes) if (i + 1) % 3 == 2}
+    assert len(_all(curated, QAFilter(split="main"))) == len(qa)
+    assert _all(curated, QAFilter(split="no-such-split")) == []
+    facets = curated.facets(QAFilter(split="main"))
+    assert sum(facets["split"]["main"].values()) == len(qa)
+    assert curated.facets()["split"]["main"]["test"] == len(rows)
+    stats = curated.stats()
+    assert stats["by_split"]["main"]["test"] == len(rows)
+    assert sum(stats["episodes_by_split"]["main"].values()) == len(episodes)
+
+
+def test_prediction_correctness_filters_and_facets(curated: Store) -> None:
+    qa = curated.test_qa  # type: ignore[attr-defined]
+    wrong = _all(curated, QAFilter(prediction_run="run1", correct=False))
+    assert [r["qa_id"] for r in wrong] == [r["qa_id"] for i, r in enumerate(qa[:100]) if i % 3 == 0]
+    assert all(r["prediction_correct"] is False and r["prediction_text"] == "Yes." for r in wrong)
+    assert len(_all(curated, QAFilter(prediction_run="run1"))) == 100
+    assert curated.facets(QAFilter(prediction_run="run1"))["correct"] == {"correct": 66, "incorrect": 34}
+    assert curated.facets()["correct"] == {}
+    assert [p["run_name"] for p in curated.predictions(qa[0]["qa_id"])] == ["first"]
+    with pytest.raises(ValueError, match="prediction_run"):
+        QAFilter(correct=True)
+
+
+def test_finding_rule_uses_the_latest_check_run(curated: Store) -> None:
+    qa = curated.test_qa  # type: ignore[attr-defined]
+    rows = _all(curated, QAFilter(finding_rule="yes_after_failure"))
+    assert [r["qa_id"] for r in rows] == [r["qa_id"] for r in qa[5:8]]
+
+
+def test_facets_match_counts(curated: Store) -> None:
+    qa = curated.test_qa  # type: ignore[attr-defined]
+    facets = curated.facets(QAFilter(failure_mode="rotation"))
+    rows = [r for r in qa if r["failure_mode"] == "rotation"]
+    generator_types = Counter(r["failure_type"] for r in rows)
+    corrected_ids = {r["qa_id"] for r in qa[:10]}
+    moved = Counter(r["failure_type"] for r in rows if r["qa_id"] in corrected_ids)
+    expected_types = {k: v - moved.get(k, 0) for k, v in generator_types.items() if v - moved.get(k, 0)}
+    if sum(moved.values()):
+        expected_types["slip"] = sum(moved.values())
+    assert facets["failure_type"] == expected_types
+    assert facets["task"] == dict(Counter(r["task"] for r in rows))
+    assert facets["failure_mode"] == {"rotation": len(rows)}
+    assert sum(facets["review_status"].values()) == facets["total"] == len(rows)
+    assert sum(facets["label"].values()) == len(rows)
+    assert set(facets["keyframe"]) <= {0, 1, 2, 3}
+
+
+def test_next_unreviewed_skips_reviewed_and_wraps(curated: Store) -> None:
+    qa = curated.test_qa  # type: ignore[attr-defined]
+    first = curated.next_unreviewed()
+    assert first is not None and first["qa_id"] == qa[18]["qa_id"]
+    after_last = curated.next_unreviewed(after=qa[-1]["qa_id"])
+    assert after_last is not None and after_last["qa_id"] == qa[18]["qa_id"]  # wrapped around
+    nxt = curated.next_unreviewed(after=qa[18]["qa_id"])
+    assert nxt is not None and nxt["qa_id"] == qa[19]["qa_id"]
+    assert curated.next_unreviewed(QAFilter(review_status="accepted")) is not None  # overridden: unreviewed only
+    assert curated.next_unreviewed(QAFilter(task="no-such-task")) is None
+
+
+def test_stats_shape(ingested: Store) -> None:
+    stats = ingested.stats()
+    assert stats["episodes"] == 60 and stats["qa"] == 240 and stats["shards"] == 3
+    assert sum(stats["by_failure_type"].values()) == 240
+    assert sum(stats["by_task"].values()) == 240
+    assert sum(stats["episodes_by_failure_type"].values()) == 60
+    assert stats["by_split"] == {} and stats["revision"] == 0
+
+
+def test_episode_detail_reads_shard_parquet(ingested: Store) -> None:
+    episode = _shard_rows(ingested, "episodes.parquet")[7]
+    eid = episode["episode_id"]
+    images = ingested.root / "images" / episode["task"] / eid
+    images.mkdir(parents=True)
+    for name in ("front_0.png", "front_1.png", "wrist_0.png"):
+        (images / name).write_bytes(b"\x89PNG")
+    detail = ingested.episode_detail(eid)
+    assert detail is not None
+    assert detail.episode["episode_id"] == eid and detail.episode["failure_type"] == episode["failure_type"]
+    assert [k["k"] for k in detail.keyframes] == [0, 1, 2, 3]
+    assert [q["subtask"] for q in detail.qa] == [0, 1, 2, 3]
+    assert detail.steps.num_rows == 3 and detail.steps.column("step").to_pylist() == [0, 1, 2]
+    assert set(detail.steps.column("episode_id").to_pylist()) == {eid}
+    assert detail.objects.num_rows == 3
+    assert sorted(detail.images) == ["front_0", "front_1", "wrist_0"]
+    assert all(q["grid_file"] == ingested.root.resolve() / q["grid_path"] for q in detail.qa)
+    assert detail.shard_path == ingested.root.resolve() / "shards" / episode["shard_id"]
+    assert detail.problems == []
+    assert ingested.episode_detail("missing") is None
+
+
+def test_sql_is_read_only(ingested: Store) -> None:
+    from store import ReadOnlyQueryError
+
+    assert ingested.sql("SELECT count(*) AS n FROM qa").dicts() == [{"n": 240}]
+    assert ingested.sql("WITH t AS (SELECT 1 AS x) SELECT * FROM t").rows == [(1,)]
+    assert ingested.sql("DESCRIBE qa").rows
+    for bad in ("DELETE FROM qa", "DROP TABLE qa", "SELECT 1; DELETE FROM qa", "CHECKPOINT", "SET threads = 1",
+                "ATTACH 'x.duckdb'", "COPY qa TO 'x.csv'"):
+        with pytest.raises(ReadOnlyQueryError):
+            ingested.sql(bad)
+    with pytest.raises(Exception, match="read-only"):
+        ingested.sql("EXPLAIN ANALYZE DELETE FROM qa")
+    assert ingested.stats()["qa"] == 240
+
+
+def test_store_path_defaults(tmp_path: Path) -> None:
+    from store import default_store_path
+
+    assert default_store_path(tmp_path) == tmp_path / "store.duckdb"

@@ -1,0 +1,106 @@
+"""The DuckDB schema agrees with failgen_core.records; versions are refused or migrated."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import duckdb
+import pytest
+
+from failgen_core.records import arrow_schema
+from store import SCHEMA_VERSION, Store, StoreVersionError
+from store.schema import EXTRA_COLUMNS, RECORD_TABLES, duckdb_type, migrate
+from store.store import CONNECT_CONFIG
+
+MakeRoot = Callable[..., Path]
+
+
+def _columns(st: Store, table: str) -> list[tuple[str, str, bool]]:
+    with st.cursor() as cur:
+        rows = cur.execute(
+            "SELECT column_name, data_type, is_nullable FROM information_schema.columns "
+            "WHERE table_name = ? ORDER BY ordinal_position",
+            [table],
+        ).fetchall()
+    return [(name, sql_type, nullable == "YES") for name, sql_type, nullable in rows]
+
+
+@pytest.mark.parametrize("table", sorted(RECORD_TABLES))
+def test_record_tables_match_records(tmp_path: Path, table: str) -> None:
+    with Store.open(tmp_path / "s.duckdb") as st:
+        found = _columns(st, table)
+    schema = arrow_schema(RECORD_TABLES[table])
+    expected = [(f.name, duckdb_type(f.type), f.nullable) for f in schema]
+    expected += [(name, sql_type, True) for name, sql_type in EXTRA_COLUMNS[table]]
+    assert found == expected
+
+
+def test_type_mapping_of_vectors() -> None:
+    import pyarrow as pa
+
+    assert duckdb_type(pa.list_(pa.float32(), 3)) == "FLOAT[3]"
+    assert duckdb_type(pa.list_(pa.float32(), 9)) == "FLOAT[9]"
+    assert duckdb_type(pa.int16()) == "SMALLINT"
+    assert duckdb_type(pa.string()) == "VARCHAR"
+
+
+def test_annotation_tables_have_contract_columns(tmp_path: Path) -> None:
+    contract = {
+        "annotation_event": ["event_id", "qa_id", "author", "created_at", "base_revision", "action", "old_label",
+                             "new_label", "old_failure_type", "new_failure_type", "old_explanation",
+                             "new_explanation", "old_status", "new_status", "note"],
+        "current_label": ["qa_id", "label", "failure_type", "explanation", "status", "revision", "updated_by",
+                          "updated_at"],
+        "split": ["name", "version", "created_at", "params"],
+        "split_assignment": ["name", "version", "episode_id", "part"],
+        "finding": ["check_run", "rule", "qa_id", "message", "created_at"],
+        "prediction_run": ["run_id", "name", "model", "created_at", "settings"],
+        "prediction": ["run_id", "qa_id", "text", "label", "correct"],
+        "metric": ["run_id", "metric", "scope_kind", "scope_value", "value", "settings"],
+    }
+    with Store.open(tmp_path / "s.duckdb") as st:
+        for table, cols in contract.items():
+            assert [c[0] for c in _columns(st, table)][: len(cols)] == cols, table
+
+
+def test_future_schema_version_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "s.duckdb"
+    with Store.open(path) as st, st.cursor() as cur:
+        cur.execute("INSERT INTO schema_version VALUES (?, now()::TIMESTAMP, 'from the future')", [SCHEMA_VERSION + 7])
+    with pytest.raises(StoreVersionError) as info:
+        Store.open(path)
+    message = str(info.value)
+    assert "newer FailAtlas" in message and str(SCHEMA_VERSION + 7) in message and str(path) in message
+    # The refused open released the lock: the store's owner can still be taken after downgrading the row.
+    conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
+    conn.execute("DELETE FROM schema_version WHERE version > ?", [SCHEMA_VERSION])
+    conn.close()
+    with Store.open(path) as st:
+        assert st.migrated_from == SCHEMA_VERSION
+
+
+def test_older_store_is_migrated_and_keeps_its_rows(make_root: MakeRoot) -> None:
+    root = make_root(shards=1, episodes=5)
+    path = root / "store.duckdb"
+    conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
+    migrate(conn, path=str(path), target=1)  # a store written before the curation tables existed
+    conn.execute(
+        "INSERT INTO dataset VALUES (?, NULL, now()::TIMESTAMP)", [str(root)]
+    )
+    conn.close()
+    with Store.open(path) as st:
+        assert st.migrated_from == 1
+        assert st.info()["schema_version"] == SCHEMA_VERSION
+        assert st.revision() == 0  # annotation_event exists now
+        assert st.ingest().rows == 20
+    with Store.open(path) as st:
+        assert st.migrated_from == SCHEMA_VERSION and st.stats()["qa"] == 20
+
+
+def test_extensions_are_never_autoinstalled(tmp_path: Path) -> None:
+    with Store.open(tmp_path / "s.duckdb") as st, st.cursor() as cur:
+        row = cur.execute(
+            "SELECT current_setting('autoinstall_known_extensions'), current_setting('autoload_known_extensions')"
+        ).fetchone()
+    assert row == (False, False)
