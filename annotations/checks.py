@@ -152,13 +152,10 @@ def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
 def type_mismatch(explanation: str, episode_type: str) -> str | None:
     """The message of an ``explanation_type_mismatch`` finding, or None when consistent.
 
-    Consistent means: the text names the episode's own type anywhere, or names no type outside
-    the sub-task clauses.
+    Outside the sub-task clauses, the text must name another type and not the episode's own.
     """
-    if episode_type in named_failure_types(explanation):
-        return None
-    named = named_failure_types(explanation, mask_subtasks=True) - {episode_type}
-    if not named:
+    named = named_failure_types(explanation, mask_subtasks=True)
+    if not named or episode_type in named:
         return None
     names = ", ".join(sorted(named))
     if episode_type == "none":
