@@ -1,0 +1,416 @@
+"""One episode: build the scene of (task, seed), execute its keyframes, record, judge, render.
+
+The rollout runs without rendering; the state at every frame (frame 0 = initial scene, frame k+1 =
+after sub-task k) is snapshotted with ``saveState`` so that a kept episode can be rendered
+afterwards and a discarded one costs no images. An optional failure injection changes the plan
+at episode start (order, anchors) and each keyframe's target when it starts, and may act on
+steps (slip).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from failgen_core.sim.camera import CameraCalibration, Renderer
+from failgen_core.sim.motion import Controller, euler_to_quat
+from failgen_core.sim.world import FINGER_OPEN_M, World, yaw_of
+from failgen_core.sim import assets
+from failgen_core.tasks.predicates import PredicateContext, evaluate
+from failgen_core.tasks.schema import KeyframeSpec, TaskSpec
+
+INITIAL_SETTLE_STEPS = 30
+FINAL_SETTLE_STEPS = 90  # after the last keyframe, before the success check
+OBJECT_STRIDE = 4  # object poses are recorded every OBJECT_STRIDE steps (and at the last step)
+PRESS_FRACTION = 0.6  # a button counts as pressed past this fraction of its travel
+
+
+@dataclass(frozen=True)
+class PlannedKeyframe:
+    """A keyframe as it will be executed: its spec, its index in the task file, its anchor."""
+
+    spec: KeyframeSpec
+    source_k: int
+    anchor: str
+
+
+@dataclass
+class Target:
+    """A resolved keyframe target in the world frame."""
+
+    pos: np.ndarray
+    quat: np.ndarray
+    gripper: str
+
+
+class Injection(Protocol):
+    """What a failure type must provide to the executor (see :mod:`failgen_core.failures`)."""
+
+    failure_type: str
+    keyframe: int
+    params: dict[str, Any]
+
+    def reorder(self, plan: list[PlannedKeyframe]) -> list[PlannedKeyframe]:
+        """Change the plan at episode start (order, anchors)."""
+        ...
+
+    def modify_target(self, k: int, target: Target, previous: Target | None) -> Target:
+        """Change keyframe k's target when it starts."""
+        ...
+
+    def on_step(self, world: World, k: int, steps_into_keyframe: int) -> None:
+        """Act during keyframe k (called after every step)."""
+        ...
+
+    def perturbed_keyframes(self) -> set[int]:
+        """Executed keyframe indices this failure changed."""
+        ...
+
+
+@dataclass
+class Rollout:
+    """Everything an executed episode recorded; ``render`` needs the world still alive."""
+
+    task: TaskSpec
+    seed: int
+    success: bool
+    scene: dict[str, Any]
+    keyframes: list[dict[str, Any]]
+    steps: dict[str, np.ndarray]
+    objects: dict[str, np.ndarray | list[str]]
+    frame_states: list[int]
+    sim_seconds: float
+    world: World
+    grasped: list[str | None] = field(default_factory=list)  # body attached after each keyframe
+
+    @property
+    def num_steps(self) -> int:
+        """Number of recorded simulation steps."""
+        return int(len(self.steps["step"]))
+
+    def render(
+        self, renderer: Renderer, cameras: tuple[str, ...]
+    ) -> tuple[dict[str, list[np.ndarray]], dict[str, CameraCalibration]]:
+        """Images per camera for frames 0..K (restoring each frame's snapshot) and calibrations."""
+        frames: dict[str, list[np.ndarray]] = {c: [] for c in cameras}
+        calib: dict[str, CameraCalibration] = {}
+        for state in self.frame_states:
+            self.world.client.restoreState(stateId=state)
+            for cam in cameras:
+                image, cal = renderer.render(self.world, cam)
+                frames[cam].append(image)
+                calib.setdefault(cam, cal)
+        return frames, calib
+
+
+def scene_rng(task_name: str, seed: int) -> np.random.Generator:
+    """The scene randomiser of (task, seed): independent of Python's hash seed."""
+    digest = hashlib.sha256(f"scene:{task_name}:{seed}".encode()).digest()
+    return np.random.default_rng(int.from_bytes(digest[:8], "little"))
+
+
+def _sample(rng: np.random.Generator, low: float, high: float) -> float:
+    return float(low if high == low else rng.uniform(low, high))
+
+
+def build_scene(world: World, task: TaskSpec, seed: int) -> dict[str, Any]:
+    """Reset the world and place the task's fixtures and objects for ``seed``.
+
+    Returns:
+        The sampled scene: per body its kind, position, yaw, colour and description.
+    """
+    world.reset()
+    rng = scene_rng(task.name, seed)
+    placed: dict[str, tuple[float, float, float]] = {}  # name -> x, y, yaw
+    footprints: list[tuple[float, float, float]] = []  # x, y, radius
+    scene: dict[str, Any] = {}
+
+    def choose(name: str, place: Any, radius: float) -> tuple[float, float, float]:
+        for _ in range(200):
+            dx, dy, dyaw = (_sample(rng, r.low, r.high) for r in (place.x, place.y, place.yaw))
+            if place.relative_to is not None:
+                bx, by, byaw = placed[place.relative_to]
+                x = bx + math.cos(byaw) * dx - math.sin(byaw) * dy
+                y = by + math.sin(byaw) * dx + math.cos(byaw) * dy
+                yaw = byaw + dyaw
+            else:
+                x, y, yaw = dx, dy, dyaw
+            if all(math.hypot(x - fx, y - fy) >= max(task.min_separation_m, radius + fr) for fx, fy, fr in footprints):
+                return x, y, yaw
+        raise RuntimeError(f"task {task.name}: could not place {name!r} without overlap (seed {seed})")
+
+    fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.1, "plate": 0.07, "marker": 0.0}
+    # Bodies placed relative to another body (or resting on one) come after it.
+    specs: list[Any] = [*task.fixtures, *task.objects]
+    ordered = [b for b in specs if b.place.relative_to is None and getattr(b, "on", None) is None]
+    ordered += [b for b in specs if b not in ordered]
+    for spec in ordered:
+        if hasattr(spec, "kind"):
+            _place_fixture(world, spec, choose, placed, footprints, scene, fixture_radius[spec.kind])
+        else:
+            _place_object(world, spec, choose, placed, footprints, scene, rng)
+    return scene
+
+
+def _place_fixture(world: World, fx: Any, choose: Any, placed: dict, footprints: list, scene: dict,
+                   radius: float) -> None:
+    x, y, yaw = choose(fx.name, fx.place, radius)
+    color = assets.rgba(fx.color)
+    world.add_fixture(fx.name, kind=fx.kind, position=(x, y, 0.0), yaw=yaw, color=color,
+                      description=fx.description, initial_joint=fx.joint)
+    placed[fx.name] = (x, y, yaw)
+    if fx.kind != "marker":
+        footprints.append((x, y, radius))
+    scene[fx.name] = {"kind": fx.kind, "x": x, "y": y, "yaw": yaw, "color": list(color),
+                      "description": fx.description, "joint": fx.joint}
+
+
+def _place_object(world: World, obj: Any, choose: Any, placed: dict, footprints: list, scene: dict,
+                  rng: np.random.Generator) -> None:
+    if obj.shape == "box":
+        half_z, radius = obj.size[2] / 2, max(obj.size[0], obj.size[1]) * 0.75
+    elif obj.shape == "cylinder":
+        half_z, radius = obj.size[1] / 2, obj.size[0]
+    else:
+        half_z, radius = obj.size[0], obj.size[0]
+    if obj.on is not None:
+        bx, by, byaw = placed[obj.on]
+        x, y, yaw = bx, by, byaw + _sample(rng, obj.place.yaw.low, obj.place.yaw.high)
+        support = world.bodies[obj.on]
+        base_z = support.points.get("top_z", 2 * support.half_extents[2])
+    else:
+        x, y, yaw = choose(obj.name, obj.place, radius)
+        base_z = 0.0
+        footprints.append((x, y, radius))
+    color = assets.rgba(obj.color)
+    world.add_primitive(obj.name, shape=obj.shape, size=tuple(obj.size), position=(x, y, base_z + half_z + 0.001),
+                        yaw=yaw, color=color, mass_kg=obj.mass, friction=obj.friction, description=obj.description)
+    placed[obj.name] = (x, y, yaw)
+    scene[obj.name] = {"kind": obj.shape, "x": x, "y": y, "yaw": yaw, "color": list(color),
+                       "description": obj.description, "distractor": obj.distractor, "size": list(obj.size)}
+
+
+def _anchor_point(world: World, anchor: str, spec: KeyframeSpec) -> tuple[np.ndarray, float]:
+    """World position of the keyframe's anchor point and the anchor's (symmetry-reduced) yaw."""
+    body = world.bodies[anchor]
+    p = body.points
+    point = spec.point
+    if body.is_fixture:
+        moving = point in ("handle", "drawer_interior", "drawer_front")
+        pos, quat = world.link_pose(anchor) if moving else world.body_pose(anchor)
+        yaw = yaw_of(quat) if not moving else yaw_of(world.body_pose(anchor)[1])
+        local = _fixture_local_point(body.kind, p, spec)
+        rot = np.array(world.client.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)
+        return pos + rot @ local, yaw
+    pos, quat = world.body_pose(anchor)
+    yaw = yaw_of(quat)
+    if body.yaw_symmetry_rad >= 2 * math.pi - 1e-6:
+        yaw = 0.0
+    elif body.yaw_symmetry_rad > 0:
+        s = body.yaw_symmetry_rad
+        yaw = (yaw + s / 2) % s - s / 2
+    if point == "center":
+        return pos, yaw
+    if point == "top":
+        return pos + np.array([0, 0, body.half_extents[2]]), yaw
+    if point == "bottom":
+        return pos - np.array([0, 0, body.half_extents[2]]), yaw
+    raise ValueError(f"unknown point {point!r} of object {anchor!r}")
+
+
+def _fixture_local_point(kind: str, p: dict[str, float], spec: KeyframeSpec) -> np.ndarray:
+    point = spec.point
+    if kind == "drawer" and point == "handle":
+        return np.array([p["handle_x"], 0.0, p["handle_z"]])
+    if kind == "drawer" and point == "drawer_interior":
+        return np.array([-0.02, 0.0, p["floor_z"]])
+    if kind == "drawer" and point == "drawer_front":
+        return np.array([p["front_x"], 0.0, p["handle_z"]])
+    if kind == "lidbox" and point == "lid_arc":
+        # A point at 0.7 of the lid's length (clear of the knob), ``normal`` metres out of its top face.
+        r = p["lid_length"] * 0.7
+        a = spec.angle
+        n = spec.normal + 0.014
+        return np.array([p["hinge_x"] - r * math.cos(a) + n * math.sin(a), 0.0,
+                         p["hinge_z"] + r * math.sin(a) + n * math.cos(a)])
+    if kind == "lidbox" and point == "knob":
+        r = p["knob_offset"]
+        a = spec.angle
+        base = np.array([p["hinge_x"] - r * math.cos(a), 0.0, p["hinge_z"] + r * math.sin(a)])
+        normal = np.array([math.sin(a), 0.0, math.cos(a)])
+        return base + normal * (p["knob_height"] - 0.012)
+    if kind == "lidbox" and point == "interior":
+        return np.array([0.0, 0.0, 0.01])
+    if kind in ("button", "plate") and point in ("top", "center"):
+        return np.array([0.0, 0.0, p["top_z"]])
+    if kind == "tray" and point in ("interior", "center"):
+        return np.array([0.0, 0.0, p["floor_z"]])
+    if kind == "marker" and point == "center":
+        return np.zeros(3)
+    raise ValueError(f"unknown point {point!r} of a {kind} fixture")
+
+
+def resolve_target(world: World, spec: KeyframeSpec, anchor: str) -> Target:
+    """The world target of a keyframe now (anchors are evaluated when the keyframe starts)."""
+    if anchor == "world":
+        base, yaw = np.zeros(3), 0.0
+    elif anchor == "gripper":
+        base, quat = world.ee_pose()
+        offset = np.array(spec.offset)
+        return Target(base + offset, quat, spec.gripper)
+    else:
+        base, yaw = _anchor_point(world, anchor, spec)
+    c, s = math.cos(yaw), math.sin(yaw)
+    ox, oy, oz = spec.offset
+    pos = base + np.array([c * ox - s * oy, s * ox + c * oy, oz])
+    roll, pitch, ryaw = spec.rpy
+    quat = euler_to_quat((roll, pitch, yaw + ryaw))
+    return Target(pos, quat, spec.gripper)
+
+
+class _Recorder:
+    """Step hook that records the robot every step and the bodies every OBJECT_STRIDE steps."""
+
+    def __init__(self, world: World, buttons: list[str]) -> None:
+        self.world = world
+        self.buttons = buttons
+        self.active_keyframe = -1
+        self.rows_q: list[np.ndarray] = []
+        self.rows_ee: list[np.ndarray] = []
+        self.rows_grip: list[float] = []
+        self.rows_kf: list[int] = []
+        self.rows_step: list[int] = []
+        self.obj_names = list(world.bodies)
+        self.obj_rows: list[tuple[int, int, tuple[float, ...], tuple[float, ...], float]] = []
+        self.first_press_step: dict[str, int] = {}
+
+    def __call__(self, world: World) -> None:
+        c = world.client
+        step = world.step_count
+        self.rows_step.append(step)
+        self.rows_q.append(world.joint_positions())
+        pos, quat = world.ee_pose()
+        self.rows_ee.append(np.concatenate([pos, quat]))
+        self.rows_grip.append(world.finger_target_m)
+        self.rows_kf.append(self.active_keyframe)
+        for b in self.buttons:
+            if b not in self.first_press_step:
+                body = world.bodies[b]
+                if world.joint_position(b) >= PRESS_FRACTION * body.points["travel"]:
+                    self.first_press_step[b] = step
+        if step % OBJECT_STRIDE == 0:
+            self.sample_objects(c, step)
+
+    def sample_objects(self, c: Any, step: int) -> None:
+        for i, name in enumerate(self.obj_names):
+            pos, quat = c.getBasePositionAndOrientation(self.world.bodies[name].uid)
+            self.obj_rows.append((i, step, pos, quat, self.world.joint_position(name)))
+
+
+def run_episode(
+    world: World, task: TaskSpec, seed: int, injection: Injection | None = None
+) -> Rollout:
+    """Execute (task, seed, injection) in ``world`` and return what it recorded.
+
+    The world stays at the end state so that :meth:`Rollout.render` can restore frame snapshots.
+    """
+    t0 = time.perf_counter()
+    scene = build_scene(world, task, seed)
+    ctrl = Controller(world)
+    buttons = [f.name for f in task.fixtures if f.kind == "button"]
+    rec = _Recorder(world, buttons)
+    world.step_hooks.append(rec)
+    for _ in range(INITIAL_SETTLE_STEPS):
+        world.step()
+    initial_positions = {n: world.body_pose(n)[0] for n in world.bodies}
+    frame_states = [world.client.saveState()]
+
+    plan = [PlannedKeyframe(kf, i, kf.anchor) for i, kf in enumerate(task.keyframes)]
+    if injection is not None:
+        plan = injection.reorder(plan)
+    perturbed = injection.perturbed_keyframes() if injection is not None else set()
+    keyframes: list[dict[str, Any]] = []
+    grasped: list[str | None] = []
+    previous: Target | None = None
+    for k, planned in enumerate(plan):
+        rec.active_keyframe = k
+        start_step = world.step_count + 1
+        nominal_anchor = task.keyframes[planned.source_k].anchor
+        nominal = resolve_target(world, planned.spec, nominal_anchor)
+        target = resolve_target(world, planned.spec, planned.anchor)
+        if injection is not None:
+            target = injection.modify_target(k, target, previous)
+            hook_k = k
+
+            def slip_hook(w: World, _k: int = hook_k, _start: int = start_step) -> None:
+                injection.on_step(w, _k, w.step_count - _start + 1)
+
+            world.step_hooks.append(slip_hook)
+        ctrl.move_to(target.pos, target.quat, speed_mps=planned.spec.speed_mps)
+        reached_pos, reached_quat = world.ee_pose()
+        if target.gripper == "close":
+            ctrl.close_gripper()
+        elif target.gripper == "open":
+            ctrl.open_gripper()
+        else:
+            ctrl.hold(5)
+        if injection is not None:
+            world.step_hooks.remove(slip_hook)
+        grasped.append(world.attached[0] if world.attached else None)
+        keyframes.append({
+            "k": k, "source_k": planned.source_k, "anchor": planned.anchor,
+            "nominal_pos": tuple(nominal.pos.tolist()), "nominal_quat": tuple(nominal.quat.tolist()),
+            "target_pos": tuple(target.pos.tolist()), "target_quat": tuple(target.quat.tolist()),
+            "reached_pos": tuple(reached_pos.tolist()), "reached_quat": tuple(reached_quat.tolist()),
+            "gripper_action": target.gripper, "perturbed": k in perturbed,
+            "step_index": start_step, "end_step": world.step_count,
+        })
+        frame_states.append(world.client.saveState())
+        previous = target
+    rec.active_keyframe = -1
+    for _ in range(FINAL_SETTLE_STEPS):
+        world.step()
+    rec.sample_objects(world.client, world.step_count)
+    ctx = PredicateContext(world, initial_positions, dict(rec.first_press_step))
+    success = evaluate(task.success, ctx)
+    # The last frame shows the settled end state.
+    world.client.removeState(frame_states[-1])
+    frame_states[-1] = world.client.saveState()
+    world.step_hooks.remove(rec)
+
+    n = len(rec.rows_step)
+    ee = np.array(rec.rows_ee, dtype=np.float32).reshape(n, 7)
+    steps = {
+        "step": np.array(rec.rows_step, dtype=np.int64),
+        "t": (np.array(rec.rows_step, dtype=np.float64) * (1.0 / 240.0)).astype(np.float32),
+        "q": np.array(rec.rows_q, dtype=np.float32).reshape(n, 9),
+        "ee_pos": ee[:, :3].copy(),
+        "ee_quat": ee[:, 3:].copy(),
+        "gripper_command": np.array(rec.rows_grip, dtype=np.float32),
+        "active_keyframe": np.array(rec.rows_kf, dtype=np.int16),
+    }
+    m = len(rec.obj_rows)
+    objects = {
+        "object": [rec.obj_names[r[0]] for r in rec.obj_rows],
+        "step": np.array([r[1] for r in rec.obj_rows], dtype=np.int64),
+        "pos": np.array([r[2] for r in rec.obj_rows], dtype=np.float32).reshape(m, 3),
+        "quat": np.array([r[3] for r in rec.obj_rows], dtype=np.float32).reshape(m, 4),
+        "joint": np.array([r[4] for r in rec.obj_rows], dtype=np.float32),
+    }
+    scene["press_steps"] = dict(rec.first_press_step)
+    return Rollout(task, seed, bool(success), scene, keyframes, steps, objects, frame_states,
+                   time.perf_counter() - t0, world, grasped)
+
+
+def scene_json(scene: dict[str, Any]) -> str:
+    """Canonical JSON of a sampled scene."""
+    return json.dumps(scene, sort_keys=True, separators=(",", ":"))
+
+
+__all__ = ["FINGER_OPEN_M", "Injection", "PlannedKeyframe", "Rollout", "Target", "build_scene", "run_episode"]

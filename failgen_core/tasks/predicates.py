@@ -1,0 +1,229 @@
+"""Success predicates, registered by name and composed in task files.
+
+A predicate expression is a mapping with one key: a registered predicate name with its arguments
+(``{lifted: {object: red_block, height_m: 0.08}}``) or a combinator (``all``, ``any``: a list of
+expressions; ``not``: one expression). Predicates read the world after the rollout plus settling,
+and the latched events of the episode (button presses), through a :class:`PredicateContext`.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from failgen_core.sim.world import World
+
+
+@dataclass
+class PredicateContext:
+    """What predicates may read: the world now, initial poses and latched events."""
+
+    world: World
+    initial_positions: dict[str, np.ndarray]  # body name -> base position at frame 0
+    first_press_step: dict[str, int] = field(default_factory=dict)  # button -> first pressed step
+
+
+PredicateFn = Callable[..., bool]
+PREDICATES: dict[str, PredicateFn] = {}
+# Which arguments of a predicate name bodies (checked against the task's bodies at load time).
+BODY_ARGS = ("object", "support", "container", "fixture", "button", "target")
+
+
+def register(name: str) -> Callable[[PredicateFn], PredicateFn]:
+    """Register a predicate function ``fn(ctx, **args) -> bool`` under ``name``."""
+
+    def wrap(fn: PredicateFn) -> PredicateFn:
+        PREDICATES[name] = fn
+        return fn
+
+    return wrap
+
+
+def _local(world: World, frame_name: str, point: np.ndarray, *, moving_link: bool) -> np.ndarray:
+    pos, quat = world.link_pose(frame_name) if moving_link else world.body_pose(frame_name)
+    c = world.client
+    inv_pos, inv_quat = c.invertTransform(pos.tolist(), quat.tolist())
+    local, _ = c.multiplyTransforms(inv_pos, inv_quat, point.tolist(), (0, 0, 0, 1))
+    return np.array(local)
+
+
+def _held(world: World, name: str) -> bool:
+    return world.attached is not None and world.attached[0] == name
+
+
+@register("lifted")
+def lifted(ctx: PredicateContext, *, object: str, height_m: float = 0.08) -> bool:
+    """The object's centre is at least ``height_m`` above where it started."""
+    pos, _ = ctx.world.body_pose(object)
+    return bool(pos[2] - ctx.initial_positions[object][2] >= height_m)
+
+
+@register("on_top")
+def on_top(ctx: PredicateContext, *, object: str, support: str, tolerance_m: float = 0.015) -> bool:
+    """The object rests on the support's top face, within its footprint, and is not held."""
+    world = ctx.world
+    obj, sup = world.bodies[object], world.bodies[support]
+    local = _local(world, support, world.body_pose(object)[0], moving_link=False)
+    if sup.kind == "plate":
+        inside = math.hypot(local[0], local[1]) <= sup.points["radius"]
+        top = sup.points["top_z"]
+    elif sup.is_fixture:
+        raise ValueError(f"on_top: support {support!r} of kind {sup.kind} has no top face")
+    else:
+        hx, hy, hz = sup.half_extents
+        inside = abs(local[0]) <= hx + 0.005 and abs(local[1]) <= hy + 0.005
+        top = hz
+    bottom = local[2] - obj.half_extents[2]
+    return bool(inside and abs(bottom - top) <= tolerance_m and not _held(world, object))
+
+
+def _interior(world: World, name: str) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Centre, half extents (local) and whether the frame is the moving link."""
+    body = world.bodies[name]
+    p = body.points
+    if body.kind == "tray":
+        h = p["inner_half"]
+        return np.array([0, 0, p["floor_z"] + 0.04]), np.array([h, h, 0.05]), False
+    if body.kind == "lidbox":
+        h = p["size"] / 2 - 0.008
+        return np.array([0, 0, p["hinge_z"] / 2 + 0.004]), np.array([h, h, p["hinge_z"] / 2]), False
+    if body.kind == "drawer":
+        # Drawer link frame coincides with the cabinet frame at q = 0.
+        return np.array([0, 0, p["floor_z"] + 0.04]), np.array([0.085, 0.11, 0.05]), True
+    raise ValueError(f"inside: {name!r} of kind {body.kind} is not a container")
+
+
+@register("inside")
+def inside(ctx: PredicateContext, *, object: str, container: str) -> bool:
+    """The object's centre lies within the container's interior box, and it is not held."""
+    world = ctx.world
+    centre, half, moving = _interior(world, container)
+    local = _local(world, container, world.body_pose(object)[0], moving_link=moving) - centre
+    return bool(np.all(np.abs(local) <= half) and not _held(world, object))
+
+
+@register("joint_above")
+def joint_above(ctx: PredicateContext, *, fixture: str, value: float) -> bool:
+    """The fixture's joint position is above ``value`` (m or rad)."""
+    return ctx.world.joint_position(fixture) > value
+
+
+@register("joint_below")
+def joint_below(ctx: PredicateContext, *, fixture: str, value: float) -> bool:
+    """The fixture's joint position is below ``value`` (m or rad)."""
+    return ctx.world.joint_position(fixture) < value
+
+
+@register("pressed")
+def pressed(ctx: PredicateContext, *, button: str) -> bool:
+    """The button was pressed at some step of the episode (latched)."""
+    return button in ctx.first_press_step
+
+
+@register("pressed_in_order")
+def pressed_in_order(ctx: PredicateContext, *, buttons: list[str]) -> bool:
+    """Every listed button was pressed, and first pressed in the listed order."""
+    steps = [ctx.first_press_step.get(b) for b in buttons]
+    if any(s is None for s in steps):
+        return False
+    return all(a < b for a, b in zip(steps, steps[1:], strict=False))  # type: ignore[operator]
+
+
+@register("upright")
+def upright(ctx: PredicateContext, *, object: str, max_tilt_rad: float = 0.3) -> bool:
+    """The object's z axis is within ``max_tilt_rad`` of vertical."""
+    _, quat = ctx.world.body_pose(object)
+    x, y, z, w = quat
+    cos_tilt = 1 - 2 * (x * x + y * y)
+    return bool(cos_tilt >= math.cos(max_tilt_rad))
+
+
+@register("near")
+def near(ctx: PredicateContext, *, object: str, target: str, radius_m: float = 0.03) -> bool:
+    """The object's centre is within ``radius_m`` (horizontal) of the target body's centre."""
+    a, _ = ctx.world.body_pose(object)
+    b, _ = ctx.world.body_pose(target)
+    return bool(math.hypot(a[0] - b[0], a[1] - b[1]) <= radius_m)
+
+
+@register("on_table")
+def on_table(ctx: PredicateContext, *, object: str, tolerance_m: float = 0.01) -> bool:
+    """The object rests on the table (its bottom at table height) and is not held."""
+    pos, _ = ctx.world.body_pose(object)
+    half = ctx.world.bodies[object].half_extents[2]
+    return bool(abs(pos[2] - half) <= tolerance_m and not _held(ctx.world, object))
+
+
+COMBINATORS = ("all", "any", "not")
+
+
+def validate_predicate(expr: Any, body_names: list[str], *, key: str) -> None:
+    """Check an expression's structure, predicate names, argument names and body references.
+
+    Raises:
+        ValueError: with the key path (e.g. ``success.all[1].lifted.object``) and what was expected.
+    """
+    if not isinstance(expr, dict) or len(expr) != 1:
+        raise ValueError(f"{key}: expected a mapping with exactly one predicate or combinator")
+    (name, args), = expr.items()
+    if name in ("all", "any"):
+        if not isinstance(args, list) or not args:
+            raise ValueError(f"{key}.{name}: expected a non-empty list of predicates")
+        for i, sub in enumerate(args):
+            validate_predicate(sub, body_names, key=f"{key}.{name}[{i}]")
+        return
+    if name == "not":
+        validate_predicate(args, body_names, key=f"{key}.not")
+        return
+    if name not in PREDICATES:
+        raise ValueError(f"{key}: unknown predicate {name!r}; known: {', '.join(sorted(PREDICATES))}")
+    if not isinstance(args, dict):
+        raise ValueError(f"{key}.{name}: expected a mapping of arguments")
+    sig = inspect.signature(PREDICATES[name])
+    params = {p for p in sig.parameters if p != "ctx"}
+    required = {p for p, v in sig.parameters.items() if p != "ctx" and v.default is inspect.Parameter.empty}
+    for arg in args:
+        if arg not in params:
+            raise ValueError(f"{key}.{name}.{arg}: unknown argument; expected one of {sorted(params)}")
+    for arg in required - set(args):
+        raise ValueError(f"{key}.{name}.{arg}: missing required argument")
+    for arg, value in args.items():
+        refs = value if arg == "buttons" else ([value] if arg in BODY_ARGS else [])
+        if arg == "buttons" and not isinstance(value, list):
+            raise ValueError(f"{key}.{name}.buttons: expected a list of button names")
+        for ref in refs:
+            if ref not in body_names:
+                raise ValueError(f"{key}.{name}.{arg}: unknown body {ref!r}")
+
+
+def evaluate(expr: dict[str, Any], ctx: PredicateContext) -> bool:
+    """Evaluate a validated predicate expression."""
+    (name, args), = expr.items()
+    if name == "all":
+        return all(evaluate(sub, ctx) for sub in args)
+    if name == "any":
+        return any(evaluate(sub, ctx) for sub in args)
+    if name == "not":
+        return not evaluate(args, ctx)
+    return bool(PREDICATES[name](ctx, **args))
+
+
+def bodies_in(expr: dict[str, Any]) -> list[str]:
+    """Body names referenced by an expression (the task-relevant bodies)."""
+    (name, args), = expr.items()
+    if name in ("all", "any"):
+        return [b for sub in args for b in bodies_in(sub)]
+    if name == "not":
+        return bodies_in(args)
+    out: list[str] = []
+    for arg, value in args.items():
+        if arg == "buttons":
+            out.extend(value)
+        elif arg in BODY_ARGS:
+            out.append(value)
+    return out
