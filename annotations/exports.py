@@ -176,7 +176,7 @@ def _json_lines(cur: Any, table: pa.Table, select: str) -> list[str]:
     """Render each row of ``table`` (registered as ``rows``) to one JSON text with DuckDB's to_json."""
     cur.register("rows", table)
     try:
-        out = cur.execute(f"SELECT to_json({select}) FROM rows ORDER BY qa_id").to_arrow_table()
+        out = cur.sql(f"SELECT to_json({select}) FROM rows ORDER BY qa_id").to_arrow_table()
     finally:
         cur.unregister("rows")
     return out.column(0).to_pylist()
@@ -312,7 +312,7 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
         params = json.loads(cur.execute("SELECT params FROM split WHERE name = ? AND version = ?",
                                         [ref.name, version]).fetchall()[0][0])
         say(f"selecting split {ref.name}@{version}{':' + ref.part if ref.part else ''}")
-        rows = cur.execute(_SELECT_SQL, [ref.name, version, ref.part, ref.part]).to_arrow_table()
+        rows = cur.sql(_SELECT_SQL, params=[ref.name, version, ref.part, ref.part]).to_arrow_table()
         rejected = dict(cur.execute(_REJECTED_SQL, [ref.name, version, ref.part, ref.part]).fetchall())
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
     revision = store.revision()
