@@ -97,12 +97,19 @@ class SqlParts:
     joins: list[str] = field(default_factory=list)
     where: list[str] = field(default_factory=list)
     params: list[Any] = field(default_factory=list)
-    extra_columns: list[str] = field(default_factory=list)
+    split: tuple[str, int | None] | None = None  # (name, version) joined by the filter
+    prediction_run: str | None = None  # run joined by the filter
+    uses_labels: bool = False  # a condition reads current_label (effective values, review status)
 
     @property
     def from_sql(self) -> str:
         """``FROM qa q LEFT JOIN current_label cl ...`` with the filter's joins."""
         return " ".join(["FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id", *self.joins])
+
+    @property
+    def filter_from_sql(self) -> str:
+        """Like :attr:`from_sql`, without the current_label join when no condition needs it."""
+        return self.from_sql if self.uses_labels else " ".join(["FROM qa q", *self.joins])
 
     @property
     def where_sql(self) -> str:
@@ -145,16 +152,11 @@ def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> SqlParts:
             "JOIN split_assignment sa ON sa.episode_id = q.episode_id AND sa.name = ? AND sa.version = ?"
         )
         parts.params.extend([flt.split, version])
-        parts.extra_columns += ["sa.name AS split", "sa.version AS split_version", "sa.part AS split_part"]
+        parts.split = (flt.split, version)
     if flt.prediction_run is not None:
         parts.joins.append("JOIN prediction p ON p.qa_id = q.qa_id AND p.run_id = ?")
         parts.params.append(flt.prediction_run)
-        parts.extra_columns += [
-            "p.run_id AS prediction_run",
-            "p.text AS prediction_text",
-            "p.label AS prediction_label",
-            "p.correct AS prediction_correct",
-        ]
+        parts.prediction_run = flt.prediction_run
     _choice(parts, "q.task", flt.task)
     _choice(parts, EFF_FAILURE_TYPE, flt.failure_type)
     _choice(parts, "q.failure_mode", flt.failure_mode)
@@ -183,6 +185,7 @@ def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> SqlParts:
     if flt.episode_id is not None:
         parts.where.append("q.episode_id = ?")
         parts.params.append(flt.episode_id)
+    parts.uses_labels = any("cl." in cond for cond in parts.where)
     return parts
 
 
@@ -193,22 +196,108 @@ def fetch_dicts(cur: duckdb.DuckDBPyConnection, sql: str, params: Sequence[Any] 
     return [dict(zip(names, row, strict=True)) for row in cur.fetchall()]
 
 
+# Keyset pages scan the qa_id range after the cursor in windows: the first holds about
+# FIRST_WINDOW_ROWS rows, each next one WINDOW_GROWTH times more, the last is unbounded. As qa is
+# clustered by qa_id, a window reads only its own row groups, and every join (current labels,
+# splits, predictions) only sees the window's rows. Ids are hex hashes, so a window's share of
+# the key space is its share of the rows; correctness does not depend on that (windows tile the
+# key range after the cursor in string order), only speed does.
+FIRST_WINDOW_ROWS = 20_000
+WINDOW_GROWTH = 8
+_KEY_CHARS = 12
+_KEY_SPACE = 16**_KEY_CHARS
+_HEX = frozenset("0123456789abcdef")
+
+
+def _key(qa_id: str | None) -> int | None:
+    """The position of an id in the hex key space, or None when it is not lowercase hex."""
+    if qa_id is None:
+        return 0
+    prefix = qa_id[:_KEY_CHARS]
+    if not prefix or not set(prefix) <= _HEX:
+        return None
+    return int(prefix.ljust(_KEY_CHARS, "0"), 16)
+
+
+def _windows(after_qa_id: str | None, total_rows: int) -> list[tuple[str | None, str | None]]:
+    """(exclusive lower, exclusive upper) qa_id bounds tiling everything after the cursor."""
+    start = _key(after_qa_id)
+    if start is None or total_rows <= FIRST_WINDOW_ROWS:
+        return [(after_qa_id, None)]
+    span = max(1, _KEY_SPACE * FIRST_WINDOW_ROWS // total_rows)
+    bounds: list[tuple[str | None, str | None]] = []
+    lower: str | None = after_qa_id
+    position = start
+    while True:
+        position += span
+        if position >= _KEY_SPACE:
+            bounds.append((lower, None))
+            return bounds
+        upper = format(position, f"0{_KEY_CHARS}x")
+        bounds.append((lower, upper))
+        lower, span = upper, span * WINDOW_GROWTH
+
+
 def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int) -> Page:
     """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id."""
     if limit < 1:
         raise ValueError(f"limit must be >= 1, got {limit}")
     parts = build_filter(cur, flt)
-    where, params = list(parts.where), list(parts.params)
-    if after_qa_id is not None:
-        where.append("q.qa_id > ?")
-        params.append(after_qa_id)
-    cols = ",\n  ".join([ROW_COLUMNS, *parts.extra_columns])
-    where_sql = "WHERE " + (" AND ".join(where) if where else "true")
-    sql = f"SELECT {cols}\n{parts.from_sql}\n{where_sql}\nORDER BY q.qa_id LIMIT ?"
-    rows = fetch_dicts(cur, sql, [*params, limit + 1])
-    more = len(rows) > limit
-    rows = rows[:limit]
-    return Page(rows=rows, next_after=rows[-1]["qa_id"] if more and rows else None)
+    total = cur.execute("SELECT count(*) FROM qa").fetchone()
+    ids: list[str] = []
+    for i, (lower, upper) in enumerate(_windows(after_qa_id, int(total[0]) if total else 0)):
+        where, params = list(parts.where), list(parts.params)
+        if lower is not None:
+            # The first window starts after the cursor; the next ones at the previous upper bound.
+            where.append("q.qa_id > ?" if i == 0 else "q.qa_id >= ?")
+            params.append(lower)
+        if upper is not None:
+            where.append("q.qa_id < ?")
+            params.append(upper)
+        sql = f"SELECT q.qa_id {parts.filter_from_sql} WHERE {' AND '.join(where) or 'true'} ORDER BY q.qa_id LIMIT ?"
+        ids += [r[0] for r in cur.execute(sql, [*params, limit + 1 - len(ids)]).fetchall()]
+        if len(ids) > limit:
+            break
+    more = len(ids) > limit
+    ids = ids[:limit]
+    if not ids:
+        return Page(rows=[], next_after=None)
+    return Page(rows=_page_rows(cur, parts, ids), next_after=ids[-1] if more else None)
+
+
+def _page_rows(cur: duckdb.DuckDBPyConnection, parts: SqlParts, ids: list[str]) -> list[dict[str, Any]]:
+    """The display rows of the given (sorted) ids, with split and prediction columns when filtered."""
+    rows = fetch_dicts(
+        cur,
+        f"SELECT {ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+        "WHERE q.qa_id >= ? AND q.qa_id <= ? AND list_contains(?, q.qa_id) ORDER BY q.qa_id",
+        [ids[0], ids[-1], ids],
+    )
+    if parts.split is not None:
+        name, version = parts.split
+        episodes = sorted({r["episode_id"] for r in rows})
+        found = dict(
+            cur.execute(
+                "SELECT episode_id, part FROM split_assignment WHERE name = ? AND version = ? "
+                "AND list_contains(?, episode_id)",
+                [name, version, episodes],
+            ).fetchall()
+        )
+        for r in rows:
+            r.update(split=name, split_version=version, split_part=found.get(r["episode_id"]))
+    if parts.prediction_run is not None:
+        preds = {
+            row[0]: row[1:]
+            for row in cur.execute(
+                "SELECT qa_id, text, label, correct FROM prediction WHERE run_id = ? AND list_contains(?, qa_id)",
+                [parts.prediction_run, ids],
+            ).fetchall()
+        }
+        for r in rows:
+            text, label, correct = preds.get(r["qa_id"], (None, None, None))
+            r.update(prediction_run=parts.prediction_run, prediction_text=text, prediction_label=label,
+                     prediction_correct=correct)
+    return rows
 
 
 FACET_DIMENSIONS = {

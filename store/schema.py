@@ -181,7 +181,8 @@ SCHEMA_VERSION = len(MIGRATIONS)
 def current_version(cur: duckdb.DuckDBPyConnection) -> int:
     """The schema version recorded in a store (0 for a new, empty database)."""
     exists = cur.execute(
-        "SELECT count(*) FROM duckdb_tables() WHERE schema_name = 'main' AND table_name = 'schema_version'"
+        "SELECT count(*) FROM duckdb_tables() WHERE database_name = current_database() "
+        "AND schema_name = 'main' AND table_name = 'schema_version'"
     ).fetchone()
     if not exists or not exists[0]:
         return 0
@@ -189,11 +190,11 @@ def current_version(cur: duckdb.DuckDBPyConnection) -> int:
     return int(row[0]) if row and row[0] is not None else 0
 
 
-def migrate(conn: duckdb.DuckDBPyConnection, *, path: str, target: int = SCHEMA_VERSION) -> int:
+def migrate(cur: duckdb.DuckDBPyConnection, *, path: str, target: int = SCHEMA_VERSION) -> int:
     """Bring a store to ``target``: refuse a newer store, run the missing forward migrations.
 
     Args:
-        conn: the owner's connection.
+        cur: a cursor (or connection) whose default database is the store.
         path: the store file, for messages.
         target: the version to reach (tests use a lower one to build an old store).
 
@@ -203,30 +204,29 @@ def migrate(conn: duckdb.DuckDBPyConnection, *, path: str, target: int = SCHEMA_
     Raises:
         StoreVersionError: the store's version is newer than this FailAtlas knows.
     """
-    with conn.cursor() as cur:
-        found = current_version(cur)
-        if found > SCHEMA_VERSION:
-            raise StoreVersionError(
-                f"store {path} has schema version {found}, written by a newer FailAtlas; this version "
-                f"reads schema versions up to {SCHEMA_VERSION}. Upgrade failatlas to open it."
-            )
-        for version in range(found, target):
-            cur.execute("BEGIN TRANSACTION")
-            try:
-                if version == 0:
-                    cur.execute(
-                        "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, "
-                        "applied_at TIMESTAMP NOT NULL, note VARCHAR)"
-                    )
-                step = MIGRATIONS[version]
-                step(cur)
+    found = current_version(cur)
+    if found > SCHEMA_VERSION:
+        raise StoreVersionError(
+            f"store {path} has schema version {found}, written by a newer FailAtlas; this version "
+            f"reads schema versions up to {SCHEMA_VERSION}. Upgrade failatlas to open it."
+        )
+    for version in range(found, target):
+        cur.execute("BEGIN TRANSACTION")
+        try:
+            if version == 0:
                 cur.execute(
-                    "INSERT INTO schema_version VALUES (?, now()::TIMESTAMP, ?)",
-                    [version + 1, (step.__doc__ or "").strip()],
+                    "CREATE TABLE schema_version (version INTEGER PRIMARY KEY, "
+                    "applied_at TIMESTAMP NOT NULL, note VARCHAR)"
                 )
-                cur.execute("COMMIT")
-            except BaseException:
-                cur.execute("ROLLBACK")
-                raise
-            cur.execute("CHECKPOINT")
+            step = MIGRATIONS[version]
+            step(cur)
+            cur.execute(
+                "INSERT INTO schema_version VALUES (?, now()::TIMESTAMP, ?)",
+                [version + 1, (step.__doc__ or "").strip()],
+            )
+            cur.execute("COMMIT")
+        except BaseException:
+            cur.execute("ROLLBACK")
+            raise
+        cur.execute("CHECKPOINT")
     return found

@@ -33,6 +33,33 @@ CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensi
 
 READ_ONLY_STATEMENTS = (duckdb.StatementType.SELECT, duckdb.StatementType.EXPLAIN)
 
+# The store file is attached under this name and made every cursor's default database.
+DATABASE_ALIAS = "store"
+
+# Rows per row group. DuckDB's default (122,880) makes every keyset page and point lookup
+# decompress a large slice of the clustered qa table; 16k rows made pages about 2x faster and
+# full-table facets no slower at 1M rows (benchmarks/store.py). ATTACH is the only way to set it.
+ROW_GROUP_SIZE = 16_384
+
+
+def _connect(path: Path) -> duckdb.DuckDBPyConnection:
+    """An in-memory DuckDB instance with the store file attached as the default database."""
+    conn = duckdb.connect(":memory:", config=dict(CONNECT_CONFIG))
+    try:
+        quoted = str(path).replace("'", "''")
+        conn.execute(f"ATTACH '{quoted}' AS {DATABASE_ALIAS} (ROW_GROUP_SIZE {ROW_GROUP_SIZE})")
+        conn.execute(f"USE {DATABASE_ALIAS}")
+    except BaseException:
+        conn.close()
+        raise
+    return conn
+
+
+def _cursor(conn: duckdb.DuckDBPyConnection) -> duckdb.DuckDBPyConnection:
+    cur = conn.cursor()
+    cur.execute(f"USE {DATABASE_ALIAS}")  # a cursor starts in the in-memory database
+    return cur
+
 
 @dataclass(frozen=True)
 class SqlResult:
@@ -93,7 +120,7 @@ class Store:
         conn: duckdb.DuckDBPyConnection | None = None
         try:
             try:
-                conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
+                conn = _connect(path)
             except duckdb.Error as exc:
                 raise StoreError(f"cannot open store {path}: {exc}") from None
             migrated_from = migrate(conn, path=str(path))
@@ -107,7 +134,7 @@ class Store:
 
     @staticmethod
     def _recorded_root(conn: duckdb.DuckDBPyConnection, path: Path) -> Path:
-        with conn.cursor() as cur:
+        with _cursor(conn) as cur:
             row = cur.execute("SELECT root FROM dataset LIMIT 1").fetchone()
         if row and row[0] and Path(row[0]).is_dir():
             return Path(row[0])
@@ -156,7 +183,7 @@ class Store:
         with self._lock:
             if self._conn is None:
                 raise StoreError(f"store {self.path} is closed")
-            cur = self._conn.cursor()
+            cur = _cursor(self._conn)
             try:
                 yield cur
             finally:

@@ -1,0 +1,255 @@
+"""Benchmark of the DuckDB store at 50k and 1M QA rows; prints JSON lines.
+
+Builds synthetic dataset folders (rows of the real record schemas, written fast with pyarrow by
+:mod:`store.synthetic`), ingests them, adds curation data (current labels for 2% of the QA pairs, a
+split over every episode, a prediction run over the test part, findings), then measures:
+
+* ingest rows/s (QA rows; episodes and keyframes are ingested alongside, clustering included),
+* filtered page p50/p95 (several filters, random keyset cursors),
+* facets p50, substring-search page p50, point lookups and episode detail,
+* annotation save p50: one event plus the current label, one durable COMMIT each.
+
+Also compares one variant as a ratio: pages on the qa table before and after clustering by qa_id.
+
+Usage::
+
+    .venv/bin/python benchmarks/store.py                  # 50k and 1M rows
+    .venv/bin/python benchmarks/store.py --sizes 50000 --reps 20
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import shutil
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+# Run as `python benchmarks/store.py`, this file's folder comes first on sys.path and this module
+# would shadow the `store` package: drop that entry before importing it.
+_HERE = Path(__file__).resolve().parent
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
+
+from store import QAFilter, Store  # noqa: E402
+from store.ingest import recluster_qa  # noqa: E402
+from store.synthetic import TASKS, write_synthetic_dataset_json, write_synthetic_shard  # noqa: E402
+
+BUDGETS_1M = {"ingest_rows_per_s": 100_000, "page_p50_ms": 20.0, "facets_p50_ms": 100.0, "save_p50_ms": 10.0}
+KEYFRAMES = 4
+
+
+def emit(**fields: Any) -> None:
+    """Print one JSON line."""
+    print(json.dumps(fields), flush=True)
+
+
+def timed(fn: Callable[[], Any], reps: int) -> list[float]:
+    """Milliseconds of ``reps`` calls of ``fn`` (after one warm-up call)."""
+    fn()
+    out = []
+    for _ in range(reps):
+        start = time.perf_counter()
+        fn()
+        out.append((time.perf_counter() - start) * 1000)
+    return out
+
+
+def pct(values: list[float], q: float) -> float:
+    """The q-quantile (0..1) of values."""
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
+
+
+def build_root(root: Path, rows: int, shard_qa: int) -> dict[str, Any]:
+    """Write synthetic shards holding ``rows`` QA pairs; returns timing and shape."""
+    if root.exists():
+        shutil.rmtree(root)
+    write_synthetic_dataset_json(root)
+    start = time.perf_counter()
+    episodes = rows // KEYFRAMES
+    per_shard = max(1, shard_qa // KEYFRAMES)
+    i = 0
+    while episodes > 0:
+        n = min(per_shard, episodes)
+        write_synthetic_shard(root, f"shard-{i:05d}", n_episodes=n, keyframes=KEYFRAMES, seed=i)
+        episodes -= n
+        i += 1
+    return {"shards": i, "generate_s": round(time.perf_counter() - start, 2)}
+
+
+def add_curation(st: Store) -> None:
+    """Current labels for 2% of the QA pairs, split 'main' (70/15/15), a prediction run on test, findings."""
+    with st.transaction() as cur:
+        cur.execute(
+            """INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action,
+                   new_label, new_status)
+               SELECT row_number() OVER (ORDER BY qa_id), qa_id, 'bench', now()::TIMESTAMP, 0, 'edit',
+                   CASE WHEN label = 'yes' THEN 'no' ELSE 'yes' END, 'corrected'
+               FROM qa WHERE ('0x' || left(md5(qa_id), 8))::UBIGINT % 100 < 2"""
+        )
+        cur.execute(
+            """INSERT INTO current_label
+               SELECT e.qa_id, e.new_label, q.failure_type, 'Corrected: ' || q.explanation,
+                   ['corrected', 'accepted', 'rejected'][1 + e.event_id % 3], e.event_id, 'bench', e.created_at
+               FROM annotation_event e JOIN qa q USING (qa_id)"""
+        )
+        cur.execute("INSERT INTO split VALUES ('main', 1, now()::TIMESTAMP, '{}')")
+        cur.execute(
+            """INSERT INTO split_assignment
+               SELECT 'main', 1, episode_id, CASE WHEN b < 70 THEN 'train' WHEN b < 85 THEN 'val' ELSE 'test' END
+               FROM (SELECT episode_id, ('0x' || left(md5(task || ':' || seed), 8))::UBIGINT % 100 AS b FROM episode)"""
+        )
+        cur.execute("INSERT INTO prediction_run VALUES ('bench', 'bench', 'synthetic', now()::TIMESTAMP, '{}')")
+        cur.execute(
+            """INSERT INTO prediction
+               SELECT 'bench', q.qa_id, 'Yes.', 'yes', q.label = 'yes'
+               FROM qa q JOIN split_assignment sa ON sa.episode_id = q.episode_id AND sa.part = 'test'"""
+        )
+        cur.execute(
+            """INSERT INTO finding SELECT 1, 'yes_after_failure', qa_id, 'synthetic', now()::TIMESTAMP
+               FROM qa WHERE ('0x' || left(md5(qa_id), 8))::UBIGINT % 100 = 50"""
+        )
+    st.checkpoint()
+
+
+def page_filters() -> dict[str, QAFilter]:
+    """The filtered pages measured (typical browser queries)."""
+    return {
+        "task+type": QAFilter(task=TASKS[0], failure_type="slip"),
+        "unreviewed+no": QAFilter(review_status="unreviewed", label="no"),
+        "split_test+task": QAFilter(split="main", split_part="test", task=TASKS[1]),
+        "run_incorrect": QAFilter(prediction_run="bench", correct=False),
+        "keyframe+mode": QAFilter(keyframe=2, failure_mode="rotation"),
+    }
+
+
+def measure_pages(st: Store, cursors: list[str | None], reps: int) -> dict[str, list[float]]:
+    """Per filter: page latencies over random keyset cursors."""
+    out: dict[str, list[float]] = {}
+    for name, flt in page_filters().items():
+        it = iter(cursors * (reps // len(cursors) + 2))
+        out[name] = timed(lambda flt=flt, it=it: st.page(flt, after_qa_id=next(it), limit=50), reps)
+    return out
+
+
+def save_once(st: Store, qa_id: str, author: str) -> None:
+    """One annotation save as the curation code does it: revision check, event, current label, COMMIT."""
+    with st.transaction() as cur:
+        row = cur.execute(
+            "SELECT (SELECT coalesce(max(event_id), 0) FROM annotation_event), "
+            "(SELECT revision FROM current_label WHERE qa_id = ?)",
+            [qa_id],
+        ).fetchone()
+        assert row is not None
+        event_id, base = int(row[0]) + 1, int(row[1] or 0)
+        cur.execute(
+            "INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action, "
+            "new_label, new_explanation, new_status) VALUES (?, ?, ?, now()::TIMESTAMP, ?, 'edit', 'no', ?, 'corrected')",
+            [event_id, qa_id, author, base, f"No, edited {event_id}."],
+        )
+        cur.execute(
+            "INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
+            "updated_by, updated_at) VALUES (?, 'no', NULL, ?, 'corrected', ?, ?, now()::TIMESTAMP)",
+            [qa_id, f"No, edited {event_id}.", event_id, author],
+        )
+
+
+def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) -> dict[str, float]:
+    """Build, ingest and measure one store size; prints JSON lines and returns the headline figures."""
+    root = workdir / f"store-{rows}"
+    shape = build_root(root, rows, shard_qa)
+    emit(bench="store", rows=rows, step="generate", shard_qa=shard_qa, **shape)
+    rng = random.Random(rows)
+    with Store.open(root / "store.duckdb") as st:
+        start = time.perf_counter()
+        report = st.ingest(progress=False, recluster_min_rows=10**12)  # cluster below, timed separately
+        ingest_s = time.perf_counter() - start
+        with st.cursor() as cur:
+            all_ids = [r[0] for r in cur.execute("SELECT qa_id FROM qa USING SAMPLE 2000 ROWS").fetchall()]
+        cursors: list[str | None] = [None, *rng.sample(all_ids, 40)]
+        unclustered = timed(lambda: st.page(QAFilter(task=TASKS[0]), after_qa_id=rng.choice(cursors)), max(10, reps // 3))
+        start = time.perf_counter()
+        recluster_qa(st)
+        cluster_s = time.perf_counter() - start
+        rows_per_s = report.rows / (ingest_s + cluster_s)
+        emit(bench="store", rows=rows, step="ingest", qa_rows=report.rows, shards=len(report.ingested),
+             ingest_s=round(ingest_s, 2), cluster_s=round(cluster_s, 2), ingest_rows_per_s=round(rows_per_s),
+             failed=len(report.failed))
+        add_curation(st)
+        clustered = timed(lambda: st.page(QAFilter(task=TASKS[0]), after_qa_id=rng.choice(cursors)), max(10, reps // 3))
+        emit(bench="store", rows=rows, step="variant_clustering", page_p50_ms_unclustered=round(pct(unclustered, 0.5), 2),
+             page_p50_ms_clustered=round(pct(clustered, 0.5), 2),
+             ratio=round(pct(unclustered, 0.5) / pct(clustered, 0.5), 1))
+
+        pages = measure_pages(st, cursors, reps)
+        for name, values in pages.items():
+            emit(bench="store", rows=rows, step="page", filter=name, p50_ms=round(pct(values, 0.5), 2),
+                 p95_ms=round(pct(values, 0.95), 2))
+        every_page = [v for values in pages.values() for v in values]
+        facet_filters = [QAFilter(), QAFilter(task=TASKS[2]), QAFilter(failure_mode="slip", label="no"),
+                         QAFilter(prediction_run="bench")]
+        fit = iter(facet_filters * (reps + 2))
+        facets = timed(lambda: st.facets(next(fit)), reps)
+        texts = iter(["slipped out", "never closed", "knocked the lid", "offset by 17 mm"] * (reps + 2))
+        search = timed(lambda: st.page(QAFilter(text=next(texts)), after_qa_id=rng.choice(cursors)), reps)
+        point = timed(lambda: st.qa(rng.choice(all_ids)), reps)
+        episode_ids = [r["episode_id"] for r in st.page(limit=200).rows]
+        detail = timed(lambda: st.episode_detail(rng.choice(episode_ids)), max(10, reps // 3))
+        unreviewed = timed(lambda: st.next_unreviewed(QAFilter(task=TASKS[3]), after=rng.choice(all_ids)), reps)
+        save_ids = iter(rng.sample(all_ids, min(len(all_ids), 2 * reps + 5)))
+        saves = timed(lambda: save_once(st, next(save_ids), "bench"), 2 * reps)
+        stats_ms = timed(st.stats, 3)
+        figures = {
+            "ingest_rows_per_s": round(rows_per_s),
+            "page_p50_ms": round(pct(every_page, 0.5), 2),
+            "page_p95_ms": round(pct(every_page, 0.95), 2),
+            "facets_p50_ms": round(pct(facets, 0.5), 2),
+            "facets_p95_ms": round(pct(facets, 0.95), 2),
+            "search_page_p50_ms": round(pct(search, 0.5), 2),
+            "search_page_p95_ms": round(pct(search, 0.95), 2),
+            "save_p50_ms": round(pct(saves, 0.5), 2),
+            "save_p95_ms": round(pct(saves, 0.95), 2),
+            "qa_lookup_p50_ms": round(pct(point, 0.5), 2),
+            "next_unreviewed_p50_ms": round(pct(unreviewed, 0.5), 2),
+            "episode_detail_p50_ms": round(pct(detail, 0.5), 2),
+            "stats_p50_ms": round(pct(stats_ms, 0.5), 2),
+        }
+    size_mb = round((root / "store.duckdb").stat().st_size / 1e6, 1)
+    summary: dict[str, Any] = {"bench": "store", "rows": rows, "step": "summary", "store_mb": size_mb, **figures}
+    if rows >= 1_000_000:
+        summary["within_budget"] = {
+            "ingest": figures["ingest_rows_per_s"] >= BUDGETS_1M["ingest_rows_per_s"],
+            "page": figures["page_p50_ms"] <= BUDGETS_1M["page_p50_ms"],
+            "facets": figures["facets_p50_ms"] <= BUDGETS_1M["facets_p50_ms"],
+            "save": figures["save_p50_ms"] <= BUDGETS_1M["save_p50_ms"],
+        }
+    emit(**summary)
+    if not keep:
+        shutil.rmtree(root)
+    return figures
+
+
+def main() -> None:
+    """Parse arguments and run the benchmark for each size."""
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--sizes", default="50000,1000000", help="comma-separated QA row counts")
+    parser.add_argument("--shard-qa", type=int, default=100_000, help="QA rows per synthetic shard")
+    parser.add_argument("--reps", type=int, default=60, help="repetitions per measured query")
+    parser.add_argument("--workdir", type=Path, default=None, help="where to build the stores (default: a temp dir)")
+    parser.add_argument("--keep", action="store_true", help="keep the built dataset folders")
+    args = parser.parse_args()
+    workdir = args.workdir or Path(tempfile.mkdtemp(prefix="failatlas-bench-store-"))
+    workdir.mkdir(parents=True, exist_ok=True)
+    for size in (int(s) for s in args.sizes.split(",")):
+        run_size(workdir, size, shard_qa=min(args.shard_qa, size), reps=args.reps, keep=args.keep)
+    if args.workdir is None and not args.keep:
+        shutil.rmtree(workdir, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
