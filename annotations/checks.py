@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
+
+from annotations._files import PathResolver, parallel_map
 
 RULES: dict[str, str] = {
     "explanation_type_mismatch": "the explanation names another failure type than the episode's",
@@ -274,16 +275,17 @@ def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Findi
     for qa_id, rel in rows:
         by_path.setdefault(rel or "", []).append(qa_id)
 
+    resolve = PathResolver(store)
+
     def check(rel: str) -> tuple[str, str] | None:
         try:
-            path = store.resolve_path(rel)
+            path = resolve(rel)
         except ValueError as exc:  # PathEscapeError is a ValueError
             return ("grid_unreadable", f"grid path refused: {exc}")
         return image_problem(Path(path), mode)
 
     paths = sorted(by_path)
-    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
-        results = list(pool.map(check, paths, chunksize=256))
+    results = parallel_map(check, paths, workers=max(1, workers))
     out = []
     for rel, problem in zip(paths, results, strict=True):
         if problem is not None:

@@ -303,6 +303,12 @@ def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict:
         AnnotationError: Unknown pair, nothing to change or undo, or (ConflictError) a stale base.
         TextError: A value is invalid.
     """
+    return _apply(store, changes, author=author, strict=strict, now=now)[0]
+
+
+def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool = True,
+           now: datetime | None = None) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
+    """See :func:`apply_changes`; also returns the new states of the touched pairs."""
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
     with _WRITE_LOCK, store.transaction() as cur:
@@ -339,12 +345,12 @@ def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict:
             next_id += 1
         if written:
             _write(cur, written)
-    return written
+    return written, states
 
 
 def _single(store: Any, change: Change, author: str, now: datetime | None) -> LabelState:
-    events = apply_changes(store, [change], author=author, now=now)
-    return get_label(store, events[-1].qa_id)
+    _, states = _apply(store, [change], author=author, now=now)
+    return states[change.qa_id]
 
 
 def edit(store: Any, qa_id: str, *, author: str, base_revision: int, label: str | None = None,

@@ -32,7 +32,6 @@ import json
 import os
 import shutil
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -41,6 +40,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
+from annotations._files import PathResolver, parallel_map
 from annotations.splits import PARTS, SplitError, parse_split_ref, resolve_version
 from annotations.text import FAILURE_MODES
 
@@ -128,15 +128,19 @@ def _prepare_out(out_dir: Path, force: bool) -> Path:
     return tmp
 
 
-def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, workers: int = 8) -> set[str]:
-    """Link or copy grids under ``dest`` (``None``: only check they exist); return the missing paths."""
+def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, workers: int = 1) -> set[str]:
+    """Link or copy grids under ``dest`` (``None``: only check they exist); return the missing paths.
+
+    Serial by default: threads made hard links slower here (they contend on the folders' inodes).
+    """
+    resolve = PathResolver(store)
     dirs = sorted({os.path.dirname(p) for p in paths}) if dest is not None else []
     for d in dirs:
         (dest / d).mkdir(parents=True, exist_ok=True)  # type: ignore[operator]
 
     def place(rel: str) -> bool:
         try:
-            src = Path(store.resolve_path(rel))
+            src = resolve(rel)
         except ValueError:
             return False
         if dest is None:
@@ -156,20 +160,20 @@ def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, wo
             return False
         return True
 
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        ok = list(pool.map(place, paths, chunksize=512))
+    ok = parallel_map(place, paths, workers=workers)
     return {p for p, good in zip(paths, ok, strict=True) if not good}
 
 
 def _read_images(store: Any, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
+    resolve = PathResolver(store)
+
     def read(rel: str) -> bytes | None:
         try:
-            return Path(store.resolve_path(rel)).read_bytes()
+            return resolve(rel).read_bytes()
         except (ValueError, OSError):
             return None
 
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        return dict(zip(paths, pool.map(read, paths, chunksize=256), strict=True))
+    return dict(zip(paths, parallel_map(read, paths, workers=workers, chunk=64), strict=True))
 
 
 def _json_lines(cur: Any, table: pa.Table, select: str) -> list[str]:

@@ -183,3 +183,25 @@ def test_cli_export(store: Store, dataset: Dataset, curated: dict[str, str], tmp
     assert "exported" in err and (out / "test.json").is_file() and not (out / "train.json").exists()
     assert main(["export", root, "--format", "llava", "--split", "main:dev", "--out", str(tmp_path / "z")]) == 2
     assert "failatlas: error: unknown split part 'dev'" in capsys.readouterr().err
+
+
+def test_path_resolver_agrees_with_the_store_and_refuses_escapes(store: Store, dataset: Dataset,
+                                                                  tmp_path: Path) -> None:
+    from annotations._files import PathResolver
+
+    resolve = PathResolver(store)
+    for q in dataset.qa[:10]:
+        assert resolve(q.grid_path) == store.resolve_path(q.grid_path)
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "x.png").write_bytes(b"x")
+    (dataset.root / "grids" / "linked").symlink_to(outside)
+    (dataset.root / "grids" / "file.png").symlink_to(outside / "x.png")
+    inside = dataset.root / "grids" / "inside"
+    inside.symlink_to(dataset.root / "grids" / "pick_cube")
+    for bad in ("grids/linked/x.png", "grids/file.png", "../outside/x.png", "/etc/passwd", ""):
+        with pytest.raises(ValueError):
+            resolve(bad)
+    some = next(q.grid_path for q in dataset.qa if q.task == "pick_cube")
+    via_link = "grids/inside/" + some.split("/", 2)[2]
+    assert resolve(via_link) == store.resolve_path(via_link)
