@@ -142,3 +142,55 @@ def test_corrections_survive_closing_and_reopening(dataset: Dataset, store: Stor
     with Store.open(dataset.root / "store.duckdb", root=dataset.root) as again:
         assert C.get_label(again, qa_id).explanation == "No, durable."
         assert len(C.history(again, qa_id)) == 1
+
+
+def test_two_threads_saving_on_one_revision_give_one_save_and_one_conflict(store: Store, dataset: Dataset) -> None:
+    import threading
+
+    qa_id = _failure_qa(dataset)
+    results: list[str] = []
+    barrier = threading.Barrier(2)
+
+    def save(text: str) -> None:
+        barrier.wait()
+        try:
+            C.edit(store, qa_id, author=text, base_revision=0, explanation=f"No, {text}.")
+            results.append("saved")
+        except C.ConflictError:
+            results.append("conflict")
+
+    threads = [threading.Thread(target=save, args=(name,)) for name in ("t1", "t2")]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert sorted(results) == ["conflict", "saved"]
+    assert len(C.history(store, qa_id)) == 1
+
+
+def test_cli_review_verbs(store: Store, dataset: Dataset, capsys) -> None:
+    import json
+
+    from explorer.cli import main
+
+    qa_id = _failure_qa(dataset)
+    store.close()
+    root = str(dataset.root)
+    assert main(["review", "edit", root, qa_id, "--base-revision", "0", "--label", "yes", "--author", "cli"]) == 0
+    state = json.loads(capsys.readouterr().out)
+    assert state["label"] == "yes" and state["status"] == "corrected"
+    assert main(["review", "accept", root, qa_id, "--base-revision", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("failatlas: error: conflict") and "changed by cli" in err
+    assert main(["review", "undo", root, qa_id, "--base-revision", str(state["revision"])]) == 0
+    capsys.readouterr()
+    assert main(["review", "show", root, qa_id]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    assert [e["action"] for e in shown["history"]] == ["edit", "undo"] and shown["current"]["status"] == "unreviewed"
+    assert main(["review", "bulk-accept", root]) == 2
+    assert "at least one filter" in capsys.readouterr().err
+    assert main(["review", "bulk-reject", root, "--task", "stack_blocks", "--label", "no"]) == 0
+    n = sum(1 for q in dataset.qa if q.task == "stack_blocks" and q.label == "no")
+    assert f"{n:,} changed" in capsys.readouterr().err
+    assert main(["review", "edit", root, qa_id, "--base-revision", "2", "--explanation", "x" * 2001]) == 2
+    assert "limit is 2,000" in capsys.readouterr().err
