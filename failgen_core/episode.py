@@ -18,10 +18,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from failgen_core.sim import assets
 from failgen_core.sim.camera import CameraCalibration, Renderer
 from failgen_core.sim.motion import Controller, euler_to_quat
 from failgen_core.sim.world import FINGER_OPEN_M, World, yaw_of
-from failgen_core.sim import assets
 from failgen_core.tasks.predicates import PredicateContext, evaluate
 from failgen_core.tasks.schema import KeyframeSpec, TaskSpec
 
@@ -94,6 +94,15 @@ class Rollout:
         """Number of recorded simulation steps."""
         return int(len(self.steps["step"]))
 
+    def release(self) -> None:
+        """Free the frame snapshots (call once rendering is done or not needed)."""
+        for state in self.frame_states:
+            try:
+                self.world.client.removeState(state)
+            except Exception:  # noqa: BLE001 - the world may have been reset already
+                pass
+        self.frame_states = []
+
     def render(
         self, renderer: Renderer, cameras: tuple[str, ...]
     ) -> tuple[dict[str, list[np.ndarray]], dict[str, CameraCalibration]]:
@@ -145,7 +154,7 @@ def build_scene(world: World, task: TaskSpec, seed: int) -> dict[str, Any]:
                 return x, y, yaw
         raise RuntimeError(f"task {task.name}: could not place {name!r} without overlap (seed {seed})")
 
-    fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.1, "plate": 0.07, "marker": 0.0}
+    fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.09, "plate": 0.07, "marker": 0.0}
     # Bodies placed relative to another body (or resting on one) come after it.
     specs: list[Any] = [*task.fixtures, *task.objects]
     ordered = [b for b in specs if b.place.relative_to is None and getattr(b, "on", None) is None]
@@ -174,7 +183,7 @@ def _place_fixture(world: World, fx: Any, choose: Any, placed: dict, footprints:
 def _place_object(world: World, obj: Any, choose: Any, placed: dict, footprints: list, scene: dict,
                   rng: np.random.Generator) -> None:
     if obj.shape == "box":
-        half_z, radius = obj.size[2] / 2, max(obj.size[0], obj.size[1]) * 0.75
+        half_z, radius = obj.size[2] / 2, max(obj.size[0], obj.size[1]) * 0.6
     elif obj.shape == "cylinder":
         half_z, radius = obj.size[1] / 2, obj.size[0]
     else:
@@ -233,8 +242,8 @@ def _fixture_local_point(kind: str, p: dict[str, float], spec: KeyframeSpec) -> 
     if kind == "drawer" and point == "drawer_front":
         return np.array([p["front_x"], 0.0, p["handle_z"]])
     if kind == "lidbox" and point == "lid_arc":
-        # A point at 0.7 of the lid's length (clear of the knob), ``normal`` metres out of its top face.
-        r = p["lid_length"] * 0.7
+        # A point at 0.55 of the lid's length (clear of the knob), ``normal`` metres out of its top face.
+        r = p["lid_length"] * 0.55
         a = spec.angle
         n = spec.normal + 0.014
         return np.array([p["hinge_x"] - r * math.cos(a) + n * math.sin(a), 0.0,
@@ -270,7 +279,13 @@ def resolve_target(world: World, spec: KeyframeSpec, anchor: str) -> Target:
     ox, oy, oz = spec.offset
     pos = base + np.array([c * ox - s * oy, s * ox + c * oy, oz])
     roll, pitch, ryaw = spec.rpy
-    quat = euler_to_quat((roll, pitch, yaw + ryaw))
+    quat = euler_to_quat((roll, pitch, ryaw + (yaw if spec.orient == "anchor" else 0.0)))
+    if spec.point == "knob" and spec.angle != 0.0:
+        # A hand holding the lid's handle turns with the lid about the hinge axis.
+        axis = (-math.sin(yaw), math.cos(yaw), 0.0)
+        turn = world.client.getQuaternionFromAxisAngle(axis, spec.angle)
+        _, q = world.client.multiplyTransforms((0, 0, 0), turn, (0, 0, 0), quat.tolist())
+        quat = np.array(q)
     return Target(pos, quat, spec.gripper)
 
 

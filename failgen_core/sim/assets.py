@@ -194,7 +194,7 @@ def lidbox_urdf(
     knob_h = 0.03
     # The lid link frame sits on the hinge line; the lid extends towards -x.
     lid = _box((lid_len, s + 0.004, lid_t), (-lid_len / 2, 0, lid_t / 2), rgba("white"))
-    knob = _box((0.04, 0.016, knob_h), (-lid_len + 0.025, 0, lid_t + knob_h / 2), rgba("grey"))
+    knob = _box((0.016, 0.095, knob_h), (-lid_len + 0.02, 0, lid_t + knob_h / 2), rgba("grey"))
     text = f"""<?xml version="1.0"?>
 <robot name="lidbox">
   {_link("box", walls, 3.0, 0.15)}
@@ -207,7 +207,7 @@ def lidbox_urdf(
   </joint>
 </robot>"""
     return text, {"hinge_x": s / 2, "hinge_z": h, "lid_length": lid_len, "knob_height": lid_t + knob_h,
-                  "knob_offset": lid_len - 0.025, "size": s}
+                  "knob_offset": lid_len - 0.02, "size": s}
 
 
 def button_urdf(color: tuple[float, ...]) -> tuple[str, dict[str, float]]:

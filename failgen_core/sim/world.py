@@ -7,8 +7,11 @@ The world frame has the robot base at the origin, facing +x; the table top is at
 
 from __future__ import annotations
 
+import contextlib
 import math
-from collections.abc import Callable
+import os
+import sys
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +31,21 @@ FINGER_OPEN_M = 0.04
 FINGER_FORCE_N = 40.0
 ARM_FORCE_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
 TOP_DOWN = (math.pi, 0.0, 0.0)  # roll, pitch, yaw of a top-down grasp with yaw 0
+
+
+@contextlib.contextmanager
+def quiet_stdout() -> Iterator[None]:
+    """Silence the C-level stdout (file descriptor 1) for the duration of the block."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
 
 
 @dataclass
@@ -54,7 +72,8 @@ class World:
     """
 
     def __init__(self, *, gui: bool = False) -> None:
-        self.client = bullet_client.BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
+        with quiet_stdout():  # pybullet prints "argv[0]=" on stdout, which would corrupt JSON output
+            self.client = bullet_client.BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.bodies: dict[str, Body] = {}
         self.robot = -1
@@ -92,6 +111,10 @@ class World:
         for j in FINGER_JOINTS:
             c.resetJointState(self.robot, j, FINGER_OPEN_M)
             c.changeDynamics(self.robot, j, lateralFriction=1.5, spinningFriction=0.003)
+        # Couple the fingers (as the real Panda's rack does) so that a grasp closes symmetrically.
+        gear = c.createConstraint(self.robot, FINGER_JOINTS[0], self.robot, FINGER_JOINTS[1], pb.JOINT_GEAR,
+                                  (1, 0, 0), (0, 0, 0), (0, 0, 0))
+        c.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50)
         self.arm_target = np.array(ARM_REST)
         self.finger_target_m = FINGER_OPEN_M
         self._apply_motors()
@@ -176,7 +199,7 @@ class World:
             if kind == "button":
                 c.setJointMotorControl2(uid, 0, pb.POSITION_CONTROL, targetPosition=0.0, force=6.0, positionGain=0.2)
             else:
-                hold = 0.07 if kind == "lidbox" else 1.0
+                hold = 0.1 if kind == "lidbox" else 1.0
                 c.setJointMotorControl2(uid, 0, pb.VELOCITY_CONTROL, targetVelocity=0.0, force=hold)
             # A low-friction lid lets the knob turn between the fingers while the hand pulls it.
             c.changeDynamics(uid, 0, lateralFriction=0.05 if kind == "lidbox" else 1.0)

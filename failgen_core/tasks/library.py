@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from failgen_core.tasks.schema import TaskFileError, TaskSpec, load_task
@@ -15,7 +15,7 @@ def task_paths(directory: Path = LIBRARY_DIR) -> dict[str, Path]:
     return {p.stem: p for p in sorted(directory.glob("*.yaml"))}
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load_cached(path: str, mtime_ns: int) -> TaskSpec:
     return load_task(path)
 

@@ -106,6 +106,7 @@ class KeyframeSpec(_Strict):
     normal: float = 0.0  # lid_arc: distance out of the lid's top face along its normal (m)
     offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])  # anchor yaw frame (m)
     rpy: list[float] = Field(default_factory=lambda: [PI, 0.0, 0.0])  # relative to the anchor yaw
+    orient: Literal["anchor", "world"] = "anchor"  # whether rpy's yaw follows the anchor's yaw
     gripper: Literal["open", "close", "none"] = "none"
     speed_mps: float | None = Field(default=None, gt=0, le=1.5)  # end-effector speed of this move
     subtask: list[str]  # 1-3 paraphrases of "move to this keyframe and do its action"
@@ -139,7 +140,7 @@ class TaskSpec(_Strict):
     fixtures: list[FixtureSpec] = Field(default_factory=list)
     keyframes: list[KeyframeSpec]
     success: dict[str, Any]
-    min_separation_m: float = 0.09  # between sampled table positions
+    min_separation_m: float = 0.12  # between sampled table positions (a finger must fit between)
     order_matters: bool = False  # whether swapping two sub-tasks changes the outcome
 
     @model_validator(mode="after")

@@ -1,33 +1,34 @@
 name: pick_and_lift
 family: pick_and_lift
-description: Pick up the red block and lift it above the table.
-randomisation: block position x 0.45-0.62 m, y -0.18-0.18 m, yaw +-0.6 rad; a blue distractor block elsewhere.
-success_condition: the red block's centre is at least 10 cm above its start.
+description: Pick up the red bar and lift it above the table.
+randomisation: bar position x 0.45-0.62 m, y -0.18-0.18 m, yaw +-1.5 rad; a blue look-alike bar elsewhere.
+success_condition: the red bar's centre is at least 10 cm above its start.
 objects:
-  - name: red_block
+  - name: red_bar
     shape: box
-    size: [0.04, 0.04, 0.04]
+    size: [0.09, 0.035, 0.035]
     color: red
-    description: red block
-    place: {x: [0.45, 0.62], y: [-0.18, 0.18], yaw: [-0.6, 0.6]}
-  - name: blue_block
+    description: red bar
+    place: {x: [0.45, 0.62], y: [-0.18, 0.18], yaw: [-1.5, 1.5]}
+  - name: blue_bar
     shape: box
-    size: [0.04, 0.04, 0.04]
+    size: [0.09, 0.035, 0.035]
     color: blue
-    description: blue block
+    description: blue bar
     distractor: true
-    place: {x: [0.4, 0.65], y: [-0.25, 0.25], yaw: [-0.6, 0.6]}
+    place: {x: [0.4, 0.65], y: [-0.25, 0.25], yaw: [-1.5, 1.5]}
 keyframes:
-  - anchor: red_block
+  - anchor: red_bar
     offset: [0, 0, 0.1]
+    orient: world
     gripper: open
-    subtask: ["move the gripper above the red block", "bring the open gripper over the red block"]
-  - anchor: red_block
+    subtask: ["move the gripper above the red bar", "bring the open gripper over the red bar"]
+  - anchor: red_bar
     offset: [0, 0, 0.0]
     gripper: close
-    subtask: ["lower the gripper onto the red block and grasp it", "grasp the red block"]
-  - anchor: red_block
+    subtask: ["lower the gripper onto the red bar and grasp it", "grasp the red bar"]
+  - anchor: red_bar
     offset: [0, 0, 0.15]
-    subtask: ["lift the red block", "raise the red block off the table"]
+    subtask: ["lift the red bar", "raise the red bar off the table"]
 success:
-  lifted: {object: red_block, height_m: 0.1}
+  lifted: {object: red_bar, height_m: 0.1}

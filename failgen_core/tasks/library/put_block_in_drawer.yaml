@@ -1,12 +1,12 @@
 name: put_block_in_drawer
 family: drawer
-description: Open the drawer, then put the red block inside it.
-randomisation: cabinet x 0.68-0.72 m, y 0.1-0.16 m, yaw +-0.1 rad; red block and a look-alike red cylinder on the right.
-success_condition: the red block lies inside the drawer, released.
+description: Open the drawer, then put the red bar inside it.
+randomisation: cabinet x 0.68-0.72 m, y 0.1-0.16 m, yaw +-0.1 rad; red bar and a look-alike red cylinder on the right.
+success_condition: the red bar lies inside the drawer, released.
 order_matters: true
 objects:
-  - {name: red_block, shape: box, size: [0.04, 0.04, 0.04], color: red, description: red block,
-     place: {x: [0.42, 0.55], y: [-0.25, -0.1], yaw: [-0.5, 0.5]}}
+  - {name: red_bar, shape: box, size: [0.09, 0.035, 0.035], color: red, description: red bar,
+     place: {x: [0.42, 0.55], y: [-0.25, -0.1], yaw: [-1.5, 1.5]}}
   - {name: red_cylinder, shape: cylinder, size: [0.02, 0.045], color: red, description: red cylinder, distractor: true,
      place: {x: [0.42, 0.55], y: [-0.25, -0.05]}}
 fixtures:
@@ -16,11 +16,11 @@ keyframes:
   - {anchor: drawer, point: handle, offset: [0, 0, 0.01], gripper: close, subtask: ["grasp the drawer handle", "close the gripper on the handle"]}
   - {anchor: drawer, point: handle, offset: [-0.14, 0, 0.01], gripper: open, subtask: ["pull the drawer open and let go", "open the drawer"]}
   - {anchor: gripper, offset: [0, 0, 0.12], subtask: ["move up from the handle", "retreat from the drawer"]}
-  - {anchor: red_block, offset: [0, 0, 0.1], subtask: ["move above the red block", "hover over the red block"]}
-  - {anchor: red_block, gripper: close, subtask: ["grasp the red block", "pick up the red block"]}
-  - {anchor: red_block, offset: [0, 0, 0.16], subtask: ["lift the red block", "raise the red block"]}
-  - {anchor: drawer, point: drawer_interior, offset: [-0.045, 0, 0.13], subtask: ["carry the block above the open drawer", "move the red block over the drawer"]}
-  - {anchor: drawer, point: drawer_interior, offset: [-0.045, 0, 0.035], gripper: open, subtask: ["lower the block into the drawer and release it", "drop the red block in the drawer"]}
+  - {anchor: red_bar, offset: [0, 0, 0.1], orient: world, subtask: ["move above the red bar", "hover over the red bar"]}
+  - {anchor: red_bar, gripper: close, subtask: ["grasp the red bar", "pick up the red bar"]}
+  - {anchor: red_bar, offset: [0, 0, 0.16], subtask: ["lift the red bar", "raise the red bar"]}
+  - {anchor: drawer, point: drawer_interior, offset: [-0.01, 0, 0.13], orient: world, subtask: ["carry the block above the open drawer", "move the red bar over the drawer"]}
+  - {anchor: drawer, point: drawer_interior, offset: [-0.01, 0, 0.03], orient: world, gripper: open, subtask: ["lower the block into the drawer and release it", "drop the red bar in the drawer"]}
   - {anchor: gripper, offset: [0, 0, 0.1], subtask: ["move the gripper up", "retreat upwards"]}
 success:
-  inside: {object: red_block, container: drawer}
+  inside: {object: red_bar, container: drawer}

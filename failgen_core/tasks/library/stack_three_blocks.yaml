@@ -4,7 +4,6 @@ description: Build a tower - the red block on the blue block, then the green blo
 randomisation: three blocks placed x 0.42-0.64 m, y -0.22-0.22 m, yaw +-0.5 rad.
 success_condition: red rests on blue and green rests on red, all released.
 order_matters: true
-min_separation_m: 0.1
 objects:
   - {name: blue_block, shape: box, size: [0.05, 0.05, 0.04], color: blue, description: blue block, mass: 0.3,
      place: {x: [0.45, 0.6], y: [-0.2, 0.2], yaw: [-0.5, 0.5]}}
