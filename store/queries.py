@@ -90,16 +90,39 @@ class Page:
     next_after: str | None  # pass as ``after_qa_id`` for the next page; None on the last page
 
 
+# The value expressions of a QA pair: the effective ones (current label when corrected) or the
+# generator's (what a QA without a current_label row shows, used by the facet decomposition).
+EFFECTIVE = {"label": EFF_LABEL, "failure_type": EFF_FAILURE_TYPE, "explanation": EFF_EXPLANATION,
+             "review_status": REVIEW_STATUS}
+GENERATOR = {"label": "q.label", "failure_type": "q.failure_type", "explanation": "q.explanation",
+             "review_status": "'unreviewed'"}
+
+
 @dataclass
 class SqlParts:
-    """FROM/WHERE of a filtered QA query with its parameters."""
+    """Joins and conditions of a filtered QA query over ``qa q`` (and ``current_label cl``)."""
 
     joins: list[str] = field(default_factory=list)
+    join_params: list[Any] = field(default_factory=list)
     where: list[str] = field(default_factory=list)
-    params: list[Any] = field(default_factory=list)
+    where_params: list[Any] = field(default_factory=list)
     split: tuple[str, int | None] | None = None  # (name, version) joined by the filter
     prediction_run: str | None = None  # run joined by the filter
-    uses_labels: bool = False  # a condition reads current_label (effective values, review status)
+
+    @property
+    def params(self) -> list[Any]:
+        """Parameters in placeholder order of ``{from_sql} {where_sql}``."""
+        return [*self.join_params, *self.where_params]
+
+    @property
+    def uses_labels(self) -> bool:
+        """Whether a condition reads current_label (effective values, review status)."""
+        return any("cl." in cond for cond in self.where)
+
+    @property
+    def joins_sql(self) -> str:
+        """The filter's joins (split assignment, prediction)."""
+        return " ".join(self.joins)
 
     @property
     def from_sql(self) -> str:
@@ -112,9 +135,14 @@ class SqlParts:
         return self.from_sql if self.uses_labels else " ".join(["FROM qa q", *self.joins])
 
     @property
+    def condition(self) -> str:
+        """All conditions joined with AND (``true`` when none)."""
+        return " AND ".join(f"({c})" for c in self.where) if self.where else "true"
+
+    @property
     def where_sql(self) -> str:
-        """``WHERE ...`` (or ``WHERE true``)."""
-        return "WHERE " + (" AND ".join(self.where) if self.where else "true")
+        """``WHERE ...``."""
+        return f"WHERE {self.condition}"
 
 
 def _choice(parts: SqlParts, expr: str, value: Choice) -> None:
@@ -125,7 +153,12 @@ def _choice(parts: SqlParts, expr: str, value: Choice) -> None:
         parts.where.append(f"{expr} = ?")
     else:
         parts.where.append(f"{expr} IN ({', '.join('?' for _ in values)})")
-    parts.params.extend(values)
+    parts.where_params.extend(values)
+
+
+def _condition(parts: SqlParts, sql: str, *params: Any) -> None:
+    parts.where.append(sql)
+    parts.where_params.extend(params)
 
 
 def escape_like(text: str) -> str:
@@ -143,49 +176,50 @@ def latest_split_version(cur: duckdb.DuckDBPyConnection, name: str) -> int | Non
     return None if row is None or row[0] is None else int(row[0])
 
 
-def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> SqlParts:
-    """Translate a :class:`QAFilter` into joins, conditions and parameters (in placeholder order)."""
+def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, values: dict[str, str] = EFFECTIVE) -> SqlParts:
+    """Translate a :class:`QAFilter` into joins, conditions and parameters.
+
+    Args:
+        cur: a cursor (to look up a split's latest version).
+        flt: the filter.
+        values: the expressions for label / failure type / explanation / review status:
+            :data:`EFFECTIVE` (the default) or :data:`GENERATOR`.
+    """
     parts = SqlParts()
     if flt.split is not None:
         version = flt.split_version if flt.split_version is not None else latest_split_version(cur, flt.split)
         parts.joins.append(
             "JOIN split_assignment sa ON sa.episode_id = q.episode_id AND sa.name = ? AND sa.version = ?"
         )
-        parts.params.extend([flt.split, version])
+        parts.join_params.extend([flt.split, version])
         parts.split = (flt.split, version)
     if flt.prediction_run is not None:
         parts.joins.append("JOIN prediction p ON p.qa_id = q.qa_id AND p.run_id = ?")
-        parts.params.append(flt.prediction_run)
+        parts.join_params.append(flt.prediction_run)
         parts.prediction_run = flt.prediction_run
     _choice(parts, "q.task", flt.task)
-    _choice(parts, EFF_FAILURE_TYPE, flt.failure_type)
+    _choice(parts, values["failure_type"], flt.failure_type)
     _choice(parts, "q.failure_mode", flt.failure_mode)
     if flt.keyframe is not None:
-        parts.where.append("q.failure_keyframe = ?")
-        parts.params.append(flt.keyframe)
+        _condition(parts, "q.failure_keyframe = ?", flt.keyframe)
     if flt.subtask is not None:
-        parts.where.append("q.subtask = ?")
-        parts.params.append(flt.subtask)
-    _choice(parts, EFF_LABEL, flt.label)
+        _condition(parts, "q.subtask = ?", flt.subtask)
+    _choice(parts, values["label"], flt.label)
     if flt.split is not None:
         _choice(parts, "sa.part", flt.split_part)
-    _choice(parts, REVIEW_STATUS, flt.review_status)
+    _choice(parts, values["review_status"], flt.review_status)
     if flt.correct is not None:
-        parts.where.append("p.correct = ?")
-        parts.params.append(flt.correct)
+        _condition(parts, "p.correct = ?", flt.correct)
     if flt.text:
-        parts.where.append(f"{EFF_EXPLANATION} ILIKE ? ESCAPE '\\'")
-        parts.params.append(f"%{escape_like(flt.text)}%")
+        _condition(parts, f"{values['explanation']} ILIKE ? ESCAPE '\\'", f"%{escape_like(flt.text)}%")
     if flt.finding_rule is not None:
-        parts.where.append(
-            "q.qa_id IN (SELECT qa_id FROM finding WHERE rule = ? "
-            "AND check_run = (SELECT max(check_run) FROM finding))"
+        _condition(
+            parts,
+            "q.qa_id IN (SELECT qa_id FROM finding WHERE rule = ? AND check_run = (SELECT max(check_run) FROM finding))",
+            flt.finding_rule,
         )
-        parts.params.append(flt.finding_rule)
     if flt.episode_id is not None:
-        parts.where.append("q.episode_id = ?")
-        parts.params.append(flt.episode_id)
-    parts.uses_labels = any("cl." in cond for cond in parts.where)
+        _condition(parts, "q.episode_id = ?", flt.episode_id)
     return parts
 
 
@@ -300,76 +334,80 @@ def _page_rows(cur: duckdb.DuckDBPyConnection, parts: SqlParts, ids: list[str]) 
     return rows
 
 
-FACET_DIMENSIONS = {
-    "task": "q.task",
-    "failure_type": EFF_FAILURE_TYPE,
-    "failure_mode": "q.failure_mode",
-    "keyframe": "q.failure_keyframe",
-    "label": EFF_LABEL,
-    "review_status": REVIEW_STATUS,
-}
+FACET_DIMENSIONS = ("task", "failure_type", "failure_mode", "keyframe", "label", "review_status")
+
+
+def _facet_columns(values: dict[str, str], parts: SqlParts) -> str:
+    cols = {
+        "task": "q.task",
+        "failure_type": values["failure_type"],
+        "failure_mode": "q.failure_mode",
+        "keyframe": "q.failure_keyframe",
+        "label": values["label"],
+        "review_status": values["review_status"],
+        "split_part": "sa.part" if parts.split is not None else "NULL::VARCHAR",
+        "correct": "p.correct" if parts.prediction_run is not None else "NULL::BOOLEAN",
+    }
+    return ", ".join(f"{expr} AS {name}" for name, expr in cols.items())
 
 
 def facets(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> dict[str, Any]:
     """Counts of the QA pairs matching ``flt`` per value of each dimension.
 
+    The counts are computed without joining every QA pair to current_label: the generator's
+    values of all matching pairs, minus the generator's values of the pairs that have a
+    current_label row, plus those pairs' effective values (one scan of qa, one join of the
+    reviewed pairs).
+
     Returns:
         ``{"total": n, "task": {..}, "failure_type": {..}, "failure_mode": {..}, "keyframe": {..},
         "label": {..}, "review_status": {..}, "split": {name: {part: n}}, "correct": {..}}``.
-        ``split`` covers the filter's split, or else the latest version of every split;
-        ``correct`` (``{"correct", "incorrect", "unscored"}``) is filled only with a prediction run.
+        ``split`` is filled only when the filter names a split (its parts under the filter);
+        ``correct`` (``{"correct", "incorrect", "unscored"}``) only when it names a prediction run.
     """
-    parts = build_filter(cur, flt)
-    dims = list(FACET_DIMENSIONS)
-    select = ", ".join(f"{expr} AS {name}" for name, expr in FACET_DIMENSIONS.items())
-    correct_expr = "NULL::BOOLEAN"
-    if flt.prediction_run is not None:
-        correct_expr = "p.correct"
-    sets = ", ".join(f"({d})" for d in [*dims, "correct"])
-    sql = (
-        f"WITH f AS (SELECT q.episode_id, {select}, {correct_expr} AS correct {parts.from_sql} {parts.where_sql}) "
-        f"SELECT {', '.join(f'GROUPING({d}) = 0 AS g_{d}' for d in [*dims, 'correct'])}, "
-        f"{', '.join([*dims, 'correct'])}, count(*) AS n FROM f GROUP BY GROUPING SETS ({sets}, ())"
-    )
-    cur.execute(sql, parts.params)
-    out: dict[str, Any] = {d: {} for d in dims}
-    out["correct"] = {}
-    out["total"] = 0
-    ndim = len(dims) + 1
+    gen = build_filter(cur, flt, values=GENERATOR)
+    eff = build_filter(cur, flt, values=EFFECTIVE)
+    dims = [*FACET_DIMENSIONS, "split_part", "correct"]
+    sql = f"""
+WITH reviewed AS MATERIALIZED (
+  SELECT {gen.condition} AS m_gen, {eff.condition} AS m_eff,
+    {_facet_columns(GENERATOR, gen)},
+    {", ".join(f"{expr} AS e_{name}" for name, expr in
+               (("failure_type", EFF_FAILURE_TYPE), ("label", EFF_LABEL), ("review_status", REVIEW_STATUS)))}
+  FROM current_label cl JOIN qa q ON q.qa_id = cl.qa_id {gen.joins_sql}
+),
+weighted AS (
+  SELECT 1 AS w, {_facet_columns(GENERATOR, gen)} FROM qa q {gen.joins_sql} WHERE {gen.condition}
+  UNION ALL
+  SELECT -1, {", ".join(dims)} FROM reviewed WHERE m_gen
+  UNION ALL
+  SELECT 1, task, e_failure_type, failure_mode, keyframe, e_label, e_review_status, split_part, correct
+  FROM reviewed WHERE m_eff
+)
+SELECT {", ".join(f"GROUPING({d}) = 0" for d in dims)}, {", ".join(dims)}, sum(w)::BIGINT AS n
+FROM weighted GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in dims)}, ())"""
+    params = [*gen.where_params, *eff.where_params, *gen.join_params, *gen.join_params, *gen.where_params]
+    cur.execute(sql, params)
+    out: dict[str, Any] = {d: {} for d in FACET_DIMENSIONS}
+    out.update(total=0, split={}, correct={})
+    ndim = len(dims)
     for row in cur.fetchall():
-        flags, values, n = row[:ndim], row[ndim : 2 * ndim], row[-1]
-        if not any(flags):
-            out["total"] = int(n)
+        flags, values, n = row[:ndim], row[ndim : 2 * ndim], int(row[-1])
+        if True not in flags:
+            out["total"] = n
             continue
         i = flags.index(True)
-        if i < len(dims):
-            out[dims[i]][values[i]] = int(n)
-        elif flt.prediction_run is not None:
-            key = {True: "correct", False: "incorrect", None: "unscored"}[values[i]]
-            out["correct"][key] = int(n)
-    out["split"] = _split_facet(cur, flt, parts)
+        if n == 0:
+            continue  # every pair of this value was relabelled to another one
+        if dims[i] == "split_part":
+            if flt.split is not None:
+                out["split"].setdefault(flt.split, {})[values[i]] = n
+        elif dims[i] == "correct":
+            if flt.prediction_run is not None:
+                out["correct"][{True: "correct", False: "incorrect", None: "unscored"}[values[i]]] = n
+        else:
+            out[dims[i]][values[i]] = n
     return out
-
-
-def _split_facet(cur: duckdb.DuckDBPyConnection, flt: QAFilter, parts: SqlParts) -> dict[str, dict[str, int]]:
-    if flt.split is not None:
-        sql = f"SELECT sa.name, sa.part, count(*) {parts.from_sql} {parts.where_sql} GROUP BY ALL"
-        rows = cur.execute(sql, parts.params).fetchall()
-    else:
-        has_splits = cur.execute("SELECT count(*) FROM (SELECT 1 FROM split_assignment LIMIT 1)").fetchone()
-        if not has_splits or not has_splits[0]:
-            return {}
-        sql = (
-            f"WITH latest AS (SELECT name, max(version) AS version FROM split_assignment GROUP BY name), "
-            f"f AS (SELECT q.episode_id {parts.from_sql} {parts.where_sql}) "
-            "SELECT sa.name, sa.part, count(*) FROM f JOIN split_assignment sa ON sa.episode_id = f.episode_id "
-            "JOIN latest USING (name, version) GROUP BY ALL"
-        )
-        rows = cur.execute(sql, parts.params).fetchall()
-    result: dict[str, dict[str, int]] = {}
-    for name, part, n in rows:
-        result.setdefault(name, {})[part] = int(n)
-    return result
 
 
 def _counts(cur: duckdb.DuckDBPyConnection, sql: str) -> dict[Any, int]:

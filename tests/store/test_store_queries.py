@@ -130,7 +130,10 @@ def test_split_filters_use_the_latest_version(curated: Store) -> None:
     assert _all(curated, QAFilter(split="no-such-split")) == []
     facets = curated.facets(QAFilter(split="main"))
     assert sum(facets["split"]["main"].values()) == len(qa)
-    assert curated.facets()["split"]["main"]["test"] == len(rows)
+    assert curated.facets(QAFilter(split="main", task=rows[0]["task"]))["split"]["main"]["test"] == len(
+        [r for r in rows if r["task"] == rows[0]["task"]]
+    )
+    assert curated.facets()["split"] == {}  # part counts need a split in the filter
     stats = curated.stats()
     assert stats["by_split"]["main"]["test"] == len(rows)
     assert sum(stats["episodes_by_split"]["main"].values()) == len(episodes)
@@ -235,3 +238,90 @@ def test_store_path_defaults(tmp_path: Path) -> None:
     from store import default_store_path
 
     assert default_store_path(tmp_path) == tmp_path / "store.duckdb"
+
+
+def _effective_rows(st: Store) -> list[dict[str, Any]]:
+    """Every QA pair with its effective values, computed in Python from the shards and current_label."""
+    episodes = {r["episode_id"]: r for r in _shard_rows(st, "episodes.parquet")}
+    with st.cursor() as cur:
+        labels = {r[0]: r[1:] for r in cur.execute(
+            "SELECT qa_id, label, failure_type, explanation, status FROM current_label").fetchall()}
+        parts = dict(cur.execute("SELECT episode_id, part FROM split_assignment WHERE version = 2").fetchall())
+        correct = dict(cur.execute("SELECT qa_id, correct FROM prediction WHERE run_id = 'run1'").fetchall())
+    out = []
+    for r in _shard_rows(st, "qa.parquet"):
+        label, ftype, expl, status = labels.get(r["qa_id"], (None, None, None, "unreviewed"))
+        corrected = status == "corrected"
+        out.append({
+            **r,
+            "label": label if corrected else r["label"],
+            "failure_type": ftype if corrected else r["failure_type"],
+            "explanation": expl if corrected else r["explanation"],
+            "review_status": status,
+            "keyframe": episodes[r["episode_id"]]["failure_keyframe"],
+            "split_part": parts.get(r["episode_id"]),
+            "correct": correct.get(r["qa_id"], "missing"),
+        })
+    return out
+
+
+@pytest.mark.parametrize(
+    "flt, keep",
+    [
+        (QAFilter(), lambda r: True),
+        (QAFilter(label="no"), lambda r: r["label"] == "no"),
+        (QAFilter(failure_type="slip"), lambda r: r["failure_type"] == "slip"),
+        (QAFilter(review_status="corrected"), lambda r: r["review_status"] == "corrected"),
+        (QAFilter(review_status=("unreviewed", "accepted")), lambda r: r["review_status"] in ("unreviewed", "accepted")),
+        (QAFilter(text="corrected"), lambda r: "corrected" in r["explanation"].lower()),
+        (QAFilter(failure_mode="rotation", label="yes"), lambda r: r["failure_mode"] == "rotation" and r["label"] == "yes"),
+        (QAFilter(split="main", split_part=("val", "test")), lambda r: r["split_part"] in ("val", "test")),
+        (QAFilter(prediction_run="run1", label="no"), lambda r: r["correct"] != "missing" and r["label"] == "no"),
+    ],
+)
+def test_facets_equal_brute_force(curated: Store, flt: QAFilter, keep: Any) -> None:
+    rows = [r for r in _effective_rows(curated) if keep(r)]
+    facets = curated.facets(flt)
+    assert facets["total"] == len(rows)
+    for dim in ("task", "failure_type", "failure_mode", "keyframe", "label", "review_status"):
+        assert facets[dim] == dict(Counter(r[dim] for r in rows)), dim
+    if flt.split is not None:
+        assert facets["split"] == {"main": dict(Counter(r["split_part"] for r in rows))}
+    if flt.prediction_run is not None:
+        names = {True: "correct", False: "incorrect"}
+        assert facets["correct"] == dict(Counter(names[r["correct"]] for r in rows))
+    page_ids = [r["qa_id"] for r in _all(curated, flt, limit=17)]
+    assert page_ids == sorted(r["qa_id"] for r in rows)
+
+
+def test_windowed_pages_equal_brute_force(curated: Store, monkeypatch: pytest.MonkeyPatch) -> None:
+    from store import queries
+
+    monkeypatch.setattr(queries, "FIRST_WINDOW_ROWS", 3)  # 240 rows: pages now span many windows
+    rows = _effective_rows(curated)
+    for flt, keep in [
+        (QAFilter(), lambda r: True),
+        (QAFilter(failure_type="slip", review_status="corrected"), lambda r: r["failure_type"] == "slip"
+         and r["review_status"] == "corrected"),
+        (QAFilter(task="no-such-task"), lambda r: False),
+        (QAFilter(split="main", split_part="train", label="no"), lambda r: r["split_part"] == "train"
+         and r["label"] == "no"),
+    ]:
+        expected = sorted(r["qa_id"] for r in rows if keep(r))
+        for limit in (1, 5, 50):
+            assert [r["qa_id"] for r in _all(curated, flt, limit=limit)] == expected, (flt, limit)
+    # A cursor that is not a hex id still pages correctly (one unbounded window).
+    after = curated.page(QAFilter(), after_qa_id="8~not-hex", limit=500).rows
+    assert [r["qa_id"] for r in after] == sorted(r["qa_id"] for r in rows if r["qa_id"] > "8~not-hex")
+
+
+def test_windows_tile_the_key_range() -> None:
+    from store.queries import _windows
+
+    bounds = _windows("0123456789abcdef", 1_000_000)
+    assert bounds[0][0] == "0123456789abcdef" and bounds[-1][1] is None
+    for (_, upper), (lower, _) in zip(bounds, bounds[1:], strict=False):
+        assert upper == lower
+    assert all(lo < hi for lo, hi in bounds if lo is not None and hi is not None)
+    assert _windows(None, 10) == [(None, None)]
+    assert _windows("zz", 10**7) == [("zz", None)]
