@@ -194,3 +194,11 @@ def test_cli_review_verbs(store: Store, dataset: Dataset, capsys) -> None:
     assert f"{n:,} changed" in capsys.readouterr().err
     assert main(["review", "edit", root, qa_id, "--base-revision", "2", "--explanation", "x" * 2001]) == 2
     assert "limit is 2,000" in capsys.readouterr().err
+
+
+def test_matching_ids_with_a_split_and_a_label_filter(store: Store, dataset: Dataset) -> None:
+    from annotations.splits import create_split
+
+    create_split(store, "s", heldout_tasks=["open_drawer"])
+    ids = matching_ids(store, QAFilter(split="s", split_part="test", label="yes"))
+    assert ids == sorted(q.qa_id for q in dataset.qa if q.task == "open_drawer" and q.label == "yes")

@@ -13,7 +13,7 @@ from curation_factory import make_dataset
 from annotations.splits import SplitError, assign_part, create_split, get_split, group_key, parse_split_ref
 from explorer.cli import main
 from failgen_core.ids import split_bucket
-from store import Store
+from store import QAFilter, Store
 
 
 def test_sql_bucket_equals_the_python_split_bucket() -> None:
@@ -86,8 +86,9 @@ def test_splits_are_versioned_with_params_and_counts(big_store) -> None:
     third = create_split(store, "main", val_percent=20, seed=5)
     assert _assignment(store, "main", third.version) == _assignment(store, "main", 2)
     # The store's browse filter sees the split.
-    facets = store.facets()
+    facets = store.facets(QAFilter(split="main"))
     assert sum(facets["split"]["main"].values()) == len(ds.qa)
+    assert store.stats()["by_split"]["main"] == facets["split"]["main"]
 
 
 def test_bad_split_requests_are_refused(big_store) -> None:
