@@ -13,7 +13,8 @@ Formats (files under the output folder ``DIR``; ``<part>`` is ``train``, ``val``
 * ``hf``: a Hugging Face datasets folder: ``data/<split>-00000-of-00001.parquet`` with the grid
   embedded in an ``Image`` feature (``{"bytes", "path"}``) and a ``README.md`` whose YAML header
   declares the splits and features, so ``datasets.load_dataset(DIR)`` loads it offline. The
-  ``val`` part is named ``validation`` there, as HF trainers expect.
+  ``val`` part is named ``validation`` there, as HF trainers expect; an empty part is left out
+  (``datasets`` cannot read an empty split file).
 
 For ``llava``, ``vqa`` and ``parquet`` the grids are hard-linked under ``DIR`` at their dataset
 path (copied when linking fails; ``images="copy"`` always copies; ``images="none"`` writes no
@@ -227,8 +228,9 @@ def _write_hf(store: Any, tables: dict[str, pa.Table], out: Path) -> dict[str, s
     (out / "data").mkdir()
     files: dict[str, str] = {}
     features: dict[str, Any] = {}
-    split_infos = []
     for part, table in tables.items():
+        if table.num_rows == 0:
+            continue  # datasets cannot read an empty split file; the manifest still counts it
         name = HF_SPLIT_NAMES[part]
         paths = table.column("image").to_pylist()
         data = _read_images(store, sorted(set(paths)))
@@ -243,13 +245,13 @@ def _write_hf(store: Any, tables: dict[str, pa.Table], out: Path) -> dict[str, s
         rel = f"data/{name}-00000-of-00001.parquet"
         pq.write_table(hf, out / rel, compression="zstd", row_group_size=100)
         files[name] = rel
-        split_infos.append((name, hf.num_rows))
-    _write_hf_readme(out / "README.md", files, features, split_infos)
+    if not files:
+        raise ExportError("the selection is empty: a Hugging Face folder needs at least one row")
+    _write_hf_readme(out / "README.md", files, features)
     return files
 
 
-def _write_hf_readme(path: Path, files: dict[str, str], features: dict[str, Any],
-                     splits: list[tuple[str, int]]) -> None:
+def _write_hf_readme(path: Path, files: dict[str, str], features: dict[str, Any]) -> None:
     lines = ["---", "configs:", "- config_name: default", "  data_files:"]
     for name, rel in files.items():
         lines += [f"  - split: {name}", f"    path: {rel}"]
@@ -257,9 +259,6 @@ def _write_hf_readme(path: Path, files: dict[str, str], features: dict[str, Any]
     for fname, feat in features.items():
         dtype = "image" if feat["_type"] == "Image" else feat["dtype"]
         lines += [f"  - name: {fname}", f"    dtype: {dtype}"]
-    lines += ["  splits:"]
-    for name, n in splits:
-        lines += [f"  - name: {name}", f"    num_examples: {n}"]
     lines += ["---", "", "# FailAtlas export", "",
               "Robot-manipulation failure QA pairs (AHA-style), exported by `failatlas export --format hf`.",
               "Each row is one sub-task: a grid image (rows = cameras, columns = frames), a question, the",

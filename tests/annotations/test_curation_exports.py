@@ -205,3 +205,19 @@ def test_path_resolver_agrees_with_the_store_and_refuses_escapes(store: Store, d
     some = next(q.grid_path for q in dataset.qa if q.task == "pick_cube")
     via_link = "grids/inside/" + some.split("/", 2)[2]
     assert resolve(via_link) == store.resolve_path(via_link)
+
+
+def test_hf_export_leaves_out_empty_splits(store: Store, dataset: Dataset, tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("HF_DATASETS_OFFLINE", "1")
+    monkeypatch.setenv("HF_HOME", str(tmp_path / "hf_home"))
+    import datasets
+
+    create_split(store, "noheld", val_percent=30)  # no held-out task: test is empty
+    result = export(store, ExportOptions(format="hf", split="noheld"), tmp_path / "hf")
+    assert result.manifest["counts"]["per_split"]["test"] == 0
+    ds = datasets.load_dataset(str(tmp_path / "hf"))
+    assert set(ds) == {"train", "validation"} and len(ds["train"]) + len(ds["validation"]) == len(dataset.qa)
+    with pytest.raises(ExportError, match="selection is empty"):
+        export(store, ExportOptions(format="hf", split="noheld:test"), tmp_path / "empty")
+    assert not (tmp_path / "empty").exists()
