@@ -352,7 +352,8 @@ def run_episode(
     perturbed = injection.perturbed_keyframes() if injection is not None else set()
     keyframes: list[dict[str, Any]] = []
     grasped: list[str | None] = []
-    previous: Target | None = None
+    start_pos, start_quat = world.ee_pose()
+    previous: Target | None = Target(start_pos, start_quat, "none")  # "keyframe -1": the start pose
     for k, planned in enumerate(plan):
         rec.active_keyframe = k
         start_step = world.step_count + 1

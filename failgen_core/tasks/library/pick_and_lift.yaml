@@ -6,13 +6,13 @@ success_condition: the red bar's centre is at least 10 cm above its start.
 objects:
   - name: red_bar
     shape: box
-    size: [0.09, 0.035, 0.035]
+    size: [0.11, 0.035, 0.035]
     color: red
     description: red bar
     place: {x: [0.45, 0.62], y: [-0.18, 0.18], yaw: [-1.5, 1.5]}
   - name: blue_bar
     shape: box
-    size: [0.09, 0.035, 0.035]
+    size: [0.11, 0.035, 0.035]
     color: blue
     description: blue bar
     distractor: true

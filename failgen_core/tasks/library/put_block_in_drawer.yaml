@@ -5,7 +5,7 @@ randomisation: cabinet x 0.68-0.72 m, y 0.1-0.16 m, yaw +-0.1 rad; red bar and a
 success_condition: the red bar lies inside the drawer, released.
 order_matters: true
 objects:
-  - {name: red_bar, shape: box, size: [0.09, 0.035, 0.035], color: red, description: red bar,
+  - {name: red_bar, shape: box, size: [0.11, 0.035, 0.035], color: red, description: red bar,
      place: {x: [0.42, 0.55], y: [-0.25, -0.1], yaw: [-1.5, 1.5]}}
   - {name: red_cylinder, shape: cylinder, size: [0.02, 0.045], color: red, description: red cylinder, distractor: true,
      place: {x: [0.42, 0.55], y: [-0.25, -0.05]}}

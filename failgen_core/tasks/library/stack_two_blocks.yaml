@@ -5,7 +5,7 @@ randomisation: both blocks and a look-alike green cylinder placed x 0.42-0.64 m,
 success_condition: the green bar rests on the yellow block's top face, released.
 order_matters: true
 objects:
-  - {name: green_bar, shape: box, size: [0.09, 0.035, 0.035], color: green, description: green bar,
+  - {name: green_bar, shape: box, size: [0.11, 0.035, 0.035], color: green, description: green bar,
      place: {x: [0.42, 0.64], y: [-0.22, 0.22], yaw: [-1.5, 1.5]}}
   - {name: yellow_block, shape: box, size: [0.05, 0.05, 0.04], color: yellow, description: yellow block, mass: 0.3,
      place: {x: [0.42, 0.64], y: [-0.22, 0.22], yaw: [-0.6, 0.6]}}

@@ -1,0 +1,118 @@
+"""``failatlas generate`` and ``failatlas sweep``: the FailGen pipeline from the command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from explorer.commands.errors import fail
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``generate`` and ``sweep`` verbs."""
+    p = sub.add_parser("generate", help="generate a failure dataset folder (DESIGN.md section 3)")
+    p.add_argument("--out", required=True, type=Path, help="dataset folder to write (resumable)")
+    p.add_argument("--tasks", default="all", help="comma-separated task names (or YAML paths), or 'all'")
+    p.add_argument("--types", default="all", help="comma-separated failure types, or 'all'")
+    p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per task (default 3)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--image-size", type=int, default=256, help="square image size in pixels (default 256)")
+    p.add_argument("--cameras", default="front,overhead,wrist", help="grid rows, top to bottom")
+    p.add_argument("--templates", default=None, help="answer template YAML (default: the packaged set)")
+    p.add_argument("--failures", default=None, help="folder of failure configs <task>.yaml (default: packaged)")
+    p.add_argument("--renderer", default="tiny", choices=("tiny", "egl"), help="tiny (CPU) or egl (GPU)")
+    p.add_argument("--shard-index", type=int, default=0, help="this array job's index (0-based)")
+    p.add_argument("--num-shards", type=int, default=1, help="number of array jobs sharing the plan")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=cmd_generate)
+
+    s = sub.add_parser("sweep", help="try every failure type at every keyframe and report break rates")
+    s.add_argument("--task", required=True, help="task name or YAML path")
+    s.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 (default 3)")
+    s.add_argument("--out", required=True, type=Path, help="dataset folder; writes sweeps/<task>.json")
+    s.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    s.add_argument("--min-break-rate", type=float, default=0.34,
+                   help="--write-config keeps (type, keyframe) that broke at least this often (default 0.34)")
+    s.add_argument("--write-config", nargs="?", const="", default=None, metavar="PATH",
+                   help="also write a failure config of what breaks (default ROOT/failures/<task>.yaml)")
+    s.set_defaults(func=cmd_sweep)
+
+
+def _split(value: str) -> list[str]:
+    return [v.strip() for v in value.split(",") if v.strip()]
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    """Generate (or resume) a dataset folder."""
+    from tqdm import tqdm
+
+    from failgen_core.failures.types import FAILURE_TYPES
+    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.sim.camera import CAMERAS
+    from failgen_core.tasks.library import select_tasks
+    from failgen_core.tasks.schema import TaskFileError
+
+    try:
+        tasks = select_tasks(args.tasks)
+    except TaskFileError as exc:
+        return fail(str(exc))
+    types = list(FAILURE_TYPES) if args.types.strip() == "all" else _split(args.types)
+    unknown = [t for t in types if t not in FAILURE_TYPES]
+    if unknown:
+        return fail(f"--types: unknown failure type(s) {', '.join(unknown)}; known: {', '.join(FAILURE_TYPES)}")
+    cameras = _split(args.cameras)
+    bad = [c for c in cameras if c not in CAMERAS]
+    if bad or not cameras or len(set(cameras)) != len(cameras):
+        return fail(f"--cameras: expected distinct names from {', '.join(CAMERAS)}, got {args.cameras!r}")
+    if args.seeds < 1 or args.workers < 1 or not 16 <= args.image_size <= 1024:
+        return fail("--seeds and --workers must be >= 1 and --image-size within 16..1024")
+    if args.num_shards < 1 or not 0 <= args.shard_index < args.num_shards:
+        return fail(f"--shard-index must be within 0..{args.num_shards - 1}")
+    names = [a for a in _split(args.tasks)] if args.tasks.strip() != "all" else [t.name for t in tasks]
+    options = GenerationOptions(
+        root=args.out.resolve(), tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
+        image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=args.renderer,
+        workers=args.workers, shard_index=args.shard_index, num_shards=args.num_shards,
+    )
+    bar = tqdm(desc="generate", unit="shard", file=sys.stderr, disable=True if args.json else None)
+
+    def progress(result, run) -> None:  # noqa: ANN001
+        if bar.total is None:
+            bar.total = run.shards_planned - run.shards_skipped
+        bar.update(1)
+        rate = run.kept / run.seconds if run.seconds else 0.0
+        bar.set_postfix(kept=run.kept, discarded=run.discarded, errors=run.errored, eps=f"{rate:.2f}/s")
+
+    try:
+        run = run_generation(options, progress=progress)
+    except (TaskFileError, ValueError) as exc:
+        bar.close()
+        return fail(str(exc))
+    bar.close()
+    if args.json:
+        print(json.dumps({"kept": run.kept, "discarded": run.discarded, "errors": run.errored,
+                          "shards_done": run.shards_done, "shards_skipped": run.shards_skipped,
+                          "shards_failed": run.shards_failed, "kept_by_type": dict(run.kept_by_type),
+                          "seconds": round(run.seconds, 2), "failed_shards": run.failed_shards}, indent=2))
+    for line in run.failed_shards:
+        print(f"failed shard {line}", file=sys.stderr)
+    print(run.line(), file=sys.stderr if args.json else sys.stdout)
+    return 1 if run.shards_failed else 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Try every failure type at every keyframe and write break rates."""
+    from failgen_core.sweep import run_sweep
+    from failgen_core.tasks.schema import TaskFileError
+
+    if args.seeds < 1 or args.workers < 1:
+        return fail("--seeds and --workers must be >= 1")
+    try:
+        result = run_sweep(args.task, seeds=args.seeds, root=args.out.resolve(), workers=args.workers,
+                           write_config=args.write_config, min_break_rate=args.min_break_rate)
+    except (TaskFileError, ValueError) as exc:
+        return fail(str(exc))
+    print(result.line())
+    return 0

@@ -1,0 +1,300 @@
+"""Failure configs (YAML, validated): which failure types may be injected where, with which ranges.
+
+A config lists entries; each entry names a failure type, where it may be injected and its
+parameter ranges. Generation enumerates every listed variant (a keyframe, a swapped pair or an
+alternative object) for every seed; the only randomness is the sampled parameter, drawn from a
+generator seeded by (task, seed, variant), so a plan always yields the same episodes.
+
+Example::
+
+    task: pick_and_lift
+    failures:
+      - {type: grasp, keyframes: [1]}
+      - {type: slip, keyframes: [2], fail_after: [5, 30]}
+      - {type: translation_x, keyframes: [0, 1], range_m: [0.03, 0.1]}
+      - {type: rotation_z, keyframes: [1], range_rad: [0.4, 1.4]}
+      - {type: no_rotation, keyframes: [1]}
+      - {type: wrong_sequence, pairs: [[1, 2]]}
+      - {type: wrong_object, original: red_bar, alternatives: [blue_bar]}
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from failgen_core.failures.types import AXES, FAILURE_MODES, FAILURE_TYPES
+from failgen_core.tasks.schema import TaskFileError, TaskSpec, format_validation_error, load_yaml_file
+
+LIBRARY_DIR = Path(__file__).with_name("library")
+DEFAULT_FAIL_AFTER = (5, 30)  # slip: sim steps after the keyframe starts
+DEFAULT_RANGE_M = (0.04, 0.1)  # translation magnitude, sign random
+DEFAULT_RANGE_RAD = (0.5, 1.57)  # rotation magnitude, sign random
+
+
+class FailureEntry(BaseModel):
+    """One failure type and where / how it may be injected."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    type: str
+    keyframes: list[int] = Field(default_factory=list)  # injection keyframes (wrong_object: re-anchored)
+    fail_after: tuple[int, int] = DEFAULT_FAIL_AFTER  # slip: step range
+    range_m: tuple[float, float] = DEFAULT_RANGE_M  # translation: magnitude range (m)
+    range_rad: tuple[float, float] = DEFAULT_RANGE_RAD  # rotation: magnitude range (rad)
+    pairs: list[tuple[int, int]] = Field(default_factory=list)  # wrong_sequence: swapped keyframes
+    original: str | None = None  # wrong_object: the object the task uses
+    alternatives: list[str] = Field(default_factory=list)  # wrong_object: look-alikes to use instead
+
+    @field_validator("type")
+    @classmethod
+    def _known(cls, v: str) -> str:
+        if v not in FAILURE_TYPES:
+            raise ValueError(f"unknown failure type {v!r}; expected one of {', '.join(FAILURE_TYPES)}")
+        return v
+
+    @field_validator("fail_after", "range_m", "range_rad")
+    @classmethod
+    def _ordered(cls, v: tuple[float, float]) -> tuple[float, float]:
+        if v[0] < 0 or v[1] < v[0]:
+            raise ValueError(f"expected 0 <= low <= high, got {list(v)}")
+        return v
+
+    @model_validator(mode="after")
+    def _shape(self) -> FailureEntry:
+        if self.type == "wrong_sequence":
+            if not self.pairs:
+                raise ValueError("wrong_sequence needs 'pairs' (a list of [a, b] with a < b)")
+            for a, b in self.pairs:
+                if not a < b:
+                    raise ValueError(f"wrong_sequence pair [{a}, {b}]: expected a < b")
+        elif self.type == "wrong_object":
+            if self.original is None or not self.alternatives:
+                raise ValueError("wrong_object needs 'original' and a non-empty 'alternatives' list")
+        elif not self.keyframes:
+            raise ValueError(f"{self.type} needs a non-empty 'keyframes' list")
+        return self
+
+
+class FailureConfig(BaseModel):
+    """The failure config of one task."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    task: str
+    failures: list[FailureEntry]
+
+
+@dataclass(frozen=True)
+class FailureVariant:
+    """One enumerated injection site: a type at a keyframe, a swapped pair or an alternative."""
+
+    failure_type: str
+    keyframe: int  # the keyframe where the failure is (wrong_sequence: a; wrong_object: first re-anchored)
+    entry: FailureEntry
+    pair: tuple[int, int] | None = None
+    alternative: str | None = None
+
+    @property
+    def mode(self) -> str:
+        """The AHA failure mode of this variant's type."""
+        return FAILURE_MODES[self.failure_type]
+
+    def key(self) -> dict[str, Any]:
+        """The planned spec (JSON-able): what identifies this variant."""
+        out: dict[str, Any] = {"type": self.failure_type, "keyframe": self.keyframe}
+        if self.pair is not None:
+            out["pair"] = list(self.pair)
+        if self.alternative is not None:
+            out["alternative"] = self.alternative
+            out["original"] = self.entry.original
+        if self.failure_type == "slip":
+            out["fail_after"] = list(self.entry.fail_after)
+        if self.failure_type.startswith("translation"):
+            out["range_m"] = list(self.entry.range_m)
+        if self.failure_type.startswith("rotation"):
+            out["range_rad"] = list(self.entry.range_rad)
+        return out
+
+
+def _anchored_on(task: TaskSpec, name: str) -> list[int]:
+    return [i for i, kf in enumerate(task.keyframes) if kf.anchor == name]
+
+
+def validate_against_task(config: FailureConfig, task: TaskSpec, path: Path) -> None:
+    """Check keyframe indices, pairs and object names against the task.
+
+    Raises:
+        TaskFileError: naming the file and the key path.
+    """
+    k_count = len(task.keyframes)
+    if config.task != task.name:
+        raise TaskFileError(f"{path}: task: expected {task.name!r}, got {config.task!r}")
+    for i, entry in enumerate(config.failures):
+        where = f"{path}: failures[{i}]"
+        for j, k in enumerate(entry.keyframes):
+            if not 0 <= k < k_count:
+                raise TaskFileError(f"{where}.keyframes[{j}]: keyframe {k} out of range 0..{k_count - 1}")
+            if entry.type == "grasp" and task.keyframes[k].gripper != "close":
+                raise TaskFileError(f"{where}.keyframes[{j}]: grasp needs a keyframe that closes the gripper")
+        for j, (a, b) in enumerate(entry.pairs):
+            if not (0 <= a < k_count and 0 <= b < k_count):
+                raise TaskFileError(f"{where}.pairs[{j}]: keyframes out of range 0..{k_count - 1}")
+        if entry.type == "wrong_object":
+            names = task.body_names
+            if entry.original not in names:
+                raise TaskFileError(f"{where}.original: unknown body {entry.original!r}")
+            for j, alt in enumerate(entry.alternatives):
+                if alt not in names or alt == entry.original:
+                    raise TaskFileError(f"{where}.alternatives[{j}]: expected another body of the task, got {alt!r}")
+            if not entry.keyframes and not _anchored_on(task, entry.original):
+                raise TaskFileError(f"{where}.original: no keyframe is anchored on {entry.original!r}")
+
+
+def load_failure_config(path: str | Path, task: TaskSpec) -> FailureConfig:
+    """Load and validate a failure config for ``task``.
+
+    Raises:
+        TaskFileError: naming the file, the key path and what was expected.
+    """
+    path = Path(path)
+    data = load_yaml_file(path)
+    if not isinstance(data, dict):
+        raise TaskFileError(f"{path}: <root>: expected a mapping with 'task' and 'failures'")
+    try:
+        config = FailureConfig.model_validate(data)
+    except ValidationError as exc:
+        raise TaskFileError(format_validation_error(path, exc)) from None
+    validate_against_task(config, task, path)
+    return config
+
+
+def config_path_for(task_name: str, directory: Path = LIBRARY_DIR) -> Path:
+    """Where the packaged failure config of a task lives."""
+    return directory / f"{task_name}.yaml"
+
+
+def failure_config_for(task: TaskSpec, directory: Path | None = None) -> FailureConfig:
+    """The task's failure config from ``directory`` (default: the packaged library), else the full default."""
+    path = config_path_for(task.name, directory or LIBRARY_DIR)
+    if path.exists():
+        return load_failure_config(path, task)
+    return default_config(task)
+
+
+def _held_keyframes(task: TaskSpec) -> list[int]:
+    """Keyframes whose motion runs while the gripper holds what it closed on."""
+    graspable = {o.name for o in task.objects} | {f.name for f in task.fixtures if f.kind in ("drawer", "lidbox")}
+    held, holding = [], False
+    for k, kf in enumerate(task.keyframes):
+        if holding:
+            held.append(k)
+        if kf.gripper == "close":
+            holding = kf.anchor in graspable
+        elif kf.gripper == "open":
+            holding = False
+    return held
+
+
+def default_config(task: TaskSpec) -> FailureConfig:
+    """Every type at every keyframe where it applies: what the sweeper tries."""
+    ks = list(range(len(task.keyframes)))
+    close = [k for k, kf in enumerate(task.keyframes) if kf.gripper == "close"]
+    entries: list[dict[str, Any]] = []
+    if close:
+        entries.append({"type": "grasp", "keyframes": close})
+    held = _held_keyframes(task)
+    if held:
+        entries.append({"type": "slip", "keyframes": held})
+    for axis in AXES:
+        entries.append({"type": f"translation_{axis}", "keyframes": ks})
+    for axis in AXES:
+        entries.append({"type": f"rotation_{axis}", "keyframes": ks})
+    if len(ks) > 1:
+        entries.append({"type": "no_rotation", "keyframes": ks[1:]})  # k = 0 has no previous keyframe
+    if len(ks) > 1:
+        entries.append({"type": "wrong_sequence", "pairs": [[k, k + 1] for k in ks[:-1]]})
+    kinds = {o.name: ("object", o.shape) for o in task.objects}
+    kinds.update({f.name: ("fixture", f.kind) for f in task.fixtures})
+    distractor = {o.name for o in task.objects if o.distractor}
+    for name in task.body_names:
+        if name in distractor or not _anchored_on(task, name):
+            continue
+        category = kinds[name][0]
+        same = [n for n in task.body_names if n != name and kinds[n][0] == category
+                and (category == "object" or kinds[n][1] == kinds[name][1])]
+        if same:
+            entries.append({"type": "wrong_object", "original": name, "alternatives": same})
+    return FailureConfig.model_validate({"task": task.name, "failures": entries})
+
+
+def enumerate_variants(config: FailureConfig, task: TaskSpec, types: set[str] | None = None) -> list[FailureVariant]:
+    """Every injection site of a config (optionally only some types), in config order."""
+    out: list[FailureVariant] = []
+    for entry in config.failures:
+        if types is not None and entry.type not in types:
+            continue
+        if entry.type == "wrong_sequence":
+            out.extend(FailureVariant(entry.type, a, entry, pair=(a, b)) for a, b in entry.pairs)
+        elif entry.type == "wrong_object":
+            listed = entry.keyframes or _anchored_on(task, entry.original or "")
+            out.extend(FailureVariant(entry.type, min(listed), entry, alternative=alt) for alt in entry.alternatives)
+        else:
+            out.extend(FailureVariant(entry.type, k, entry) for k in entry.keyframes)
+    return out
+
+
+def variant_rng(task_name: str, seed: int, key: dict[str, Any]) -> np.random.Generator:
+    """The parameter sampler of one (task, seed, variant)."""
+    digest = hashlib.sha256(repr((task_name, seed, sorted(key.items()))).encode()).digest()
+    return np.random.default_rng(int.from_bytes(digest[:8], "little"))
+
+
+def sample_params(variant: FailureVariant, task: TaskSpec, seed: int) -> dict[str, Any]:
+    """The sampled parameters of a variant for ``seed`` (recorded with the episode)."""
+    rng = variant_rng(task.name, seed, variant.key())
+    entry = variant.entry
+    t = variant.failure_type
+    kf = task.keyframes[variant.keyframe]
+    anchor = kf.anchor if kf.anchor not in ("world", "gripper") else None
+    if t == "grasp":
+        return {"object": anchor}
+    if t == "slip":
+        lo, hi = entry.fail_after
+        return {"fail_after": int(rng.integers(lo, hi + 1)), "object": None}
+    if t.startswith("translation"):
+        lo, hi = entry.range_m
+        sign = 1.0 if rng.random() < 0.5 else -1.0
+        return {"axis": t[-1], "delta_m": round(sign * float(rng.uniform(lo, hi)), 5), "object": anchor}
+    if t.startswith("rotation"):
+        lo, hi = entry.range_rad
+        sign = 1.0 if rng.random() < 0.5 else -1.0
+        return {"axis": t[-1], "delta_rad": round(sign * float(rng.uniform(lo, hi)), 5), "object": anchor}
+    if t == "no_rotation":
+        return {"previous_keyframe": variant.keyframe - 1, "object": anchor}
+    if t == "wrong_sequence":
+        assert variant.pair is not None
+        return {"pair": list(variant.pair)}
+    if t == "wrong_object":
+        listed = entry.keyframes or _anchored_on(task, entry.original or "")
+        return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
+    raise ValueError(f"unknown failure type {t!r}")
+
+
+def dump_config(config: FailureConfig) -> str:
+    """YAML text of a config (compact flow style per entry)."""
+    import yaml
+
+    def clean(entry: FailureEntry) -> dict[str, Any]:
+        data = entry.model_dump(exclude_defaults=True)
+        data["type"] = entry.type
+        return {k: (list(map(list, v)) if k == "pairs" else (list(v) if isinstance(v, tuple) else v))
+                for k, v in sorted(data.items(), key=lambda kv: kv[0] != "type")}
+
+    body = {"task": config.task, "failures": [clean(e) for e in config.failures]}
+    return yaml.safe_dump(body, sort_keys=False, default_flow_style=None, width=110)

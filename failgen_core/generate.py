@@ -1,0 +1,511 @@
+"""The verified generation pipeline (FailGen): plan, shards, workers, resume.
+
+Plan = tasks x seeds; one shard per (task, seed) holds the nominal episode and every failure
+variant of the task's failure config (types x allowed keyframes) for that seed, so that every
+failure episode links to its nominal episode in the same shard. A failure episode is kept only if
+the task predicate is false after the rollout plus settling; the nominal must succeed or the
+shard's failures are not attempted. Discarded attempts are counted per (type, keyframe, reason).
+
+A shard is written under ``shards/.tmp-<id>-<pid>`` and renamed when complete; a finished shard
+is skipped on rerun. Ids are deterministic (DESIGN.md section 3).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+import traceback
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from failgen_core import ids
+from failgen_core.failures.config import (
+    FailureConfig,
+    dump_config,
+    enumerate_variants,
+    failure_config_for,
+    sample_params,
+)
+from failgen_core.failures.types import FAILURE_MODES, FAILURE_TYPES, make_injection
+from failgen_core.parallel import map_unordered
+from failgen_core.records import (
+    GENERATOR_VERSION,
+    EpisodeRecord,
+    KeyframeRecord,
+    ObjectPoseRecord,
+    QARecord,
+    StepRecord,
+    columns_table,
+    parquet_write_options,
+    to_table,
+)
+from failgen_core.tasks.schema import TaskSpec
+
+DEFAULT_CAMERAS = ("front", "overhead", "wrist")
+
+
+@dataclass(frozen=True)
+class GenerationOptions:
+    """What to generate and how (everything that changes the output is part of the shard id)."""
+
+    root: Path  # dataset folder
+    tasks: tuple[str, ...]  # task names or YAML paths
+    seeds: int = 3  # seeds 0..seeds-1
+    types: tuple[str, ...] = FAILURE_TYPES  # failure types to inject
+    cameras: tuple[str, ...] = DEFAULT_CAMERAS  # grid rows, top to bottom
+    image_size: int = 256  # pixels (square)
+    templates: str | None = None  # answer template YAML; None = packaged default
+    failures_dir: str | None = None  # directory of failure configs; None = packaged library
+    renderer: str = "tiny"  # "tiny" (CPU) or "egl"
+    workers: int = 1
+    shard_index: int = 0
+    num_shards: int = 1
+
+
+@dataclass(frozen=True)
+class ShardJob:
+    """One unit of work: (task, seed) with its options."""
+
+    shard_id: str
+    task: str
+    seed: int
+    options: GenerationOptions
+
+
+@dataclass
+class ShardSummary:
+    """What a shard did (also the shard.json manifest)."""
+
+    shard_id: str
+    task: str
+    seed: int
+    planned: int = 0
+    kept: int = 0
+    discarded: int = 0
+    errored: int = 0
+    kept_by_type: dict[str, int] = field(default_factory=dict)
+    discarded_by: dict[str, int] = field(default_factory=dict)  # "type:keyframe:reason" -> count
+    seconds: float = 0.0
+    sim_seconds: float = 0.0
+    render_seconds: float = 0.0
+    skipped: bool = False  # already complete on disk
+
+
+# ----------------------------------------------------------------------------- per-process state
+_STATE: dict[str, Any] = {}
+
+
+def _world() -> Any:
+    if "world" not in _STATE:
+        from failgen_core.sim.world import World
+
+        _STATE["world"] = World()
+    return _STATE["world"]
+
+
+def _renderer(size: int, kind: str) -> Any:
+    key = ("renderer", size, kind)
+    if key not in _STATE:
+        from failgen_core.sim.camera import Renderer
+
+        _STATE[key] = Renderer(size=size, renderer=kind)
+    return _STATE[key]
+
+
+def _templates(path: str | None) -> Any:
+    key = ("templates", path)
+    if key not in _STATE:
+        from failgen_core.qa import load_templates
+
+        _STATE[key] = load_templates(path)
+    return _STATE[key]
+
+
+# ----------------------------------------------------------------------------- planning
+def _task(name: str) -> TaskSpec:
+    from failgen_core.tasks.library import get_task
+
+    return get_task(name)
+
+
+def _file_hash(path: Path | None) -> str | None:
+    if path is None or not path.exists():
+        return None
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+
+
+def _task_file(name: str) -> Path:
+    from failgen_core.tasks.library import task_paths
+
+    path = Path(name)
+    return path if path.suffix in (".yaml", ".yml") else task_paths()[name]
+
+
+def _config_file(task: TaskSpec, options: GenerationOptions) -> Path | None:
+    from failgen_core.failures.config import LIBRARY_DIR, config_path_for
+
+    path = config_path_for(task.name, Path(options.failures_dir) if options.failures_dir else LIBRARY_DIR)
+    return path if path.exists() else None
+
+
+def plan_shards(options: GenerationOptions) -> list[ShardJob]:
+    """Every shard of the plan (all of them; ``select`` picks this process's share)."""
+    jobs = []
+    templates_hash = _file_hash(Path(options.templates)) if options.templates else "default"
+    for name in options.tasks:
+        task = _task(name)
+        inputs = {
+            "task_file": _file_hash(_task_file(name)),
+            "failure_config": _file_hash(_config_file(task, options)),
+            "types": sorted(options.types),
+            "cameras": list(options.cameras),
+            "image_size": options.image_size,
+            "templates": templates_hash,
+            "renderer": options.renderer,
+        }
+        for seed in range(options.seeds):
+            digest = ids.stable_hash("shard", task.name, seed, inputs, GENERATOR_VERSION, length=10)
+            jobs.append(ShardJob(f"{task.name}-s{seed:04d}-{digest}", task.name, seed, options))
+    return jobs
+
+
+def select(jobs: list[ShardJob], shard_index: int, num_shards: int) -> list[ShardJob]:
+    """This array job's share: shards whose position in the sorted plan is ``index mod num_shards``."""
+    if num_shards < 1 or not 0 <= shard_index < num_shards:
+        raise ValueError(f"--shard-index must be in 0..{num_shards - 1}, got {shard_index}")
+    ordered = sorted(jobs, key=lambda j: j.shard_id)
+    return [j for i, j in enumerate(ordered) if i % num_shards == shard_index]
+
+
+# ----------------------------------------------------------------------------- dataset folder
+def prepare_root(options: GenerationOptions, tasks: list[TaskSpec]) -> None:
+    """Create the dataset folder: dataset.json (kept on rerun), task recipes and failure configs."""
+    root = options.root
+    for sub in ("tasks", "failures", "shards", "images", "grids"):
+        (root / sub).mkdir(parents=True, exist_ok=True)
+    meta_path = root / "dataset.json"
+    templates = _templates(options.templates)
+    meta = {
+        "generator_version": GENERATOR_VERSION,
+        "created_at": datetime.now(UTC).isoformat(timespec="seconds"),
+        "cameras": list(options.cameras),
+        "image_size": [options.image_size, options.image_size],
+        "renderer": options.renderer,
+        "template_set": {"name": templates.name, "source": str(templates.source)},
+        "types": list(options.types),
+    }
+    if meta_path.exists():
+        old = json.loads(meta_path.read_text())
+        meta["created_at"] = old.get("created_at", meta["created_at"])
+        for key in ("cameras", "image_size"):
+            if old.get(key) != meta[key]:
+                raise ValueError(f"{meta_path}: {key} is {old.get(key)} but this run asks for {meta[key]}; "
+                                 "use another --out folder")
+    _atomic_write(meta_path, json.dumps(meta, indent=2, sort_keys=True))
+    for task, name in zip(tasks, options.tasks, strict=True):
+        src = _task_file(name)
+        _atomic_write(root / "tasks" / f"{task.name}.yaml", src.read_text())
+        config = failure_config_for(task, Path(options.failures_dir) if options.failures_dir else None)
+        _atomic_write(root / "failures" / f"{task.name}.yaml", dump_config(config))
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def shard_done(root: Path, shard_id: str) -> bool:
+    """Whether a complete shard is on disk (the rename happens only after everything is written)."""
+    return (root / "shards" / shard_id / "shard.json").exists()
+
+
+# ----------------------------------------------------------------------------- one episode
+def _steps_table(episode_id: str, steps: dict[str, np.ndarray]) -> pa.Table:
+    n = len(steps["step"])
+
+    def fixed(arr: np.ndarray, width: int) -> pa.Array:
+        return pa.FixedSizeListArray.from_arrays(pa.array(arr.astype(np.float32).reshape(-1)), width)
+
+    return columns_table(StepRecord, {
+        "episode_id": pa.array([episode_id] * n, pa.string()),
+        "step": steps["step"], "t": steps["t"], "q": fixed(steps["q"], 9),
+        "ee_pos": fixed(steps["ee_pos"], 3), "ee_quat": fixed(steps["ee_quat"], 4),
+        "gripper_command": steps["gripper_command"], "active_keyframe": steps["active_keyframe"],
+    })
+
+
+def _objects_table(episode_id: str, objects: dict[str, Any]) -> pa.Table:
+    m = len(objects["step"])
+
+    def fixed(arr: np.ndarray, width: int) -> pa.Array:
+        return pa.FixedSizeListArray.from_arrays(pa.array(arr.astype(np.float32).reshape(-1)), width)
+
+    return columns_table(ObjectPoseRecord, {
+        "episode_id": pa.array([episode_id] * m, pa.string()), "object": pa.array(objects["object"], pa.string()),
+        "step": objects["step"], "pos": fixed(objects["pos"], 3), "quat": fixed(objects["quat"], 4),
+        "joint": objects["joint"],
+    })
+
+
+class _ShardWriter:
+    """Collects the rows of one shard and writes them under the temporary folder."""
+
+    def __init__(self, job: ShardJob) -> None:
+        self.job = job
+        self.episodes: list[EpisodeRecord] = []
+        self.keyframes: list[KeyframeRecord] = []
+        self.qa: list[QARecord] = []
+        self.steps: list[pa.Table] = []
+        self.objects: list[pa.Table] = []
+        self.errors: list[dict[str, Any]] = []
+
+    def write(self, tmp: Path, summary: ShardSummary) -> None:
+        tmp.mkdir(parents=True, exist_ok=True)
+        tables = {
+            "episodes.parquet": (EpisodeRecord, to_table(EpisodeRecord, self.episodes)),
+            "keyframes.parquet": (KeyframeRecord, to_table(KeyframeRecord, self.keyframes)),
+            "qa.parquet": (QARecord, to_table(QARecord, self.qa)),
+            "steps.parquet": (StepRecord, pa.concat_tables(self.steps) if self.steps else to_table(StepRecord, [])),
+            "objects.parquet": (ObjectPoseRecord,
+                                pa.concat_tables(self.objects) if self.objects else to_table(ObjectPoseRecord, [])),
+        }
+        for name, (record, table) in tables.items():
+            pq.write_table(table, tmp / name, **parquet_write_options(record))
+        with open(tmp / "errors.jsonl", "w") as fh:
+            for err in self.errors:
+                fh.write(json.dumps(err, sort_keys=True) + "\n")
+        (tmp / "shard.json").write_text(json.dumps(asdict(summary), indent=2, sort_keys=True))
+
+
+def _keep_episode(
+    writer: _ShardWriter, rollout: Any, *, task: TaskSpec, seed: int, episode_id: str, failure_type: str,
+    failure_keyframe: int | None, failed_subtask: int | None, spec: dict[str, Any] | None,
+    params: dict[str, Any], source_episode_id: str | None, options: GenerationOptions,
+) -> float:
+    """Render and record a kept episode; returns the render seconds."""
+    from failgen_core.grid import save_episode_grids, save_grid_png
+    from failgen_core.qa import AnswerContext, build_question, choose_paraphrase, label_for
+
+    t0 = time.perf_counter()
+    root = options.root
+    frames, calib = rollout.render(_renderer(options.image_size, options.renderer), tuple(options.cameras))
+    rollout.release()
+    image_dir = root / "images" / task.name / episode_id
+    image_dir.mkdir(parents=True, exist_ok=True)
+    for cam in options.cameras:
+        for f, image in enumerate(frames[cam]):
+            save_grid_png(image, image_dir / f"{cam}_{f}.png")
+    (image_dir / "cameras.json").write_text(json.dumps({c: asdict(v) for c, v in calib.items()}, sort_keys=True))
+    k_count = len(task.keyframes)
+    grid_dir = root / "grids" / task.name / episode_id
+    grid_paths = save_episode_grids(frames, camera_order=list(options.cameras), num_frames=k_count + 1, out_dir=grid_dir)
+    render_s = time.perf_counter() - t0
+
+    texts = [choose_paraphrase(kf.subtask, seed=seed, subtask=j) for j, kf in enumerate(task.keyframes)]
+    descriptions = {name: task.description_of(name) for name in task.body_names}
+    templates = _templates(options.templates)
+    shard_id = writer.job.shard_id
+    mode = FAILURE_MODES.get(failure_type, "none")
+    for k in range(k_count):
+        label = label_for(k, failed_subtask)
+        context = AnswerContext(
+            subtask_text=texts[k], params=params, object_descriptions=descriptions, subtask_texts=texts,
+            subtask=k, failed_subtask=failed_subtask,
+            object=descriptions.get(task.keyframes[k].anchor) if task.keyframes[k].anchor in descriptions else None,
+        )
+        explanation, terse = templates.answer_pair(label=label, failure_type=failure_type, context=context)
+        question = build_question(task.keyframes[k].subtask, seed=seed, subtask=k,
+                                  camera_order=list(options.cameras), num_frames=k_count + 1)
+        writer.qa.append(QARecord(
+            qa_id=ids.qa_id(episode_id, k), episode_id=episode_id, task=task.name, seed=seed, subtask=k,
+            question=question, label=label, explanation=explanation, terse_explanation=terse,
+            failure_type=failure_type, failure_mode=mode,
+            grid_path=Path(grid_paths[k]).relative_to(root).as_posix(), camera_order=",".join(options.cameras),
+            shard_id=shard_id,
+        ))
+    for kf in rollout.keyframes:
+        writer.keyframes.append(KeyframeRecord(episode_id=episode_id, **kf))
+    writer.steps.append(_steps_table(episode_id, rollout.steps))
+    writer.objects.append(_objects_table(episode_id, rollout.objects))
+    from failgen_core.episode import scene_json
+
+    writer.episodes.append(EpisodeRecord(
+        episode_id=episode_id, task=task.name, seed=seed, failure_type=failure_type, failure_mode=mode,
+        failure_keyframe=failure_keyframe, failed_subtask=failed_subtask,
+        failure_spec=json.dumps(spec, sort_keys=True), params=json.dumps(params, sort_keys=True),
+        source_episode_id=source_episode_id, success=rollout.success, num_keyframes=k_count,
+        num_steps=rollout.num_steps, scene=scene_json(rollout.scene), shard_id=shard_id,
+        generator_version=GENERATOR_VERSION, sim_seconds=round(rollout.sim_seconds, 4),
+        render_seconds=round(render_s, 4),
+    ))
+    return render_s
+
+
+def generate_shard(job: ShardJob) -> ShardSummary:
+    """Run one shard: the nominal episode, then every failure variant; write it atomically."""
+    from failgen_core.episode import run_episode
+
+    options = job.options
+    root = options.root
+    summary = ShardSummary(job.shard_id, job.task, job.seed)
+    if shard_done(root, job.shard_id):
+        summary.skipped = True
+        return summary
+    t_start = time.perf_counter()
+    task = _task(job.task)
+    config: FailureConfig = failure_config_for(task, Path(options.failures_dir) if options.failures_dir else None)
+    variants = enumerate_variants(config, task, set(options.types))
+    summary.planned = 1 + len(variants)
+    writer = _ShardWriter(job)
+    world = _world()
+    discarded: Counter[str] = Counter()
+    kept: Counter[str] = Counter()
+
+    nominal_id = ids.episode_id(task.name, job.seed, None, GENERATOR_VERSION)
+    try:
+        rollout = run_episode(world, task, job.seed)
+    except Exception as exc:  # noqa: BLE001 - an item that raises is data
+        writer.errors.append(_error_record(job, None, exc))
+        rollout = None
+    if rollout is not None:
+        summary.sim_seconds += rollout.sim_seconds
+    if rollout is None or not rollout.success:
+        if rollout is not None:
+            rollout.release()
+            discarded["none:-:nominal_failed"] += 1
+        discarded["all:-:nominal_failed"] += len(variants)
+        summary.errored = len(writer.errors)
+    else:
+        summary.render_seconds += _keep_episode(
+            writer, rollout, task=task, seed=job.seed, episode_id=nominal_id, failure_type="none",
+            failure_keyframe=None, failed_subtask=None, spec=None, params={}, source_episode_id=None, options=options)
+        kept["none"] += 1
+        for variant in variants:
+            spec = variant.key()
+            params = sample_params(variant, task, job.seed)
+            injection = make_injection(variant.failure_type, variant.keyframe, params)
+            try:
+                rollout = run_episode(world, task, job.seed, injection)
+            except Exception as exc:  # noqa: BLE001
+                writer.errors.append(_error_record(job, spec, exc))
+                continue
+            summary.sim_seconds += rollout.sim_seconds
+            if rollout.success:
+                rollout.release()
+                discarded[f"{variant.failure_type}:{variant.keyframe}:not_broken"] += 1
+                continue
+            eid = ids.episode_id(task.name, job.seed, spec, GENERATOR_VERSION)
+            summary.render_seconds += _keep_episode(
+                writer, rollout, task=task, seed=job.seed, episode_id=eid, failure_type=variant.failure_type,
+                failure_keyframe=variant.keyframe, failed_subtask=injection.failed_subtask, spec=spec,
+                params=injection.params, source_episode_id=nominal_id, options=options)
+            kept[variant.failure_type] += 1
+    summary.kept = sum(kept.values())
+    summary.discarded = sum(discarded.values())
+    summary.errored = len(writer.errors)
+    summary.kept_by_type = dict(sorted(kept.items()))
+    summary.discarded_by = dict(sorted(discarded.items()))
+    summary.seconds = round(time.perf_counter() - t_start, 3)
+    summary.sim_seconds = round(summary.sim_seconds, 3)
+    summary.render_seconds = round(summary.render_seconds, 3)
+    _commit_shard(root, job.shard_id, writer, summary)
+    return summary
+
+
+def _error_record(job: ShardJob, spec: dict[str, Any] | None, exc: BaseException) -> dict[str, Any]:
+    tail = "".join(traceback.format_exception(exc)[-4:])[-3000:]
+    return {"shard_id": job.shard_id, "task": job.task, "seed": job.seed, "spec": spec,
+            "exception": f"{type(exc).__name__}: {exc}", "traceback_tail": tail}
+
+
+def _commit_shard(root: Path, shard_id: str, writer: _ShardWriter, summary: ShardSummary) -> None:
+    shards = root / "shards"
+    tmp = shards / f".tmp-{shard_id}-{os.getpid()}"
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    writer.write(tmp, summary)
+    final = shards / shard_id
+    if final.exists():  # a half-written leftover cannot exist (rename is atomic); a finished twin wins
+        shutil.rmtree(tmp)
+        return
+    os.rename(tmp, final)
+
+
+def clean_temporaries(root: Path) -> int:
+    """Remove leftovers of interrupted shards; returns how many were removed."""
+    count = 0
+    for tmp in (root / "shards").glob(".tmp-*"):
+        shutil.rmtree(tmp, ignore_errors=True)
+        count += 1
+    return count
+
+
+@dataclass
+class RunSummary:
+    """Totals of a generate run."""
+
+    shards_planned: int = 0
+    shards_skipped: int = 0
+    shards_done: int = 0
+    shards_failed: int = 0
+    kept: int = 0
+    discarded: int = 0
+    errored: int = 0
+    kept_by_type: Counter[str] = field(default_factory=Counter)
+    seconds: float = 0.0
+    failed_shards: list[str] = field(default_factory=list)
+
+    def line(self) -> str:
+        """The one-line summary printed at the end."""
+        rate = self.kept / self.seconds if self.seconds > 0 else 0.0
+        return (f"generated {self.kept} kept episodes ({self.discarded} discarded, {self.errored} errors) in "
+                f"{self.shards_done} shards, {self.shards_skipped} already done, {self.shards_failed} failed; "
+                f"{self.seconds:.1f} s, {rate:.2f} kept episodes/s")
+
+
+def run_generation(
+    options: GenerationOptions, *, progress: Callable[[ShardSummary | None, RunSummary], None] | None = None
+) -> RunSummary:
+    """Generate this process's share of the plan into ``options.root``."""
+    t0 = time.perf_counter()
+    tasks = [_task(n) for n in options.tasks]
+    prepare_root(options, tasks)
+    clean_temporaries(options.root)
+    jobs = select(plan_shards(options), options.shard_index, options.num_shards)
+    run = RunSummary(shards_planned=len(jobs))
+    todo = []
+    for job in jobs:
+        if shard_done(options.root, job.shard_id):
+            run.shards_skipped += 1
+        else:
+            todo.append(job)
+    for job, result, error in map_unordered(generate_shard, todo, workers=options.workers):
+        if error is not None or result is None:
+            run.shards_failed += 1
+            run.failed_shards.append(f"{job.shard_id}: {error.exception if error else 'no result'}")
+        elif result.skipped:
+            run.shards_skipped += 1
+        else:
+            run.shards_done += 1
+            run.kept += result.kept
+            run.discarded += result.discarded
+            run.errored += result.errored
+            run.kept_by_type.update(result.kept_by_type)
+        run.seconds = time.perf_counter() - t0
+        if progress is not None:
+            progress(result, run)
+    run.seconds = time.perf_counter() - t0
+    return run
