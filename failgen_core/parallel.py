@@ -51,23 +51,16 @@ def map_unordered(
     ctx = multiprocessing.get_context("spawn")
     while queue:
         broken = False
+        waiting = list(queue)
+        queue = []
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
             futures: dict[Future[Any], tuple[int, T]] = {}
-            it = iter(queue)
-            queue = []
-
-            def submit_next() -> bool:
-                try:
-                    idx, item = next(it)
-                except StopIteration:
-                    return False
-                futures[pool.submit(_call, fn, item)] = (idx, item)
-                return True
-
-            for _ in range(workers * 2):
-                if not submit_next():
+            while waiting or futures:
+                while waiting and not broken and len(futures) < workers * 2:
+                    idx, item = waiting.pop(0)
+                    futures[pool.submit(_call, fn, item)] = (idx, item)
+                if not futures:
                     break
-            while futures:
                 done, _ = wait(list(futures), return_when=FIRST_COMPLETED)
                 for fut in done:
                     idx, item = futures.pop(fut)
@@ -82,7 +75,4 @@ def map_unordered(
                             yield item, None, ItemError("worker process died", "")
                         continue
                     yield item, result, error
-                    if not broken:
-                        submit_next()
-            if broken:
-                queue.extend(list(it))
+        queue.extend(waiting)
