@@ -277,10 +277,16 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
     if limit < 1:
         raise ValueError(f"limit must be >= 1, got {limit}")
     parts = build_filter(cur, flt)
+    # The joined split part and prediction come along with the ids: no second look-up.
+    extra = [
+        *(["sa.part"] if parts.split is not None else []),
+        *(["p.text", "p.label", "p.correct"] if parts.prediction_run is not None else []),
+    ]
+    select = ", ".join(["q.qa_id", *extra])
     total = cur.execute("SELECT count(*) FROM qa").fetchone()
-    ids: list[str] = []
+    found: list[tuple[Any, ...]] = []
     for i, (lower, upper) in enumerate(_windows(after_qa_id, int(total[0]) if total else 0)):
-        where, params = list(parts.where), list(parts.params)
+        where, params = [f"({c})" for c in parts.where], list(parts.params)
         if lower is not None:
             # The first window starts after the cursor; the next ones at the previous upper bound.
             where.append("q.qa_id > ?" if i == 0 else "q.qa_id >= ?")
@@ -288,50 +294,35 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
         if upper is not None:
             where.append("q.qa_id < ?")
             params.append(upper)
-        sql = f"SELECT q.qa_id {parts.filter_from_sql} WHERE {' AND '.join(where) or 'true'} ORDER BY q.qa_id LIMIT ?"
-        ids += [r[0] for r in cur.execute(sql, [*params, limit + 1 - len(ids)]).fetchall()]
-        if len(ids) > limit:
+        sql = (
+            f"SELECT {select} {parts.filter_from_sql} WHERE {' AND '.join(where) or 'true'} "
+            "ORDER BY q.qa_id LIMIT ?"
+        )
+        found += cur.execute(sql, [*params, limit + 1 - len(found)]).fetchall()
+        if len(found) > limit:
             break
-    more = len(ids) > limit
-    ids = ids[:limit]
-    if not ids:
+    more = len(found) > limit
+    found = found[:limit]
+    if not found:
         return Page(rows=[], next_after=None)
-    return Page(rows=_page_rows(cur, parts, ids), next_after=ids[-1] if more else None)
-
-
-def _page_rows(cur: duckdb.DuckDBPyConnection, parts: SqlParts, ids: list[str]) -> list[dict[str, Any]]:
-    """The display rows of the given (sorted) ids, with split and prediction columns when filtered."""
+    ids = [r[0] for r in found]
     rows = fetch_dicts(
         cur,
         f"SELECT {ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
         "WHERE q.qa_id >= ? AND q.qa_id <= ? AND list_contains(?, q.qa_id) ORDER BY q.qa_id",
         [ids[0], ids[-1], ids],
     )
-    if parts.split is not None:
-        name, version = parts.split
-        episodes = sorted({r["episode_id"] for r in rows})
-        found = dict(
-            cur.execute(
-                "SELECT episode_id, part FROM split_assignment WHERE name = ? AND version = ? "
-                "AND list_contains(?, episode_id)",
-                [name, version, episodes],
-            ).fetchall()
-        )
-        for r in rows:
-            r.update(split=name, split_version=version, split_part=found.get(r["episode_id"]))
-    if parts.prediction_run is not None:
-        preds = {
-            row[0]: row[1:]
-            for row in cur.execute(
-                "SELECT qa_id, text, label, correct FROM prediction WHERE run_id = ? AND list_contains(?, qa_id)",
-                [parts.prediction_run, ids],
-            ).fetchall()
-        }
-        for r in rows:
-            text, label, correct = preds.get(r["qa_id"], (None, None, None))
-            r.update(prediction_run=parts.prediction_run, prediction_text=text, prediction_label=label,
-                     prediction_correct=correct)
-    return rows
+    joined = {r[0]: list(r[1:]) for r in found}
+    for row in rows:
+        values = joined[row["qa_id"]]
+        if parts.split is not None:
+            name, version = parts.split
+            row.update(split=name, split_version=version, split_part=values.pop(0))
+        if parts.prediction_run is not None:
+            text, label, correct = values
+            row.update(prediction_run=parts.prediction_run, prediction_text=text, prediction_label=label,
+                       prediction_correct=correct)
+    return Page(rows=rows, next_after=ids[-1] if more else None)
 
 
 FACET_DIMENSIONS = ("task", "failure_type", "failure_mode", "keyframe", "label", "review_status")
