@@ -436,7 +436,8 @@ def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, 
         states = get_labels(store, ids)
         missing = sorted(set(ids) - set(states))
         if missing:
-            raise AnnotationError(f"unknown QA pair {missing[0]!r}" + (f" and {len(missing) - 1} more" if len(missing) > 1 else ""))
+            more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
+            raise AnnotationError(f"unknown QA pair {missing[0]!r}{more}")
         changes = []
         for qa_id in ids:
             state = states[qa_id]

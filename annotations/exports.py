@@ -318,7 +318,7 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
         rows = cur.sql(_SELECT_SQL, params=[ref.name, version, ref.part, ref.part]).to_arrow_table()
         rejected = dict(cur.execute(_REJECTED_SQL, [ref.name, version, ref.part, ref.part]).fetchall())
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
-    revision = store.revision()
+        revision = store.revision()  # under the same store lock as the selection: no write in between
     tmp = _prepare_out(out_dir, force)
     try:
         image_mode = "embedded" if options.format == "hf" else options.images
@@ -359,6 +359,8 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
             "format": options.format,
             "options": asdict(options),
             "image_mode": image_mode,
+            # Where relative image paths point: DIR itself, or the dataset root when not copied.
+            "image_root": str(store.root) if image_mode == "none" else ".",
             "split": {"name": ref.name, "version": version, "parts": parts, "params": params},
             "store_revision": revision,
             "last_annotation_event": int(last_event),
@@ -372,7 +374,7 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
         }
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n", encoding="utf-8")
         if out_dir.exists():
-            shutil.rmtree(out_dir) if any(out_dir.iterdir()) else out_dir.rmdir()
+            shutil.rmtree(out_dir)  # empty, or a previous export (checked by _prepare_out)
         tmp.rename(out_dir)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import IO, Any
 
@@ -125,7 +125,7 @@ def parse_line(text: str, line: int) -> ParsedLine | LineError:
     except TextError as exc:
         return LineError(line, str(exc))
     if status is None and action in ("accept", "reject"):
-        change = Change(**{**change.__dict__, "status": "rejected" if action == "reject" else None})
+        change = replace(change, status="rejected" if action == "reject" else None)
     if (change.label, change.failure_type, change.explanation, change.status) == (None, None, None, None) \
             and action not in ("accept", "reject"):
         return LineError(line, "nothing to apply: give a label, failure_type, explanation, status or action")
@@ -192,7 +192,7 @@ def import_corrections(store: Any, source: Path | IO[str] | Iterable[str], *, au
             kept.append(p)
             revision[p.change.qa_id] = -1  # unknown until written: later lines must not carry a base
         good = kept
-    changes = [Change(**{**p.change.__dict__, "base_revision": None}) for p in good]
+    changes = [replace(p.change, base_revision=None) for p in good]
     events = apply_changes(store, changes, author=author, strict=False) if changes else []
     errors.sort(key=lambda e: e.line)
     return ImportReport(applied=len(events), unchanged=len(changes) - len(events), errors=tuple(errors),
