@@ -77,9 +77,10 @@ class ShardJob:
     """One unit of work: (task, seed) with its options."""
 
     shard_id: str
-    task: str
+    task: str  # task name
     seed: int
     options: GenerationOptions
+    task_ref: str = ""  # what the user named: a library name or a YAML path
 
 
 @dataclass
@@ -177,7 +178,7 @@ def plan_shards(options: GenerationOptions) -> list[ShardJob]:
         }
         for seed in range(options.seeds):
             digest = ids.stable_hash("shard", task.name, seed, inputs, GENERATOR_VERSION, length=10)
-            jobs.append(ShardJob(f"{task.name}-s{seed:04d}-{digest}", task.name, seed, options))
+            jobs.append(ShardJob(f"{task.name}-s{seed:04d}-{digest}", task.name, seed, options, task_ref=name))
     return jobs
 
 
@@ -365,7 +366,7 @@ def generate_shard(job: ShardJob) -> ShardSummary:
         summary.skipped = True
         return summary
     t_start = time.perf_counter()
-    task = _task(job.task)
+    task = _task(job.task_ref or job.task)
     config: FailureConfig = failure_config_for(task, Path(options.failures_dir) if options.failures_dir else None)
     variants = enumerate_variants(config, task, set(options.types))
     summary.planned = 1 + len(variants)

@@ -70,7 +70,8 @@ def cmd_generate(args: argparse.Namespace) -> int:
         return fail("--seeds and --workers must be >= 1 and --image-size within 16..1024")
     if args.num_shards < 1 or not 0 <= args.shard_index < args.num_shards:
         return fail(f"--shard-index must be within 0..{args.num_shards - 1}")
-    names = [a for a in _split(args.tasks)] if args.tasks.strip() != "all" else [t.name for t in tasks]
+    names = ([str(Path(a).resolve()) if a.endswith((".yaml", ".yml")) else a for a in _split(args.tasks)]
+             if args.tasks.strip() != "all" else [t.name for t in tasks])
     options = GenerationOptions(
         root=args.out.resolve(), tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
         image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=args.renderer,

@@ -1,0 +1,165 @@
+"""The generation pipeline end to end: dataset folder, labels, resume, kill -9, bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from failgen_core.records import EpisodeRecord, QARecord, arrow_schema
+
+SMALL = ["--image-size", "32", "--cameras", "front,wrist"]
+
+
+def failatlas(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "explorer", *args], capture_output=True, text=True, timeout=timeout)
+
+
+def read_all(root: Path, name: str) -> list[dict]:
+    rows: list[dict] = []
+    for shard in sorted((root / "shards").iterdir()):
+        rows += pq.read_table(shard / name).to_pylist()
+    return rows
+
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("gen") / "ds"
+    proc = failatlas("generate", "--out", str(root), "--tasks", "pick_and_lift", "--types", "grasp,slip,wrong_object",
+                     "--seeds", "2", "--workers", "2", *SMALL)
+    assert proc.returncode == 0, proc.stderr
+    assert "kept episodes" in proc.stdout
+    return root
+
+
+def test_dataset_folder_layout_and_columns(dataset: Path) -> None:
+    meta = json.loads((dataset / "dataset.json").read_text())
+    assert meta["cameras"] == ["front", "wrist"] and meta["image_size"] == [32, 32]
+    assert (dataset / "tasks" / "pick_and_lift.yaml").exists()
+    assert (dataset / "failures" / "pick_and_lift.yaml").exists()
+    shards = sorted((dataset / "shards").iterdir())
+    assert len(shards) == 2
+    for shard in shards:
+        assert (shard / "shard.json").exists()
+        assert pq.read_schema(shard / "episodes.parquet").names == arrow_schema(EpisodeRecord).names
+        assert pq.read_schema(shard / "qa.parquet").names == arrow_schema(QARecord).names
+
+
+def test_failure_episodes_fail_and_link_to_their_nominal(dataset: Path) -> None:
+    episodes = read_all(dataset, "episodes.parquet")
+    nominal = {e["seed"]: e for e in episodes if e["failure_type"] == "none"}
+    assert set(nominal) == {0, 1}
+    assert all(e["success"] for e in nominal.values())
+    failures = [e for e in episodes if e["failure_type"] != "none"]
+    assert {e["failure_type"] for e in failures} == {"grasp", "slip", "wrong_object"}
+    for e in failures:
+        assert e["success"] is False
+        assert e["source_episode_id"] == nominal[e["seed"]]["episode_id"]
+        assert json.loads(e["failure_spec"])["type"] == e["failure_type"]
+    assert len({e["episode_id"] for e in episodes}) == len(episodes)
+
+
+def test_qa_labels_follow_the_convention_and_grids_exist(dataset: Path) -> None:
+    episodes = {e["episode_id"]: e for e in read_all(dataset, "episodes.parquet")}
+    qa = read_all(dataset, "qa.parquet")
+    assert len(qa) == 3 * len(episodes)
+    for row in qa:
+        ep = episodes[row["episode_id"]]
+        failed = ep["failed_subtask"]
+        expected = "no" if failed is not None and row["subtask"] >= failed else "yes"
+        assert row["label"] == expected
+        assert row["explanation"].lower().startswith(expected + ",")
+        assert "front, wrist" in row["question"]
+        grid = dataset / row["grid_path"]
+        assert grid.exists() and not Path(row["grid_path"]).is_absolute()
+
+
+def test_rerun_does_no_new_work_and_keeps_ids(dataset: Path) -> None:
+    before = {p: p.stat().st_mtime_ns for p in (dataset / "shards").rglob("*.parquet")}
+    ids_before = sorted(e["episode_id"] for e in read_all(dataset, "episodes.parquet"))
+    proc = failatlas("generate", "--out", str(dataset), "--tasks", "pick_and_lift", "--types", "grasp,slip,wrong_object",
+                     "--seeds", "2", "--workers", "2", *SMALL)
+    assert proc.returncode == 0, proc.stderr
+    assert "0 shards, 2 already done" in proc.stdout
+    after = {p: p.stat().st_mtime_ns for p in (dataset / "shards").rglob("*.parquet")}
+    assert before == after
+    assert sorted(e["episode_id"] for e in read_all(dataset, "episodes.parquet")) == ids_before
+
+
+def test_kill_9_mid_run_then_rerun_completes_without_duplicates(tmp_path: Path) -> None:
+    root = tmp_path / "killed"
+    args = [sys.executable, "-m", "explorer", "generate", "--out", str(root), "--tasks", "push_button,open_drawer",
+            "--types", "grasp,translation_z", "--seeds", "2", "--workers", "2", *SMALL]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 240
+    while time.time() < deadline:
+        done = [p for p in (root / "shards").glob("*") if not p.name.startswith(".")] if (root / "shards").exists() else []
+        if done:
+            break
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=400)
+    assert proc.returncode == 0, proc.stderr
+    names = [p.name for p in (root / "shards").iterdir()]
+    assert not [n for n in names if n.startswith(".")], names
+    assert len(names) == 4
+    episodes = read_all(root, "episodes.parquet")
+    assert len({e["episode_id"] for e in episodes}) == len(episodes)
+
+
+def test_broken_failure_config_names_file_and_key(tmp_path: Path) -> None:
+    configs = tmp_path / "failures"
+    configs.mkdir()
+    bad = configs / "pick_and_lift.yaml"
+    bad.write_text("task: pick_and_lift\nfailures:\n  - type: slip\n    keyframes: [2]\n    fail_after: [9, 3]\n")
+    proc = failatlas("generate", "--out", str(tmp_path / "ds"), "--tasks", "pick_and_lift", "--seeds", "1",
+                     "--failures", str(configs), *SMALL)
+    assert proc.returncode == 2
+    assert str(bad) in proc.stderr and "failures[0].fail_after" in proc.stderr
+    bad.write_text("task: pick_and_lift\nfailures:\n  - type: grasp\n    keyframes: [0]\n")
+    proc = failatlas("generate", "--out", str(tmp_path / "ds"), "--tasks", "pick_and_lift", "--seeds", "1",
+                     "--failures", str(configs), *SMALL)
+    assert proc.returncode == 2 and "failures[0].keyframes[0]" in proc.stderr
+
+
+def test_broken_task_file_names_file_and_key(tmp_path: Path) -> None:
+    task = tmp_path / "bad_task.yaml"
+    task.write_text("name: bad_task\nfamily: x\ndescription: x\nrandomisation: x\nsuccess_condition: x\n"
+                    "keyframes:\n  - {anchor: ghost, subtask: [go]}\nsuccess: {lifted: {object: ghost}}\n")
+    proc = failatlas("generate", "--out", str(tmp_path / "ds"), "--tasks", str(task), "--seeds", "1", *SMALL)
+    assert proc.returncode == 2
+    assert str(task) in proc.stderr and "keyframes[0].anchor" in proc.stderr
+
+
+def test_an_item_that_raises_is_recorded_and_the_rest_completes(tmp_path: Path) -> None:
+    task = tmp_path / "lift_near_drawer.yaml"
+    library = Path(__file__).resolve().parents[2] / "failgen_core" / "tasks" / "library" / "pick_and_lift.yaml"
+    text = library.read_text().replace("name: pick_and_lift", "name: lift_near_drawer")
+    text = text.replace("keyframes:\n", "fixtures:\n  - {name: drawer, kind: drawer, color: brown, description: drawer,"
+                        " place: {x: 0.75, y: 0.3, yaw: 0.0}}\nkeyframes:\n", 1)
+    task.write_text(text)
+    configs = tmp_path / "failures"
+    configs.mkdir()
+    # Re-anchoring the grasp onto the drawer asks for a point the drawer does not have: the item raises.
+    (configs / "lift_near_drawer.yaml").write_text(
+        "task: lift_near_drawer\nfailures:\n  - {type: grasp, keyframes: [1]}\n"
+        "  - {type: wrong_object, original: red_bar, alternatives: [drawer]}\n")
+    proc = failatlas("generate", "--out", str(tmp_path / "ds"), "--tasks", str(task), "--seeds", "1",
+                     "--failures", str(configs), *SMALL)
+    assert proc.returncode == 0, proc.stderr
+    (shard,) = (tmp_path / "ds" / "shards").iterdir()
+    errors = [json.loads(line) for line in (shard / "errors.jsonl").read_text().splitlines()]
+    assert len(errors) == 1
+    assert errors[0]["spec"]["type"] == "wrong_object" and "drawer" in errors[0]["exception"]
+    kept = {e["failure_type"] for e in pq.read_table(shard / "episodes.parquet").to_pylist()}
+    assert kept == {"none", "grasp"}
+    manifest = json.loads((shard / "shard.json").read_text())
+    assert manifest["errored"] == 1 and manifest["kept"] == 2
