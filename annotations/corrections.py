@@ -34,6 +34,7 @@ from annotations.text import (
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
 _WRITE_LOCK = threading.RLock()
+CHECKPOINT_AFTER_EVENTS = 1000  # a bulk write of at least this many events is followed by CHECKPOINT
 
 
 class AnnotationError(ValueError):
@@ -345,6 +346,9 @@ def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool =
             next_id += 1
         if written:
             _write(cur, written)
+    if len(written) >= CHECKPOINT_AFTER_EVENTS:
+        # A large write left a large WAL; folding it in now keeps the next single saves fast.
+        store.checkpoint()
     return written, states
 
 
