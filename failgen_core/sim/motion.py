@@ -70,7 +70,7 @@ class Controller:
             self.world.robot, EE_LINK, pos.tolist(), quat.tolist(),
             lowerLimits=[*LOWER, 0.0, 0.0], upperLimits=[*UPPER, 0.04, 0.04],
             jointRanges=[*self._ranges, 0.04, 0.04], restPoses=[*ARM_REST, *current[7:]],
-            maxNumIterations=60, residualThreshold=1e-5,
+            maxNumIterations=20, residualThreshold=1e-4,
         )
         return np.clip(np.array(sol[:7]), LOWER, UPPER)
 
