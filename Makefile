@@ -15,6 +15,9 @@ setup: $(VENV)/.installed
 
 demo: setup
 	$(VENV)/bin/failatlas tasks check --seeds 2 --workers 2
+	$(VENV)/bin/failatlas generate --out $(DEMO_DIR) --tasks pick_and_lift,stack_two_blocks,open_drawer,push_buttons_in_order --seeds 2 --workers 2
+	$(VENV)/bin/failatlas ingest $(DEMO_DIR)
+	$(VENV)/bin/failatlas stats $(DEMO_DIR)
 
 lint: setup
 	$(VENV)/bin/ruff check .
