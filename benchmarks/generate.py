@@ -1,0 +1,61 @@
+"""Generation throughput: kept episodes per second with 1 and 2 workers (3 cameras, 256x256).
+
+Prints one JSON line per run and a final ratio line. The same plan runs twice into fresh
+temporary folders (workers=1, then workers=2), so the ratio compares like with like on a noisy
+machine. Budget (DESIGN.md section 8): >= 1 kept episode/s per core, 2 workers >= 1.7x one.
+
+    python benchmarks/generate.py --tasks pick_and_lift,push_button,open_drawer,stack_two_blocks --seeds 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+from failgen_core.failures.types import FAILURE_TYPES
+from failgen_core.generate import GenerationOptions, run_generation
+
+DEFAULT_TASKS = "pick_and_lift,push_button,open_drawer,stack_two_blocks,place_in_tray,close_lid"
+
+
+def run(tasks: list[str], seeds: int, workers: int, size: int, cameras: tuple[str, ...]) -> dict:
+    with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
+        options = GenerationOptions(root=Path(tmp) / "ds", tasks=tuple(tasks), seeds=seeds, types=FAILURE_TYPES,
+                                    cameras=cameras, image_size=size, workers=workers)
+        t0 = time.perf_counter()
+        summary = run_generation(options)
+        wall = time.perf_counter() - t0
+        shards = list((Path(tmp) / "ds" / "shards").glob("*/shard.json"))
+        sim = sum(json.loads(p.read_text())["sim_seconds"] for p in shards)
+        render = sum(json.loads(p.read_text())["render_seconds"] for p in shards)
+    return {
+        "bench": "generate", "workers": workers, "tasks": len(tasks), "seeds": seeds, "image_size": size,
+        "cameras": len(cameras), "kept": summary.kept, "discarded": summary.discarded, "errors": summary.errored,
+        "wall_s": round(wall, 2), "kept_per_s": round(summary.kept / wall, 3),
+        "kept_per_s_per_worker": round(summary.kept / wall / workers, 3),
+        "sim_s": round(sim, 2), "render_s": round(render, 2),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tasks", default=DEFAULT_TASKS)
+    parser.add_argument("--seeds", type=int, default=2)
+    parser.add_argument("--image-size", type=int, default=256)
+    parser.add_argument("--cameras", default="front,overhead,wrist")
+    args = parser.parse_args()
+    tasks = [t for t in args.tasks.split(",") if t]
+    cameras = tuple(args.cameras.split(","))
+    one = run(tasks, args.seeds, 1, args.image_size, cameras)
+    print(json.dumps(one), flush=True)
+    two = run(tasks, args.seeds, 2, args.image_size, cameras)
+    print(json.dumps(two), flush=True)
+    print(json.dumps({"bench": "generate_scaling", "speedup_2_vs_1": round(two["kept_per_s"] / one["kept_per_s"], 3),
+                      "budget_speedup": 1.7, "budget_kept_per_s_per_core": 1.0}))
+
+
+if __name__ == "__main__":
+    main()
