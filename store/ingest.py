@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 from tqdm import tqdm
 
 from failgen_core.records import FILE_RECORDS, arrow_schema
-from store.schema import TABLE_FILES, record_columns, record_table_ddl
+from store.schema import TABLE_FILES, qa_key_sql, record_columns, record_table_ddl
 
 if TYPE_CHECKING:
     from store.store import Store
@@ -163,8 +163,9 @@ def _ingest_shard(store: Store, folder: Path, rel: str) -> ShardResult:
             counts[table] = int(row[0]) if row else 0
         qa_cols = [c.name for c in record_columns("qa") if c.from_record]
         row = cur.execute(
-            f"INSERT INTO qa ({', '.join(qa_cols)}, failure_keyframe) "
-            f"SELECT {', '.join('q.' + c for c in qa_cols)}, e.failure_keyframe FROM read_parquet(?) q "
+            f"INSERT INTO qa ({', '.join(qa_cols)}, failure_keyframe, qa_key) "
+            f"SELECT {', '.join('q.' + c for c in qa_cols)}, e.failure_keyframe, {qa_key_sql('q.qa_id')} "
+            "FROM read_parquet(?) q "
             "LEFT JOIN (SELECT episode_id, failure_keyframe FROM read_parquet(?)) e ON e.episode_id = q.episode_id",
             [files["qa"], files["episode"]],
         ).fetchone()
@@ -191,8 +192,9 @@ def _ingest_shard(store: Store, folder: Path, rel: str) -> ShardResult:
 def recluster_qa(store: Store) -> None:
     """Rewrite the qa table ordered by qa_id (one transaction), then CHECKPOINT."""
     with store.transaction() as cur:
-        cur.execute(record_table_ddl("qa").replace("CREATE TABLE qa", "CREATE TABLE qa__clustered", 1))
-        cur.execute("INSERT INTO qa__clustered SELECT * FROM qa ORDER BY qa_id")
+        cur.execute(record_table_ddl("qa", name="qa__clustered"))
+        cols = ", ".join(c.name for c in record_columns("qa"))
+        cur.execute(f"INSERT INTO qa__clustered ({cols}) SELECT {cols} FROM qa ORDER BY qa_id")
         cur.execute("DROP TABLE qa")
         cur.execute("ALTER TABLE qa__clustered RENAME TO qa")
         cur.execute("INSERT OR REPLACE INTO store_state VALUES ('qa_unclustered_rows', 0)")

@@ -18,6 +18,8 @@ from typing import Any
 
 import duckdb
 
+from store.schema import qa_key_sql
+
 REVIEW_STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
 
 EFF_LABEL = "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.label, q.label) ELSE q.label END"
@@ -365,7 +367,7 @@ WITH reviewed AS MATERIALIZED (
     {_facet_columns(GENERATOR, gen)},
     {", ".join(f"{expr} AS e_{name}" for name, expr in
                (("failure_type", EFF_FAILURE_TYPE), ("label", EFF_LABEL), ("review_status", REVIEW_STATUS)))}
-  FROM current_label cl JOIN qa q ON q.qa_id = cl.qa_id {gen.joins_sql}
+  FROM current_label cl JOIN qa q ON q.qa_key = {qa_key_sql("cl.qa_id")} {gen.joins_sql}
 ),
 weighted AS (
   SELECT 1 AS w, {_facet_columns(GENERATOR, gen)} FROM qa q {gen.joins_sql} WHERE {gen.condition}

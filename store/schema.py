@@ -26,12 +26,32 @@ RECORD_TABLES: dict[str, type] = {"episode": EpisodeRecord, "keyframe": Keyframe
 TABLE_FILES: dict[str, str] = {"episode": "episodes.parquet", "keyframe": "keyframes.parquet", "qa": "qa.parquet"}
 
 # Columns the store adds to record tables: (name, DuckDB type); ingest fills them.
-# qa.failure_keyframe is denormalised from the episode so that keyframe filters need no join.
+# qa.failure_keyframe is denormalised from the episode so that keyframe filters need no join;
+# qa.qa_key is an integer image of qa_id (see QA_KEY_SQL) for fast joins with small tables.
 EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
+    "episode": [],
+    "keyframe": [],
+    "qa": [("failure_keyframe", "BIGINT"), ("qa_key", "UBIGINT")],
+}
+# The extra columns as migration 1 created them (later ones are added by their migrations).
+_V1_EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
     "episode": [],
     "keyframe": [],
     "qa": [("failure_keyframe", "BIGINT")],
 }
+
+
+def qa_key_sql(column: str) -> str:
+    """SQL for the integer key of a qa_id column.
+
+    A 16-hex-digit id (the generator's format, :func:`failgen_core.ids.qa_id`) maps exactly to its
+    value; any other id to the first 64 bits of its md5. Joins on the key are exact for generator
+    ids; for other ids a collision would need two ids with equal 64-bit md5 prefixes.
+    """
+    return (
+        f"coalesce(CASE WHEN length({column}) = 16 THEN TRY_CAST('0x' || {column} AS UBIGINT) END, "
+        f"('0x' || left(md5({column}), 16))::UBIGINT)"
+    )
 
 
 def duckdb_type(arrow: pa.DataType) -> str:
@@ -74,20 +94,20 @@ class Column:
     from_record: bool  # True when the column comes from the record dataclass
 
 
-def record_columns(table: str) -> list[Column]:
+def record_columns(table: str, *, extra: dict[str, list[tuple[str, str]]] | None = None) -> list[Column]:
     """The columns of a record table: the record's fields in order, then the store's extras."""
     schema = arrow_schema(RECORD_TABLES[table])
     cols = [Column(f.name, duckdb_type(f.type), not f.nullable, True) for f in schema]
-    cols += [Column(name, sql_type, False, False) for name, sql_type in EXTRA_COLUMNS[table]]
+    cols += [Column(name, sql_type, False, False) for name, sql_type in (extra or EXTRA_COLUMNS)[table]]
     return cols
 
 
-def record_table_ddl(table: str) -> str:
-    """``CREATE TABLE`` for a record table."""
+def record_table_ddl(table: str, *, name: str | None = None, extra: dict[str, list[tuple[str, str]]] | None = None) -> str:
+    """``CREATE TABLE`` for a record table (optionally under another ``name``)."""
     body = ",\n  ".join(
-        f"{c.name} {c.sql_type}{' NOT NULL' if c.not_null else ''}" for c in record_columns(table)
+        f"{c.name} {c.sql_type}{' NOT NULL' if c.not_null else ''}" for c in record_columns(table, extra=extra)
     )
-    return f"CREATE TABLE {table} (\n  {body}\n)"
+    return f"CREATE TABLE {name or table} (\n  {body}\n)"
 
 
 _V1_CORE = [
@@ -164,7 +184,7 @@ def _v1(cur: duckdb.DuckDBPyConnection) -> None:
     for ddl in _V1_CORE:
         cur.execute(ddl)
     for table in RECORD_TABLES:
-        cur.execute(record_table_ddl(table))
+        cur.execute(record_table_ddl(table, extra=_V1_EXTRA_COLUMNS))
 
 
 def _v2(cur: duckdb.DuckDBPyConnection) -> None:
@@ -173,8 +193,14 @@ def _v2(cur: duckdb.DuckDBPyConnection) -> None:
         cur.execute(ddl)
 
 
+def _v3(cur: duckdb.DuckDBPyConnection) -> None:
+    """qa.qa_key: an integer image of qa_id for fast joins of qa with small tables."""
+    cur.execute("ALTER TABLE qa ADD COLUMN qa_key UBIGINT")
+    cur.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 

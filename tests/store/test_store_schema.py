@@ -85,17 +85,24 @@ def test_older_store_is_migrated_and_keeps_its_rows(make_root: MakeRoot) -> None
     path = root / "store.duckdb"
     conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
     migrate(conn, path=str(path), target=1)  # a store written before the curation tables existed
-    conn.execute(
-        "INSERT INTO dataset VALUES (?, NULL, now()::TIMESTAMP)", [str(root)]
-    )
+    conn.execute("INSERT INTO dataset VALUES (?, NULL, now()::TIMESTAMP)", [str(root)])
+    qa_file = str(root / "shards" / "shard-000" / "qa.parquet")
+    conn.execute("INSERT INTO qa SELECT *, NULL FROM read_parquet(?)", [qa_file])  # v1 rows, no qa_key yet
     conn.close()
     with Store.open(path) as st:
         assert st.migrated_from == 1
         assert st.info()["schema_version"] == SCHEMA_VERSION
         assert st.revision() == 0  # annotation_event exists now
+        with st.cursor() as cur:
+            keys = cur.execute("SELECT qa_id, qa_key FROM qa").fetchall()
+            cur.execute("DELETE FROM qa")  # make room for a normal ingest of the same shard
+        assert len(keys) == 20 and all(key == int(qa_id, 16) for qa_id, key in keys)
         assert st.ingest().rows == 20
+        migrated = _columns(st, "qa")
     with Store.open(path) as st:
         assert st.migrated_from == SCHEMA_VERSION and st.stats()["qa"] == 20
+    with Store.open(root / "fresh.duckdb") as fresh:
+        assert _columns(fresh, "qa") == migrated  # a migrated store has the schema of a new one
 
 
 def test_extensions_are_never_autoinstalled(tmp_path: Path) -> None:
@@ -104,3 +111,17 @@ def test_extensions_are_never_autoinstalled(tmp_path: Path) -> None:
             "SELECT current_setting('autoinstall_known_extensions'), current_setting('autoload_known_extensions')"
         ).fetchone()
     assert row == (False, False)
+
+
+def test_qa_key_is_exact_for_generator_ids_and_total_for_others() -> None:
+    import hashlib
+
+    from failgen_core.ids import qa_id
+    from store.schema import qa_key_sql
+
+    ids = [qa_id("e1", 0), "abc", "ZZZZZZZZZZZZZZZZ", "0123456789abcdef0"]
+    conn = duckdb.connect()
+    keys = [conn.execute(f"SELECT {qa_key_sql('?')}", [i]).fetchone()[0] for i in ids]  # type: ignore[index]
+    assert keys[0] == int(ids[0], 16)
+    for text, key in zip(ids[1:], keys[1:], strict=True):
+        assert key == int(hashlib.md5(text.encode()).hexdigest()[:16], 16)
