@@ -202,3 +202,16 @@ def test_matching_ids_with_a_split_and_a_label_filter(store: Store, dataset: Dat
     create_split(store, "s", heldout_tasks=["open_drawer"])
     ids = matching_ids(store, QAFilter(split="s", split_part="test", label="yes"))
     assert ids == sorted(q.qa_id for q in dataset.qa if q.task == "open_drawer" and q.label == "yes")
+
+
+def test_large_writes_checkpoint_and_stay_durable(store: Store, dataset: Dataset,
+                                                  monkeypatch) -> None:
+    wal = dataset.root / "store.duckdb.wal"
+    ids = [q.qa_id for q in dataset.qa[:10]]
+    C.bulk_review(store, ids[:5], action="accept", author="bulk")
+    assert wal.exists() and wal.stat().st_size > 0  # below the threshold: left to DuckDB
+    monkeypatch.setattr(C, "CHECKPOINT_AFTER_EVENTS", 2)
+    assert len(C.bulk_review(store, ids[5:], action="reject", author="bulk")) == 5
+    assert not wal.exists() or wal.stat().st_size == 0  # folded into the database file
+    with store.cursor() as cur:
+        assert cur.execute("SELECT count(*) FROM current_label WHERE status = 'rejected'").fetchall()[0][0] == 5
