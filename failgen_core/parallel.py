@@ -2,7 +2,8 @@
 
 ``map_unordered(fn, items, workers=W)`` yields ``(item, result, error)`` as items finish. An item
 whose function raised yields its exception text; an item whose worker process died (segfault,
-``kill -9``) is retried once in a fresh pool and then reported as an error; the run goes on.
+``kill -9``) is rerun alone in a fresh pool (to find the culprit), and reported as an error if it kills
+that one too; the run goes on.
 With ``workers <= 1`` items run in this process (no pickling, easy debugging).
 """
 
@@ -46,33 +47,37 @@ def map_unordered(
             result, error = _call(fn, item)
             yield item, result, error
         return
-    crashes: dict[int, int] = {}
-    queue = list(enumerate(pending))
     ctx = multiprocessing.get_context("spawn")
-    while queue:
-        broken = False
-        waiting = list(queue)
-        queue = []
+    waiting = list(pending)
+    suspects: list[T] = []  # items in flight when a worker died: rerun one at a time to find the culprit
+    while waiting:
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            futures: dict[Future[Any], tuple[int, T]] = {}
-            while waiting or futures:
+            futures: dict[Future[Any], T] = {}
+            broken = False
+            while (waiting and not broken) or futures:
                 while waiting and not broken and len(futures) < workers * 2:
-                    idx, item = waiting.pop(0)
-                    futures[pool.submit(_call, fn, item)] = (idx, item)
-                if not futures:
-                    break
+                    item = waiting.pop(0)
+                    futures[pool.submit(_call, fn, item)] = item
                 done, _ = wait(list(futures), return_when=FIRST_COMPLETED)
                 for fut in done:
-                    idx, item = futures.pop(fut)
+                    item = futures.pop(fut)
                     try:
                         result, error = fut.result()
                     except BrokenProcessPool:
                         broken = True
-                        crashes[idx] = crashes.get(idx, 0) + 1
-                        if crashes[idx] <= retries_on_crash:
-                            queue.append((idx, item))
-                        else:
-                            yield item, None, ItemError("worker process died", "")
+                        suspects.append(item)
                         continue
                     yield item, result, error
-        queue.extend(waiting)
+    for item in suspects:
+        outcome: tuple[Any, ItemError | None] | None = None
+        for _ in range(retries_on_crash + 1):
+            with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+                try:
+                    outcome = pool.submit(_call, fn, item).result()
+                    break
+                except BrokenProcessPool:
+                    outcome = None
+        if outcome is None:
+            yield item, None, ItemError("worker process died", "")
+        else:
+            yield item, outcome[0], outcome[1]
