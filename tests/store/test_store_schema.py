@@ -121,7 +121,7 @@ def test_qa_key_is_exact_for_generator_ids_and_total_for_others() -> None:
 
     ids = [qa_id("e1", 0), "abc", "ZZZZZZZZZZZZZZZZ", "0123456789abcdef0"]
     conn = duckdb.connect()
-    keys = [conn.execute(f"SELECT {qa_key_sql('?')}", [i]).fetchone()[0] for i in ids]  # type: ignore[index]
+    keys = [conn.execute(f"SELECT {qa_key_sql('x')} FROM (SELECT ?::VARCHAR AS x)", [i]).fetchone()[0] for i in ids]  # type: ignore[index]
     assert keys[0] == int(ids[0], 16)
     for text, key in zip(ids[1:], keys[1:], strict=True):
         assert key == int(hashlib.md5(text.encode()).hexdigest()[:16], 16)
