@@ -1,11 +1,11 @@
 name: place_in_tray
 family: place
 description: Put the purple bar into the tray.
-randomisation: bar x 0.42-0.62 m, y -0.22-0.22 m, yaw +-1.5 rad; tray x 0.5-0.65 m, y -0.2-0.2 m; a look-alike purple cylinder.
+randomisation: bar x 0.42-0.62 m, y -0.22-0.22 m, yaw 1.3-1.85 rad; tray x 0.5-0.65 m, y -0.2-0.2 m; a look-alike purple cylinder.
 success_condition: the purple bar lies inside the tray, released.
 objects:
   - {name: purple_bar, shape: box, size: [0.11, 0.035, 0.035], color: purple, description: purple bar,
-     place: {x: [0.42, 0.62], y: [-0.22, 0.22], yaw: [-1.5, 1.5]}}
+     place: {x: [0.42, 0.62], y: [-0.22, 0.22], yaw: [1.3, 1.85]}}
   - {name: purple_cylinder, shape: cylinder, size: [0.02, 0.045], color: purple, description: purple cylinder, distractor: true,
      place: {x: [0.42, 0.62], y: [-0.22, 0.22]}}
 fixtures:

@@ -6,7 +6,7 @@ success_condition: the red bar lies inside the drawer, released.
 order_matters: true
 objects:
   - {name: red_bar, shape: box, size: [0.11, 0.035, 0.035], color: red, description: red bar,
-     place: {x: [0.42, 0.55], y: [-0.25, -0.1], yaw: [-1.5, 1.5]}}
+     place: {x: [0.42, 0.55], y: [-0.25, -0.1], yaw: [1.3, 1.85]}}
   - {name: red_cylinder, shape: cylinder, size: [0.02, 0.045], color: red, description: red cylinder, distractor: true,
      place: {x: [0.42, 0.55], y: [-0.25, -0.05]}}
 fixtures:

@@ -9,9 +9,9 @@ fixtures:
   - {name: blue_tray, kind: tray, color: blue, description: blue tray, place: {x: [0.62, 0.68], y: [-0.21, -0.15], yaw: [-0.2, 0.2]}}
 objects:
   - {name: red_bar, shape: box, size: [0.11, 0.035, 0.035], color: red, description: red bar,
-     place: {x: [0.36, 0.5], y: [-0.12, 0.12], yaw: [-1.5, 1.5]}}
+     place: {x: [0.36, 0.5], y: [-0.12, 0.12], yaw: [1.3, 1.85]}}
   - {name: blue_bar, shape: box, size: [0.11, 0.035, 0.035], color: blue, description: blue bar,
-     place: {x: [0.36, 0.5], y: [-0.12, 0.12], yaw: [-1.5, 1.5]}}
+     place: {x: [0.36, 0.5], y: [-0.12, 0.12], yaw: [1.3, 1.85]}}
 keyframes:
   - {anchor: red_bar, offset: [0, 0, 0.1], orient: world, gripper: open, subtask: ["move above the red bar", "hover over the red bar"]}
   - {anchor: red_bar, gripper: close, subtask: ["grasp the red bar", "pick up the red bar"]}

@@ -5,8 +5,8 @@ randomisation: both blocks and a look-alike green cylinder placed x 0.42-0.64 m,
 success_condition: the green bar rests on the yellow block's top face, released.
 order_matters: true
 objects:
-  - {name: green_bar, shape: box, size: [0.11, 0.035, 0.035], color: green, description: green bar,
-     place: {x: [0.42, 0.64], y: [-0.22, 0.22], yaw: [-1.5, 1.5]}}
+  - {name: green_bar, shape: box, size: [0.14, 0.035, 0.035], color: green, description: green bar,
+     place: {x: [0.42, 0.64], y: [-0.22, 0.22], yaw: [1.3, 1.85]}}
   - {name: yellow_block, shape: box, size: [0.05, 0.05, 0.04], color: yellow, description: yellow block, mass: 0.3,
      place: {x: [0.42, 0.64], y: [-0.22, 0.22], yaw: [-0.6, 0.6]}}
   - {name: green_cylinder, shape: cylinder, size: [0.02, 0.04], color: green, description: green cylinder, distractor: true,
