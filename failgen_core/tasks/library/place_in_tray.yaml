@@ -14,8 +14,8 @@ keyframes:
   - {anchor: purple_bar, offset: [0, 0, 0.1], orient: world, gripper: open, subtask: ["move above the purple bar", "hover over the purple bar"]}
   - {anchor: purple_bar, gripper: close, subtask: ["grasp the purple bar", "pick up the purple bar"]}
   - {anchor: purple_bar, offset: [0, 0, 0.12], subtask: ["lift the purple bar", "raise the purple bar"]}
-  - {anchor: tray, point: interior, offset: [0, 0, 0.12], subtask: ["carry the block above the tray", "move the purple bar over the tray"]}
-  - {anchor: tray, point: interior, offset: [0, 0, 0.035], gripper: open, subtask: ["lower the block into the tray and release it", "drop the purple bar in the tray"]}
+  - {anchor: tray, point: interior, offset: [0, 0, 0.12], subtask: ["carry the bar above the tray", "move the purple bar over the tray"]}
+  - {anchor: tray, point: interior, offset: [0, 0, 0.035], gripper: open, subtask: ["lower the bar into the tray and release it", "drop the purple bar in the tray"]}
   - {anchor: gripper, offset: [0, 0, 0.1], subtask: ["move the gripper up", "retreat from the tray"]}
 success:
   inside: {object: purple_bar, container: tray}
