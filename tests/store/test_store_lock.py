@@ -65,3 +65,45 @@ def test_closed_store_refuses_requests(tmp_path: Path) -> None:
     st.close()  # idempotent
     with pytest.raises(Exception, match="closed"):
         st.revision()
+
+
+def test_threads_share_one_store(ingested: Store) -> None:
+    import threading
+
+    from store import QAFilter
+
+    errors: list[BaseException] = []
+    ids = [r["qa_id"] for r in ingested.page(limit=40).rows]
+
+    def browse(n: int) -> None:
+        try:
+            for i in range(10):
+                ingested.page(QAFilter(label="no"), after_qa_id=ids[i], limit=5)
+                ingested.facets(QAFilter(task="pick_cube"))
+                with ingested.transaction() as cur:
+                    cur.execute(
+                        "INSERT OR REPLACE INTO current_label (qa_id, status, revision) VALUES (?, 'accepted', ?)",
+                        [ids[n * 10 + i], n * 10 + i + 1],
+                    )
+        except BaseException as exc:  # collected and re-raised in the main thread
+            errors.append(exc)
+
+    threads = [threading.Thread(target=browse, args=(n,)) for n in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == []
+    assert ingested.stats()["by_review_status"]["accepted"] == 40
+
+
+def test_a_file_that_is_not_a_store_is_reported(tmp_path: Path) -> None:
+    from store import StoreError
+
+    path = tmp_path / "store.duckdb"
+    path.write_bytes(b"this is not a database" * 100)
+    with pytest.raises(StoreError, match="cannot open store"):
+        Store.open(path)
+    path.unlink()
+    with Store.open(path):  # and the failed open released the lock
+        pass
