@@ -361,6 +361,12 @@ def facets(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> dict[str, Any]:
     gen = build_filter(cur, flt, values=GENERATOR)
     eff = build_filter(cur, flt, values=EFFECTIVE)
     dims = [*FACET_DIMENSIONS, "split_part", "correct"]
+    # Each grouping set is one more aggregation over every matching row: only the ones asked for.
+    grouped = [
+        *FACET_DIMENSIONS,
+        *(["split_part"] if flt.split is not None else []),
+        *(["correct"] if flt.prediction_run is not None else []),
+    ]
     sql = f"""
 WITH reviewed AS MATERIALIZED (
   SELECT {gen.condition} AS m_gen, {eff.condition} AS m_eff,
@@ -377,13 +383,13 @@ weighted AS (
   SELECT 1, task, e_failure_type, failure_mode, keyframe, e_label, e_review_status, split_part, correct
   FROM reviewed WHERE m_eff
 )
-SELECT {", ".join(f"GROUPING({d}) = 0" for d in dims)}, {", ".join(dims)}, sum(w)::BIGINT AS n
-FROM weighted GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in dims)}, ())"""
+SELECT {", ".join(f"GROUPING({d}) = 0" for d in grouped)}, {", ".join(grouped)}, sum(w)::BIGINT AS n
+FROM weighted GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in grouped)}, ())"""
     params = [*gen.where_params, *eff.where_params, *gen.join_params, *gen.join_params, *gen.where_params]
     cur.execute(sql, params)
     out: dict[str, Any] = {d: {} for d in FACET_DIMENSIONS}
     out.update(total=0, split={}, correct={})
-    ndim = len(dims)
+    ndim = len(grouped)
     for row in cur.fetchall():
         flags, values, n = row[:ndim], row[ndim : 2 * ndim], int(row[-1])
         if True not in flags:
@@ -392,14 +398,12 @@ FROM weighted GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in dims)}, ())""
         i = flags.index(True)
         if n == 0:
             continue  # every pair of this value was relabelled to another one
-        if dims[i] == "split_part":
-            if flt.split is not None:
-                out["split"].setdefault(flt.split, {})[values[i]] = n
-        elif dims[i] == "correct":
-            if flt.prediction_run is not None:
-                out["correct"][{True: "correct", False: "incorrect", None: "unscored"}[values[i]]] = n
+        if grouped[i] == "split_part":
+            out["split"].setdefault(flt.split, {})[values[i]] = n
+        elif grouped[i] == "correct":
+            out["correct"][{True: "correct", False: "incorrect", None: "unscored"}[values[i]]] = n
         else:
-            out[dims[i]][values[i]] = n
+            out[grouped[i]][values[i]] = n
     return out
 
 
