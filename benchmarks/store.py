@@ -10,6 +10,7 @@ split over every episode, a prediction run over the test part, findings), then m
 * annotation save p50: one event plus the current label, one durable COMMIT each.
 
 Also compares one variant as a ratio: pages on the qa table before and after clustering by qa_id.
+Each size prints the 1-minute load average: other work on the machine slows every figure.
 
 Usage::
 
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import random
 import shutil
 import sys
@@ -163,7 +165,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
     """Build, ingest and measure one store size; prints JSON lines and returns the headline figures."""
     root = workdir / f"store-{rows}"
     shape = build_root(root, rows, shard_qa)
-    emit(bench="store", rows=rows, step="generate", shard_qa=shard_qa, **shape)
+    emit(bench="store", rows=rows, step="generate", shard_qa=shard_qa, loadavg_1m=round(os.getloadavg()[0], 2),
+         cpus=os.cpu_count(), **shape)
     rng = random.Random(rows)
     with Store.open(root / "store.duckdb") as st:
         start = time.perf_counter()
@@ -220,7 +223,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "stats_p50_ms": round(pct(stats_ms, 0.5), 2),
         }
     size_mb = round((root / "store.duckdb").stat().st_size / 1e6, 1)
-    summary: dict[str, Any] = {"bench": "store", "rows": rows, "step": "summary", "store_mb": size_mb, **figures}
+    summary: dict[str, Any] = {"bench": "store", "rows": rows, "step": "summary", "store_mb": size_mb,
+                               "loadavg_1m": round(os.getloadavg()[0], 2), **figures}
     if rows >= 1_000_000:
         summary["within_budget"] = {
             "ingest": figures["ingest_rows_per_s"] >= BUDGETS_1M["ingest_rows_per_s"],
