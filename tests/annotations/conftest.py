@@ -2,23 +2,13 @@
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
-# With tests/conftest.py present, pytest puts tests/ first on sys.path, and the folder tests/store
-# (no __init__.py) would be imported as a namespace package in place of the editable `store`
-# package. Put the repository root first so the real packages win.
-_REPO = str(Path(__file__).resolve().parents[2])
-if sys.path[:1] != [_REPO]:
-    sys.path.insert(0, _REPO)
-if getattr(sys.modules.get("store"), "__file__", "") is None:
-    del sys.modules["store"]
-from curation_factory import Dataset, make_dataset  # noqa: E402
-
-from store import Store  # noqa: E402
+from store import Store
+from tests.annotations.curation_factory import Dataset, make_dataset
 
 
 @pytest.fixture

@@ -6,13 +6,13 @@ import json
 from pathlib import Path
 
 import pytest
-from curation_factory import Dataset
 
 from annotations import corrections as C
 from annotations.checks import RULES, latest_findings, named_failure_types, run_checks, type_mismatch
 from explorer.cli import main
 from failgen_core.qa.templates import FAILURE_TYPES, AnswerContext, load_templates
 from store import QAFilter, Store
+from tests.annotations.curation_factory import Dataset
 
 SUBTASKS = ["pick up the red block", "turn the knob", "let go of the cube", "lift it 10 cm along the x axis"]
 

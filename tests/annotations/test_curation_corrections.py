@@ -5,12 +5,12 @@ from __future__ import annotations
 from datetime import datetime
 
 import pytest
-from curation_factory import Dataset
 
 from annotations import corrections as C
 from annotations.queries import matching_ids
 from annotations.text import TextError
 from store import QAFilter, Store
+from tests.annotations.curation_factory import Dataset
 
 T0 = datetime(2025, 1, 2, 3, 4, 5)
 

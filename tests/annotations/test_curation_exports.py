@@ -8,13 +8,13 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-from curation_factory import Dataset
 
 from annotations import corrections as C
 from annotations.exports import ExportError, ExportOptions, export
 from annotations.splits import create_split
 from explorer.cli import main
 from store import Store
+from tests.annotations.curation_factory import Dataset
 
 
 @pytest.fixture

@@ -6,12 +6,11 @@ import json
 import shutil
 from pathlib import Path
 
-from curation_factory import Dataset
-
 from annotations import corrections as C
 from annotations.jsonl import export_corrections, import_corrections
 from explorer.cli import main
 from store import Store
+from tests.annotations.curation_factory import Dataset
 
 
 def _ids(dataset: Dataset, n: int) -> list[str]:

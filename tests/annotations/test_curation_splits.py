@@ -8,12 +8,12 @@ from pathlib import Path
 
 import duckdb
 import pytest
-from curation_factory import make_dataset
 
 from annotations.splits import SplitError, assign_part, create_split, get_split, group_key, parse_split_ref
 from explorer.cli import main
 from failgen_core.ids import split_bucket
 from store import QAFilter, Store
+from tests.annotations.curation_factory import make_dataset
 
 
 def test_sql_bucket_equals_the_python_split_bucket() -> None:

@@ -163,3 +163,52 @@ def test_an_item_that_raises_is_recorded_and_the_rest_completes(tmp_path: Path) 
     assert kept == {"none", "grasp"}
     manifest = json.loads((shard / "shard.json").read_text())
     assert manifest["errored"] == 1 and manifest["kept"] == 2
+
+
+def test_array_jobs_split_the_plan_disjointly(tmp_path: Path) -> None:
+    from failgen_core.generate import GenerationOptions, plan_shards, select
+
+    options = GenerationOptions(root=tmp_path, tasks=("pick_and_lift", "push_button"), seeds=3)
+    plan = plan_shards(options)
+    assert len(plan) == 6 and len({j.shard_id for j in plan}) == 6
+    parts = [select(plan, i, 4) for i in range(4)]
+    ids_ = [j.shard_id for part in parts for j in part]
+    assert sorted(ids_) == sorted(j.shard_id for j in plan)
+    assert plan_shards(options) == plan  # deterministic
+    other = GenerationOptions(root=tmp_path, tasks=("pick_and_lift", "push_button"), seeds=3, image_size=128)
+    assert {j.shard_id for j in plan_shards(other)}.isdisjoint({j.shard_id for j in plan})
+
+
+def test_shard_index_cli_and_custom_templates(tmp_path: Path) -> None:
+    root = tmp_path / "ds"
+    terse = Path(__file__).resolve().parents[2] / "failgen_core" / "qa" / "terse_only.yaml"
+    for index in ("0", "1"):
+        proc = failatlas("generate", "--out", str(root), "--tasks", "push_button", "--types", "grasp,translation_z",
+                         "--seeds", "2", "--shard-index", index, "--num-shards", "2", "--templates", str(terse), *SMALL)
+        assert proc.returncode == 0, proc.stderr
+    assert len([p for p in (root / "shards").iterdir()]) == 2
+    from failgen_core.qa import load_templates
+
+    terse_set = load_templates(terse)
+    rows = read_all(root, "qa.parquet")
+    allowed = {terse_set.template("success"), terse_set.template("after_failure"),
+               terse_set.template("grasp"), terse_set.template("translation_z")}
+    assert {r["explanation"] for r in rows} <= allowed
+    assert terse_set.template("grasp") in {r["explanation"] for r in rows}
+    assert json.loads((root / "dataset.json").read_text())["template_set"]["name"] == terse_set.name
+
+
+def test_sweep_writes_break_rates_and_a_loadable_config(tmp_path: Path) -> None:
+    from failgen_core.failures.config import load_failure_config
+    from failgen_core.tasks.library import get_task
+
+    config = tmp_path / "push_button.yaml"
+    proc = failatlas("sweep", "--task", "push_button", "--seeds", "1", "--out", str(tmp_path / "ds"),
+                     "--write-config", str(config))
+    assert proc.returncode == 0, proc.stderr
+    sweep = json.loads((tmp_path / "ds" / "sweeps" / "push_button.json").read_text())
+    rates = {(v["type"], v["keyframe"]): v["break_rate"] for v in sweep["variants"]}
+    assert rates[("wrong_object", 0)] == 1.0  # pressing the blue button instead always fails
+    assert all(0.0 <= r <= 1.0 for r in rates.values())
+    loaded = load_failure_config(config, get_task("push_button"))
+    assert {e.type for e in loaded.failures} <= {t for (t, _), r in rates.items() if r >= 0.34}
