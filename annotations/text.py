@@ -11,6 +11,9 @@ from __future__ import annotations
 import re
 import unicodedata
 
+from failgen_core.vocabulary import FAILURE_MODES as _GENERATOR_MODES
+from failgen_core.vocabulary import NOMINAL
+
 MAX_EXPLANATION_CHARS = 2000  # longest explanation accepted (after sanitising)
 MAX_NOTE_CHARS = 2000  # longest note accepted on an annotation event
 MAX_AUTHOR_CHARS = 200  # longest author name
@@ -19,21 +22,8 @@ LABELS = ("yes", "no")
 STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
 ACTIONS = ("edit", "accept", "reject", "undo", "import")
 
-# The 11 failure types of DESIGN.md section 2 grouped in their 7 AHA modes, plus "none" (nominal).
-FAILURE_MODES: dict[str, str] = {
-    "none": "none",
-    "grasp": "no_grasp",
-    "slip": "slip",
-    "translation_x": "translation",
-    "translation_y": "translation",
-    "translation_z": "translation",
-    "rotation_x": "rotation",
-    "rotation_y": "rotation",
-    "rotation_z": "rotation",
-    "no_rotation": "no_rotation",
-    "wrong_sequence": "wrong_action",
-    "wrong_object": "wrong_object",
-}
+# The 11 failure types of DESIGN.md section 2 in their 7 AHA modes, plus "none" (nominal).
+FAILURE_MODES: dict[str, str] = {NOMINAL: NOMINAL, **_GENERATOR_MODES}
 FAILURE_TYPES = tuple(FAILURE_MODES)
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")

@@ -33,22 +33,9 @@ import numpy as np
 from failgen_core.episode import PlannedKeyframe, Target
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
+from failgen_core.vocabulary import FAILURE_TYPES
 
 AXES = ("x", "y", "z")
-FAILURE_MODES: dict[str, str] = {
-    "grasp": "no_grasp",
-    "slip": "slip",
-    "translation_x": "translation",
-    "translation_y": "translation",
-    "translation_z": "translation",
-    "rotation_x": "rotation",
-    "rotation_y": "rotation",
-    "rotation_z": "rotation",
-    "no_rotation": "no_rotation",
-    "wrong_sequence": "wrong_action",
-    "wrong_object": "wrong_object",
-}
-FAILURE_TYPES: tuple[str, ...] = tuple(FAILURE_MODES)
 
 
 @dataclass

@@ -35,6 +35,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError, create_model
 
 from failgen_core.qa._text import as_clause
 from failgen_core.qa.labels import answer_label
+from failgen_core.vocabulary import FAILURE_TYPES
 
 __all__ = [
     "DEFAULT_TEMPLATES_PATH",
@@ -53,19 +54,6 @@ __all__ = [
 
 DEFAULT_TEMPLATES_PATH = Path(__file__).with_name("default.yaml")
 
-FAILURE_TYPES: tuple[str, ...] = (
-    "grasp",
-    "slip",
-    "translation_x",
-    "translation_y",
-    "translation_z",
-    "rotation_x",
-    "rotation_y",
-    "rotation_z",
-    "no_rotation",
-    "wrong_sequence",
-    "wrong_object",
-)
 
 Variant = Literal["terse", "descriptive"]
 VARIANTS: tuple[str, ...] = ("terse", "descriptive")
