@@ -33,7 +33,9 @@ import numpy as np
 from failgen_core.episode import PlannedKeyframe, Target
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
-from failgen_core.vocabulary import FAILURE_TYPES
+from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
+
+__all__ = ["AXES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "make_injection"]
 
 AXES = ("x", "y", "z")
 
