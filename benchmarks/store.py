@@ -139,8 +139,13 @@ def measure_pages(st: Store, cursors: list[str | None], reps: int) -> dict[str, 
     return out
 
 
-def save_once(st: Store, qa_id: str, author: str) -> None:
-    """One annotation save as the curation code does it: revision check, event, current label, COMMIT."""
+def save_once(st: Store, qa_id: str, author: str, *, upsert: bool = False) -> None:
+    """One annotation save: revision check, event, current label, one durable COMMIT.
+
+    The current label is written with UPDATE, then INSERT when no row was updated (the default),
+    or with ``INSERT OR REPLACE`` (``upsert=True``), which costs a delete and an insert in the
+    primary-key index.
+    """
     with st.transaction() as cur:
         row = cur.execute(
             "SELECT (SELECT coalesce(max(event_id), 0) FROM annotation_event), "
@@ -149,16 +154,30 @@ def save_once(st: Store, qa_id: str, author: str) -> None:
         ).fetchone()
         assert row is not None
         event_id, base = int(row[0]) + 1, int(row[1] or 0)
+        text = f"No, edited {event_id}."
         cur.execute(
             "INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action, "
             "new_label, new_explanation, new_status) VALUES (?, ?, ?, now()::TIMESTAMP, ?, 'edit', 'no', ?, 'corrected')",
-            [event_id, qa_id, author, base, f"No, edited {event_id}."],
+            [event_id, qa_id, author, base, text],
         )
-        cur.execute(
-            "INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
-            "updated_by, updated_at) VALUES (?, 'no', NULL, ?, 'corrected', ?, ?, now()::TIMESTAMP)",
-            [qa_id, f"No, edited {event_id}.", event_id, author],
-        )
+        if upsert:
+            cur.execute(
+                "INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
+                "updated_by, updated_at) VALUES (?, 'no', NULL, ?, 'corrected', ?, ?, now()::TIMESTAMP)",
+                [qa_id, text, event_id, author],
+            )
+            return
+        updated = cur.execute(
+            "UPDATE current_label SET label = 'no', failure_type = NULL, explanation = ?, status = 'corrected', "
+            "revision = ?, updated_by = ?, updated_at = now()::TIMESTAMP WHERE qa_id = ?",
+            [text, event_id, author, qa_id],
+        ).fetchone()
+        if not updated or not updated[0]:
+            cur.execute(
+                "INSERT INTO current_label (qa_id, label, failure_type, explanation, status, revision, updated_by, "
+                "updated_at) VALUES (?, 'no', NULL, ?, 'corrected', ?, ?, now()::TIMESTAMP)",
+                [qa_id, text, event_id, author],
+            )
 
 
 def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) -> dict[str, float]:
@@ -204,8 +223,11 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         episode_ids = [r["episode_id"] for r in st.page(limit=200).rows]
         detail = timed(lambda: st.episode_detail(rng.choice(episode_ids)), max(10, reps // 3))
         unreviewed = timed(lambda: st.next_unreviewed(QAFilter(task=TASKS[3]), after=rng.choice(all_ids)), reps)
-        save_ids = iter(rng.sample(all_ids, min(len(all_ids), 2 * reps + 5)))
-        saves = timed(lambda: save_once(st, next(save_ids), "bench"), 2 * reps)
+        # Saves alternate between new pairs and pairs saved before (their current_label row exists).
+        save_ids = rng.sample(all_ids, min(len(all_ids), reps + 3))
+        cycle = iter(save_ids * 8)
+        saves = timed(lambda: save_once(st, next(cycle), "bench"), 2 * reps)
+        upserts = timed(lambda: save_once(st, next(cycle), "bench", upsert=True), 2 * reps)
         stats_ms = timed(st.stats, 3)
         figures = {
             "ingest_rows_per_s": round(rows_per_s),
@@ -217,6 +239,7 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "search_page_p95_ms": round(pct(search, 0.95), 2),
             "save_p50_ms": round(pct(saves, 0.5), 2),
             "save_p95_ms": round(pct(saves, 0.95), 2),
+            "save_upsert_p50_ms": round(pct(upserts, 0.5), 2),
             "qa_lookup_p50_ms": round(pct(point, 0.5), 2),
             "next_unreviewed_p50_ms": round(pct(unreviewed, 0.5), 2),
             "episode_detail_p50_ms": round(pct(detail, 0.5), 2),
