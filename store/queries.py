@@ -170,11 +170,9 @@ def escape_like(text: str) -> str:
 
 def latest_split_version(cur: duckdb.DuckDBPyConnection, name: str) -> int | None:
     """The latest version of split ``name`` (from ``split`` or ``split_assignment``), None if unknown."""
-    row = cur.execute(
-        "SELECT max(v) FROM (SELECT max(version) AS v FROM split WHERE name = ? "
-        "UNION ALL SELECT max(version) FROM split_assignment WHERE name = ?)",
-        [name, name],
-    ).fetchone()
+    row = cur.execute("SELECT max(version) FROM split WHERE name = ?", [name]).fetchone()
+    if row is None or row[0] is None:  # assignments written without their split row
+        row = cur.execute("SELECT max(version) FROM split_assignment WHERE name = ?", [name]).fetchone()
     return None if row is None or row[0] is None else int(row[0])
 
 
