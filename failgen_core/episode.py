@@ -155,16 +155,33 @@ def build_scene(world: World, task: TaskSpec, seed: int) -> dict[str, Any]:
         raise RuntimeError(f"task {task.name}: could not place {name!r} without overlap (seed {seed})")
 
     fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.09, "plate": 0.07, "marker": 0.0}
-    # Bodies placed relative to another body (or resting on one) come after it.
-    specs: list[Any] = [*task.fixtures, *task.objects]
-    ordered = [b for b in specs if b.place.relative_to is None and getattr(b, "on", None) is None]
-    ordered += [b for b in specs if b not in ordered]
-    for spec in ordered:
+    for spec in placement_order(task):
         if hasattr(spec, "kind"):
             _place_fixture(world, spec, choose, placed, footprints, scene, fixture_radius[spec.kind])
         else:
             _place_object(world, spec, choose, placed, footprints, scene, rng)
     return scene
+
+
+def placement_order(task: TaskSpec) -> list[Any]:
+    """Fixtures and objects in file order, except that a body comes after the body it is placed on or
+    relative to (the loader has rejected unknown references and cycles)."""
+    specs: list[Any] = [*task.fixtures, *task.objects]
+    ordered: list[Any] = []
+    done: set[str] = set()
+
+    def visit(spec: Any) -> None:
+        if spec.name in done:
+            return
+        for ref in (spec.place.relative_to, getattr(spec, "on", None)):
+            if ref is not None:
+                visit(next(b for b in specs if b.name == ref))
+        done.add(spec.name)
+        ordered.append(spec)
+
+    for spec in specs:
+        visit(spec)
+    return ordered
 
 
 def _place_fixture(world: World, fx: Any, choose: Any, placed: dict, footprints: list, scene: dict,

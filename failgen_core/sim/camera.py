@@ -90,19 +90,24 @@ class Renderer:
         if size < 16 or size > 2048:
             raise ValueError(f"image size must be 16..2048 pixels, got {size}")
         self.size = size
+        if renderer not in ("tiny", "egl"):
+            raise ValueError(f"renderer must be 'tiny' or 'egl', got {renderer!r}")
         self.renderer_name = renderer
-        self._plugin: int | None = None
 
     def _renderer_flag(self, world: World) -> int:
         if self.renderer_name == "egl":
-            if self._plugin is None:
+            # The plugin belongs to the world's physics client: load it once per world.
+            if getattr(world, "egl_plugin", None) is None:
                 import pkgutil
 
+                from failgen_core.sim.world import quiet_stdout
+
                 egl = pkgutil.get_loader("eglRenderer")
-                plugin = world.client.loadPlugin(egl.get_filename(), "_eglRendererPlugin") if egl else -1
+                with quiet_stdout():  # the plugin prints GL vendor lines on stdout
+                    plugin = world.client.loadPlugin(egl.get_filename(), "_eglRendererPlugin") if egl else -1
                 if plugin < 0:
                     raise RuntimeError("EGL renderer plugin could not be loaded; use renderer='tiny'")
-                self._plugin = plugin
+                world.egl_plugin = plugin
             return pb.ER_BULLET_HARDWARE_OPENGL
         return pb.ER_TINY_RENDERER
 
@@ -123,10 +128,16 @@ class Renderer:
         c = world.client
         view = c.computeViewMatrix(eye.tolist(), target.tolist(), up.tolist())
         proj = c.computeProjectionMatrixFOV(fov, 1.0, NEAR_M, FAR_M)
-        _, _, rgba, _, _ = c.getCameraImage(
-            self.size, self.size, view, proj, renderer=self._renderer_flag(world), shadow=0,
-            flags=pb.ER_NO_SEGMENTATION_MASK,
-        )
+        flag = self._renderer_flag(world)
+        if flag == pb.ER_TINY_RENDERER:
+            _, _, rgba, _, _ = c.getCameraImage(
+                self.size, self.size, view, proj, renderer=flag, shadow=0, flags=pb.ER_NO_SEGMENTATION_MASK)
+        else:
+            from failgen_core.sim.world import quiet_stdout
+
+            with quiet_stdout():  # the EGL plugin prints on stdout
+                _, _, rgba, _, _ = c.getCameraImage(
+                    self.size, self.size, view, proj, renderer=flag, shadow=0, flags=pb.ER_NO_SEGMENTATION_MASK)
         image = np.asarray(rgba, dtype=np.uint8).reshape(self.size, self.size, 4)[:, :, :3].copy()
         focal = (self.size / 2) / math.tan(math.radians(fov) / 2)
         extr = _look_at(eye, target, up)

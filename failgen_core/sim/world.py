@@ -83,6 +83,7 @@ class World:
         self.attached: tuple[str, int] | None = None  # (object name, constraint id)
         self.finger_target_m = FINGER_OPEN_M
         self.arm_target = np.array(ARM_REST)
+        self.egl_plugin: int | None = None  # set by a Renderer that loads the EGL plugin into this client
 
     # ----------------------------------------------------------------- scene building
     def reset(self) -> None:
@@ -321,7 +322,8 @@ class World:
     def close(self) -> None:
         """Disconnect the pybullet client."""
         try:
-            self.client.disconnect()
+            with quiet_stdout():  # a loaded EGL plugin says goodbye on stdout
+                self.client.disconnect()
         except pb.error:
             pass
 

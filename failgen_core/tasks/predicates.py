@@ -12,11 +12,12 @@ import inspect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from failgen_core.sim.world import World
+if TYPE_CHECKING:
+    from failgen_core.sim.world import World
 
 
 @dataclass
@@ -29,6 +30,16 @@ class PredicateContext:
 
 
 PredicateFn = Callable[..., bool]
+FREE_SHAPES = ("box", "cylinder", "sphere")
+# Which body kinds each body-naming argument accepts, per predicate (checked at load time).
+BODY_KINDS: dict[tuple[str, str], tuple[str, ...]] = {
+    ("on_top", "support"): (*FREE_SHAPES, "plate"),
+    ("inside", "container"): ("tray", "lidbox", "drawer"),
+    ("joint_above", "fixture"): ("drawer", "lidbox", "button"),
+    ("joint_below", "fixture"): ("drawer", "lidbox", "button"),
+    ("pressed", "button"): ("button",),
+    ("pressed_in_order", "buttons"): ("button",),
+}
 PREDICATES: dict[str, PredicateFn] = {}
 # Which arguments of a predicate name bodies (checked against the task's bodies at load time).
 BODY_ARGS = ("object", "support", "container", "fixture", "button", "target")
@@ -162,8 +173,17 @@ def on_table(ctx: PredicateContext, *, object: str, tolerance_m: float = 0.01) -
 COMBINATORS = ("all", "any", "not")
 
 
-def validate_predicate(expr: Any, body_names: list[str], *, key: str) -> None:
-    """Check an expression's structure, predicate names, argument names and body references.
+def _expected_type(annotation: str) -> tuple[type, ...]:
+    return {"str": (str,), "float": (int, float), "int": (int,), "list[str]": (list,)}.get(annotation, (object,))
+
+
+def validate_predicate(expr: Any, body_kinds: dict[str, str], *, key: str) -> None:
+    """Check an expression's structure, predicate names, argument names, types and body references.
+
+    Args:
+        expr: the expression (a one-key mapping).
+        body_kinds: the task's bodies, name -> kind (box, cylinder, sphere or a fixture kind).
+        key: the key path of ``expr`` for messages.
 
     Raises:
         ValueError: with the key path (e.g. ``success.all[1].lifted.object``) and what was expected.
@@ -175,30 +195,36 @@ def validate_predicate(expr: Any, body_names: list[str], *, key: str) -> None:
         if not isinstance(args, list) or not args:
             raise ValueError(f"{key}.{name}: expected a non-empty list of predicates")
         for i, sub in enumerate(args):
-            validate_predicate(sub, body_names, key=f"{key}.{name}[{i}]")
+            validate_predicate(sub, body_kinds, key=f"{key}.{name}[{i}]")
         return
     if name == "not":
-        validate_predicate(args, body_names, key=f"{key}.not")
+        validate_predicate(args, body_kinds, key=f"{key}.not")
         return
     if name not in PREDICATES:
         raise ValueError(f"{key}: unknown predicate {name!r}; known: {', '.join(sorted(PREDICATES))}")
     if not isinstance(args, dict):
         raise ValueError(f"{key}.{name}: expected a mapping of arguments")
     sig = inspect.signature(PREDICATES[name])
-    params = {p for p in sig.parameters if p != "ctx"}
-    required = {p for p, v in sig.parameters.items() if p != "ctx" and v.default is inspect.Parameter.empty}
+    params = {p: v for p, v in sig.parameters.items() if p != "ctx"}
     for arg in args:
         if arg not in params:
             raise ValueError(f"{key}.{name}.{arg}: unknown argument; expected one of {sorted(params)}")
-    for arg in required - set(args):
-        raise ValueError(f"{key}.{name}.{arg}: missing required argument")
+    for arg, param in params.items():
+        if param.default is inspect.Parameter.empty and arg not in args:
+            raise ValueError(f"{key}.{name}.{arg}: missing required argument")
     for arg, value in args.items():
+        expected = _expected_type(str(params[arg].annotation))
+        if not isinstance(value, expected) or isinstance(value, bool):
+            names = " or ".join(t.__name__ for t in expected)
+            raise ValueError(f"{key}.{name}.{arg}: expected {names}, got {value!r}")
         refs = value if arg == "buttons" else ([value] if arg in BODY_ARGS else [])
-        if arg == "buttons" and not isinstance(value, list):
-            raise ValueError(f"{key}.{name}.buttons: expected a list of button names")
         for ref in refs:
-            if ref not in body_names:
+            if ref not in body_kinds:
                 raise ValueError(f"{key}.{name}.{arg}: unknown body {ref!r}")
+            allowed = BODY_KINDS.get((name, arg))
+            if allowed is not None and body_kinds[ref] not in allowed:
+                raise ValueError(f"{key}.{name}.{arg}: {ref!r} is a {body_kinds[ref]}; expected one of "
+                                 f"{', '.join(allowed)}")
 
 
 def evaluate(expr: dict[str, Any], ctx: PredicateContext) -> bool:

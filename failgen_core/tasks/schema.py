@@ -18,6 +18,29 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 PI = math.pi
 
+# Named points a keyframe may use, per anchor kind (resolved in failgen_core.episode).
+OBJECT_POINTS = ("center", "top", "bottom")
+FIXTURE_POINTS: dict[str, tuple[str, ...]] = {
+    "drawer": ("handle", "drawer_interior", "drawer_front"),
+    "lidbox": ("lid_arc", "knob", "interior"),
+    "button": ("top", "center"),
+    "plate": ("top", "center"),
+    "tray": ("interior", "center"),
+    "marker": ("center",),
+}
+# Colour names understood by failgen_core.sim.assets.rgba (kept here so loading needs no pybullet).
+COLOR_NAMES = ("red", "green", "blue", "yellow", "orange", "purple", "pink", "cyan", "white", "grey", "brown",
+               "black", "wood")
+
+
+def _check_color(v: str | list[float]) -> str | list[float]:
+    if isinstance(v, str):
+        if v not in COLOR_NAMES:
+            raise ValueError(f"unknown colour {v!r}; expected one of {', '.join(COLOR_NAMES)} or 3/4 numbers")
+    elif len(v) not in (3, 4) or any(not 0.0 <= c <= 1.0 for c in v):
+        raise ValueError("expected a colour name or 3/4 numbers within 0..1")
+    return v
+
 
 class TaskFileError(ValueError):
     """A task (or failure) file that cannot be loaded; the message names file and key."""
@@ -76,6 +99,11 @@ class ObjectSpec(_Strict):
     place: Placement = Field(default_factory=Placement)
     on: str | None = None  # start resting on top of this body instead of the table
 
+    @field_validator("color")
+    @classmethod
+    def _color(cls, v: str | list[float]) -> str | list[float]:
+        return _check_color(v)
+
     @model_validator(mode="after")
     def _size(self) -> ObjectSpec:
         need = {"box": 3, "cylinder": 2, "sphere": 1}[self.shape]
@@ -95,6 +123,11 @@ class FixtureSpec(_Strict):
     description: str
     place: Placement = Field(default_factory=Placement)
     joint: float = 0.0  # initial joint position (drawer travel m, lid angle rad)
+
+    @field_validator("color")
+    @classmethod
+    def _color(cls, v: str | list[float]) -> str | list[float]:
+        return _check_color(v)
 
 
 class KeyframeSpec(_Strict):
@@ -149,16 +182,34 @@ class TaskSpec(_Strict):
         dup = {n for n in names if names.count(n) > 1}
         if dup:
             raise ValueError(f"duplicate body names: {sorted(dup)}")
-        known = set(names)
-        for i, kf in enumerate(self.keyframes):
-            if kf.anchor not in known | {"world", "gripper"}:
-                raise ValueError(f"keyframes[{i}].anchor: unknown body {kf.anchor!r}")
-        for o in self.objects:
-            for ref in (o.place.relative_to, o.on):
-                if ref is not None and ref not in known:
-                    raise ValueError(f"objects[{o.name}]: unknown body {ref!r}")
         if not self.keyframes:
             raise ValueError("a task needs at least one keyframe")
+        kinds = {o.name: "object" for o in self.objects} | {f.name: f.kind for f in self.fixtures}
+        for i, kf in enumerate(self.keyframes):
+            if kf.anchor not in kinds and kf.anchor not in ("world", "gripper"):
+                raise ValueError(f"keyframes[{i}].anchor: unknown body {kf.anchor!r}")
+            if kf.anchor in kinds:
+                allowed = OBJECT_POINTS if kinds[kf.anchor] == "object" else FIXTURE_POINTS[kinds[kf.anchor]]
+                if kf.point not in allowed:
+                    raise ValueError(f"keyframes[{i}].point: {kf.anchor!r} has no point {kf.point!r}; "
+                                     f"expected one of {', '.join(allowed)}")
+        depends: dict[str, str] = {}
+        for group, bodies in (("objects", self.objects), ("fixtures", self.fixtures)):
+            for j, body in enumerate(bodies):
+                refs = [("place.relative_to", body.place.relative_to), ("on", getattr(body, "on", None))]
+                for key, ref in refs:
+                    if ref is None:
+                        continue
+                    if ref not in kinds or ref == body.name:
+                        raise ValueError(f"{group}[{j}].{key}: expected another body of the task, got {ref!r}")
+                    depends[body.name] = ref
+        for name in depends:  # placement references must not form a cycle
+            seen, cur = {name}, name
+            while cur in depends:
+                cur = depends[cur]
+                if cur in seen:
+                    raise ValueError(f"placement of {name!r}: relative_to / on references form a cycle")
+                seen.add(cur)
         return self
 
     @property
@@ -199,7 +250,10 @@ def format_validation_error(path: Path, exc: ValidationError) -> str:
     """One line per problem: ``file: key.path: message``."""
     lines = []
     for err in exc.errors():
-        lines.append(f"{path}: {_key_path(tuple(err['loc']))}: {err['msg']}")
+        msg = str(err["msg"]).removeprefix("Value error, ")
+        loc = tuple(err["loc"])
+        # Model-level checks already start their message with the key path.
+        lines.append(f"{path}: {_key_path(loc)}: {msg}" if loc else f"{path}: {msg}")
     return "\n".join(lines)
 
 
@@ -219,8 +273,9 @@ def load_task(path: str | Path) -> TaskSpec:
         task = TaskSpec.model_validate(data)
     except ValidationError as exc:
         raise TaskFileError(format_validation_error(path, exc)) from None
+    kinds = {o.name: o.shape for o in task.objects} | {f.name: f.kind for f in task.fixtures}
     try:
-        validate_predicate(task.success, task.body_names, key="success")
+        validate_predicate(task.success, kinds, key="success")
     except ValueError as exc:
         raise TaskFileError(f"{path}: {exc}") from None
     if task.name != path.stem:

@@ -72,7 +72,7 @@ def context(world: World, *, initial: dict[str, np.ndarray] | None = None,
 
 def holds(expr: dict[str, Any], ctx: PredicateContext) -> bool:
     """Validate ``expr`` against the world's bodies, then evaluate it."""
-    validate_predicate(expr, list(ctx.world.bodies), key="success")
+    validate_predicate(expr, {n: b.kind for n, b in ctx.world.bodies.items()}, key="success")
     return evaluate(expr, ctx)
 
 
@@ -308,7 +308,7 @@ def test_all_any_not(world: World) -> None:
 
 
 # ----------------------------------------------------------------------------- validation
-BODIES = ["red_bar", "plate", "b1", "b2"]
+BODIES = {"red_bar": "box", "plate": "plate", "b1": "button", "b2": "button"}
 
 
 @pytest.mark.parametrize(

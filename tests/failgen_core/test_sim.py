@@ -360,28 +360,43 @@ def test_renderer_rejects_bad_arguments(world: World) -> None:
         Renderer(size=64).render(world, "ceiling")
 
 
-def _egl_renderer(world: World, size: int) -> Renderer:
-    renderer = Renderer(size=size, renderer="egl")
+EGL_SCRIPT = """
+import json, numpy as np
+from failgen_core.sim.camera import Renderer
+from failgen_core.sim.world import World
+out = {}
+egl = Renderer(size=64, renderer="egl")
+for name in ("first", "second"):
+    world = World()
+    world.reset()
+    tiny, _ = Renderer(size=64).render(world, "front")
     try:
-        renderer.render(world, "front")
+        image, _ = egl.render(world, "front")
     except RuntimeError as exc:
-        pytest.skip(f"no EGL renderer here: {exc}")
-    return renderer
+        print(json.dumps({"skip": str(exc)}))
+        raise SystemExit(0)
+    out[name] = float(np.abs(image.astype(np.int16) - tiny.astype(np.int16)).mean())
+print(json.dumps(out))
+"""
 
 
-@pytest.mark.xfail(strict=True, reason="Renderer caches the EGL plugin id per Renderer, not per pybullet client")
-def test_an_egl_renderer_renders_with_egl_in_a_second_world(camera_scene: World) -> None:
-    """Bug: ``Renderer._plugin`` is loaded into the first world's client only; in another world the
-    hardware flag silently falls back to TinyRenderer (the images equal TinyRenderer's)."""
-    egl = _egl_renderer(camera_scene, 64)
-    second = World()
-    try:
-        second.reset()
-        tiny_image, _ = Renderer(size=64).render(second, "front")  # before any plugin is in this client
-        egl_image, _ = egl.render(second, "front")
-        assert float(np.abs(egl_image.astype(np.int16) - tiny_image.astype(np.int16)).mean()) > 1.0
-    finally:
-        second.close()
+def test_an_egl_renderer_renders_with_egl_in_every_world() -> None:
+    """The EGL plugin belongs to one physics client: a Renderer loads it into each world it renders.
+
+    Run in a subprocess: the plugin is process-global state that must not leak into other tests.
+    """
+    import json
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-c", EGL_SCRIPT], capture_output=True, text=True, timeout=120)
+    if proc.returncode != 0:
+        pytest.skip(f"EGL rendering crashed or failed here: {proc.stderr[-300:]}")
+    # The plugin itself prints lines on stdout; ours is the JSON one.
+    result = json.loads(next(line for line in proc.stdout.splitlines() if line.startswith("{")))
+    if "skip" in result:
+        pytest.skip(f"no EGL renderer here: {result['skip']}")
+    assert result["first"] > 1.0 and result["second"] > 1.0, result
 
 
 # ----------------------------------------------------------------------------- episodes

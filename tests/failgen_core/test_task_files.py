@@ -199,7 +199,7 @@ BROKEN: list[tuple[str, Callable[[dict[str, Any]], None], str]] = [
     ("four paraphrases", _set("keyframes.1.subtask", ["a", "b", "c", "d"]), "keyframes[1].subtask"),
     ("empty paraphrase", _set("keyframes.1.subtask", ["grasp", " "]), "keyframes[1].subtask"),
     ("unknown anchor body", _set("keyframes.1.anchor", "ghost"), "keyframes[1].anchor"),
-    ("unknown support body", _set("objects.1.on", "ghost"), "objects[blue_bar]"),
+    ("unknown support body", _set("objects.1.on", "ghost"), "objects[1].on"),
     ("duplicate body name", _set("fixtures.0.name", "red_bar"), "duplicate body names"),
     ("unknown predicate", _set("success", {"levitating": {"object": "red_bar"}}), "success: unknown predicate"),
     ("unknown nested predicate", _set("success.all.1", {"hovering": {}}), "success.all[1]"),
@@ -240,7 +240,6 @@ GAPS: list[tuple[str, Callable[[dict[str, Any]], None], str]] = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="load_task does not validate this yet (see the GAPS comments)")
 @pytest.mark.parametrize(("change", "key_path"), [(c, k) for _, c, k in GAPS], ids=[g[0] for g in GAPS])
 def test_load_rejects_what_would_fail_at_run_time(tmp_path: Path, change: Callable[[dict[str, Any]], None],
                                                   key_path: str) -> None:

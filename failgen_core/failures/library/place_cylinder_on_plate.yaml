@@ -1,0 +1,23 @@
+# written by `failatlas sweep --task place_cylinder_on_plate --seeds 2` (break rate >= 0.5)
+task: place_cylinder_on_plate
+failures:
+- type: grasp
+  keyframes: [1]
+- type: slip
+  keyframes: [2, 3]
+- type: translation_x
+  keyframes: [1, 4]
+- type: translation_y
+  keyframes: [1, 4]
+- type: translation_z
+  keyframes: [1, 4]
+- type: rotation_x
+  keyframes: [0, 1, 4]
+- type: rotation_y
+  keyframes: [0, 1, 4]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+- type: wrong_object
+  original: blue_cylinder
+  alternatives: [blue_block]

@@ -1,0 +1,37 @@
+# written by `failatlas sweep --task sort_blocks_into_trays --seeds 2` (break rate >= 0.5)
+task: sort_blocks_into_trays
+failures:
+- type: grasp
+  keyframes: [1, 7]
+- type: slip
+  keyframes: [2, 3, 8, 9]
+- type: translation_x
+  keyframes: [1, 4, 7]
+- type: translation_y
+  keyframes: [1, 4, 7, 10]
+- type: translation_z
+  keyframes: [1]
+- type: rotation_x
+  keyframes: [1, 7]
+- type: rotation_y
+  keyframes: [4, 10]
+- type: rotation_z
+  keyframes: [1, 7]
+- type: no_rotation
+  keyframes: [1, 7]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+  - [6, 7]
+- type: wrong_object
+  original: red_bar
+  alternatives: [blue_bar]
+- type: wrong_object
+  original: blue_bar
+  alternatives: [red_bar]
+- type: wrong_object
+  original: red_tray
+  alternatives: [blue_tray]
+- type: wrong_object
+  original: blue_tray
+  alternatives: [red_tray]
