@@ -128,7 +128,7 @@ class Controller:
             self.world.step()
 
     def close_gripper(self, *, max_ticks: int = 70) -> str | None:
-        """Close the fingers; attach the body touched by both fingers, if any. Returns its name."""
+        """Close the fingers; attach the body pinched between both finger pads, if any. Returns its name."""
         world = self.world
         world.command(finger_target_m=0.0)
         previous = None
@@ -139,7 +139,7 @@ class Controller:
                 break
             previous = fingers
         for name in world.bodies:
-            left, right = world.finger_contacts(name)
+            left, right = world.finger_contacts(name, pinch_only=True)
             if left and right:
                 world.attach(name)
                 return name

@@ -30,7 +30,8 @@ ARM_REST = (0.0, -0.55, 0.0, -2.35, 0.0, 1.85, 0.785)
 FINGER_OPEN_M = 0.04
 FINGER_FORCE_N = 40.0
 ARM_FORCE_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
-TOP_DOWN = (math.pi, 0.0, 0.0)  # roll, pitch, yaw of a top-down grasp with yaw 0
+TOP_DOWN = (math.pi, 0.0, 0.0)
+PINCH_COS = 0.7  # a pinch contact's normal is within ~45 degrees of the fingers' closing axis  # roll, pitch, yaw of a top-down grasp with yaw 0
 
 
 @contextlib.contextmanager
@@ -239,13 +240,28 @@ class World:
         states = self.client.getJointStates(self.robot, (*ARM_JOINTS, *FINGER_JOINTS))
         return np.array([s[0] for s in states])
 
-    def finger_contacts(self, name: str) -> tuple[bool, bool]:
-        """Whether the left and right finger touch the named body."""
+    def finger_contacts(self, name: str, *, pinch_only: bool = False) -> tuple[bool, bool]:
+        """Whether the left and right finger touch the named body.
+
+        Args:
+            name: the body.
+            pinch_only: count only contacts whose normal lies along the fingers' closing axis, i.e.
+                the body is squeezed between the finger pads (a finger resting on top does not count).
+        """
         uid = self.bodies[name].uid
         c = self.client
-        left = len(c.getContactPoints(self.robot, uid, FINGER_JOINTS[0])) > 0
-        right = len(c.getContactPoints(self.robot, uid, FINGER_JOINTS[1])) > 0
-        return left, right
+        axis = None
+        if pinch_only:
+            _, quat = self.ee_pose()
+            axis = np.array(c.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)[:, 1]
+
+        def touching(link: int) -> bool:
+            points = c.getContactPoints(self.robot, uid, link)
+            if axis is None:
+                return len(points) > 0
+            return any(abs(float(np.dot(p[7], axis))) >= PINCH_COS for p in points)
+
+        return touching(FINGER_JOINTS[0]), touching(FINGER_JOINTS[1])
 
     # ----------------------------------------------------------------- control
     def _apply_motors(self) -> None:
