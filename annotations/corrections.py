@@ -263,12 +263,21 @@ def _write(cur: Any, events: Sequence[AnnotationEvent]) -> None:
             cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) VALUES ({marks})",
                         [getattr(e, c) for c in EVENT_COLUMNS])
         for e in final.values():
+            # UPDATE, then INSERT when no row was there: a third of the cost of INSERT OR REPLACE
+            # (which deletes and re-inserts) on a large store.
             cur.execute(
-                "INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
-                "updated_by, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                [e.qa_id, e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id,
-                 e.author, e.created_at],
+                "UPDATE current_label SET label = ?, failure_type = ?, explanation = ?, status = ?, revision = ?, "
+                "updated_by = ?, updated_at = ? WHERE qa_id = ? RETURNING qa_id",
+                [e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id, e.author,
+                 e.created_at, e.qa_id],
             )
+            if not cur.fetchall():
+                cur.execute(
+                    "INSERT INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
+                    "updated_by, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                    [e.qa_id, e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id,
+                     e.author, e.created_at],
+                )
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
