@@ -13,6 +13,10 @@ failures:
   keyframes: [1]
 - type: rotation_y
   keyframes: [1]
+- type: rotation_z
+  keyframes: [1]
+- type: no_rotation
+  keyframes: [1]
 - type: wrong_sequence
   pairs:
   - [0, 1]

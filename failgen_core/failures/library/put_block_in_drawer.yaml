@@ -17,6 +17,8 @@ failures:
   keyframes: [1, 2, 5, 8]
 - type: rotation_z
   keyframes: [0, 1, 2, 5]
+- type: no_rotation
+  keyframes: [5]
 - type: wrong_sequence
   pairs:
   - [0, 1]

@@ -8,21 +8,20 @@ failures:
 - type: translation_x
   keyframes: [1, 3, 4, 6]
 - type: translation_y
-  keyframes: [1, 7]
+  keyframes: [1]
 - type: translation_z
-  keyframes: [1, 4, 5, 6, 7]
+  keyframes: [1, 6, 7]
 - type: rotation_x
-  keyframes: [0, 1, 3, 4, 5, 6]
+  keyframes: [1, 3, 5, 6]
 - type: rotation_y
-  keyframes: [0, 3, 4, 6, 7]
+  keyframes: [1, 3, 4, 6, 7]
 - type: rotation_z
-  keyframes: [1, 3, 4, 6]
+  keyframes: [1, 3, 4, 5, 6]
 - type: no_rotation
   keyframes: [1, 3]
 - type: wrong_sequence
   pairs:
   - [0, 1]
   - [3, 4]
-  - [5, 6]
   - [6, 7]
   - [7, 8]
