@@ -67,6 +67,7 @@ class GenerationOptions:
     templates: str | None = None  # answer template YAML; None = packaged default
     failures_dir: str | None = None  # directory of failure configs; None = packaged library
     renderer: str = "tiny"  # "tiny" (CPU) or "egl"
+    robot_visual: str = "light"  # Panda meshes in images: "light" (fast) or "detailed" (see sim.world.panda_urdf)
     workers: int = 1
     shard_index: int = 0
     num_shards: int = 1
@@ -106,12 +107,13 @@ class ShardSummary:
 _STATE: dict[str, Any] = {}
 
 
-def _world() -> Any:
-    if "world" not in _STATE:
+def _world(robot_visual: str = "light") -> Any:
+    key = ("world", robot_visual)
+    if key not in _STATE:
         from failgen_core.sim.world import World
 
-        _STATE["world"] = World()
-    return _STATE["world"]
+        _STATE[key] = World(robot_visual=robot_visual)
+    return _STATE[key]
 
 
 def _renderer(size: int, kind: str) -> Any:
@@ -175,6 +177,7 @@ def plan_shards(options: GenerationOptions) -> list[ShardJob]:
             "image_size": options.image_size,
             "templates": templates_hash,
             "renderer": options.renderer,
+            "robot_visual": options.robot_visual,
         }
         for seed in range(options.seeds):
             digest = ids.stable_hash("shard", task.name, seed, inputs, GENERATOR_VERSION, length=10)
@@ -204,6 +207,7 @@ def prepare_root(options: GenerationOptions, tasks: list[TaskSpec]) -> None:
         "cameras": list(options.cameras),
         "image_size": [options.image_size, options.image_size],
         "renderer": options.renderer,
+        "robot_visual": options.robot_visual,
         "template_set": {"name": templates.name, "source": str(templates.source)},
         "types": list(options.types),
     }
@@ -371,7 +375,7 @@ def generate_shard(job: ShardJob) -> ShardSummary:
     variants = enumerate_variants(config, task, set(options.types))
     summary.planned = 1 + len(variants)
     writer = _ShardWriter(job)
-    world = _world()
+    world = _world(options.robot_visual)
     discarded: Counter[str] = Counter()
     kept: Counter[str] = Counter()
 

@@ -23,6 +23,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--templates", default=None, help="answer template YAML (default: the packaged set)")
     p.add_argument("--failures", default=None, help="folder of failure configs <task>.yaml (default: packaged)")
     p.add_argument("--renderer", default="tiny", choices=("tiny", "egl"), help="tiny (CPU) or egl (GPU)")
+    p.add_argument("--robot-visual", default="light", choices=("light", "detailed"),
+                   help="Panda meshes in images: light (arm drawn with collision meshes, ~2x faster) or detailed")
     p.add_argument("--shard-index", type=int, default=0, help="this array job's index (0-based)")
     p.add_argument("--num-shards", type=int, default=1, help="number of array jobs sharing the plan")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -75,6 +77,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
     options = GenerationOptions(
         root=args.out.resolve(), tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
         image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=args.renderer,
+        robot_visual=args.robot_visual,
         workers=args.workers, shard_index=args.shard_index, num_shards=args.num_shards,
     )
     bar = tqdm(desc="generate", unit="shard", file=sys.stderr, disable=True if args.json else None)

@@ -10,9 +10,11 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import re
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pybullet as pb
@@ -65,14 +67,34 @@ class Body:
     is_fixture: bool = False
 
 
+def panda_urdf(robot_visual: str = "light") -> str:
+    """Path of the Panda URDF to load.
+
+    Args:
+        robot_visual: "detailed" is pybullet_data's file as is; "light" draws the seven arm links with
+            their collision meshes (20x fewer triangles, about 2x faster TinyRenderer images) and keeps
+            the detailed hand and fingers, which the wrist camera sees. Physics is the same in both.
+    """
+    source = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"
+    if robot_visual == "detailed":
+        return "franka_panda/panda.urdf"
+    if robot_visual != "light":
+        raise ValueError(f"robot_visual must be 'light' or 'detailed', got {robot_visual!r}")
+    text = re.sub(r"package://meshes/visual/(link\d)\.obj", r"package://meshes/collision/\1.obj", source.read_text())
+    text = text.replace("package://", f"{source.parent}/")
+    return str(assets.write_urdf(text, "panda_light"))
+
+
 class World:
     """A pybullet DIRECT simulation with the Panda on a table.
 
     Args:
         gui: connect with a GUI instead of DIRECT (debugging only).
+        robot_visual: "light" (default) or "detailed" Panda meshes for rendering; see :func:`panda_urdf`.
     """
 
-    def __init__(self, *, gui: bool = False) -> None:
+    def __init__(self, *, gui: bool = False, robot_visual: str = "light") -> None:
+        self.robot_urdf = panda_urdf(robot_visual)
         with quiet_stdout():  # pybullet prints "argv[0]=" on stdout, which would corrupt JSON output
             self.client = bullet_client.BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
@@ -106,7 +128,7 @@ class World:
         )
         c.changeDynamics(self.table, -1, lateralFriction=0.8)
         self.robot = c.loadURDF(
-            "franka_panda/panda.urdf", (0, 0, 0), useFixedBase=True, flags=pb.URDF_ENABLE_CACHED_GRAPHICS_SHAPES
+            self.robot_urdf, (0, 0, 0), useFixedBase=True, flags=pb.URDF_ENABLE_CACHED_GRAPHICS_SHAPES
         )
         for j, q in zip(ARM_JOINTS, ARM_REST, strict=True):
             c.resetJointState(self.robot, j, q)
