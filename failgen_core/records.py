@@ -113,7 +113,7 @@ class QARecord:
     subtask: int  # sub-task index k
     question: str
     label: str  # "yes" or "no"
-    explanation: str  # full answer text, e.g. "No, the gripper ..." or "Yes."
+    explanation: str  # full answer text, e.g. "No, the gripper ..." or "Yes, ..." (label word, then a comma)
     terse_explanation: str  # the terse template variant of the same answer
     failure_type: str  # the episode's failure type ("none" for nominal)
     failure_mode: str

@@ -130,7 +130,8 @@ def run_sweep(
     os.replace(tmp, result.path)
     if write_config is not None:
         config = _config_of(task, variants, result.rows, min_break_rate)
-        path = Path(write_config) if write_config else root / "failures" / f"{task.name}.yaml"
+        # Not ROOT/failures/: that folder records the configs a generate run used, and is rewritten by it.
+        path = Path(write_config) if write_config else root / "sweeps" / f"{task.name}.failures.yaml"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(f"# written by `failatlas sweep --task {task.name} --seeds {seeds}` "
                         f"(break rate >= {min_break_rate})\n" + dump_config(config))

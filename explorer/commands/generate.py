@@ -38,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     s.add_argument("--min-break-rate", type=float, default=0.34,
                    help="--write-config keeps (type, keyframe) that broke at least this often (default 0.34)")
     s.add_argument("--write-config", nargs="?", const="", default=None, metavar="PATH",
-                   help="also write a failure config of what breaks (default ROOT/failures/<task>.yaml)")
+                   help="also write a failure config of what breaks (default ROOT/sweeps/<task>.failures.yaml)")
     s.set_defaults(func=cmd_sweep)
 
 
