@@ -150,11 +150,18 @@ def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
     return {t for t, rx in _COMPILED.items() if rx.search(lowered)}
 
 
-def type_mismatch(explanation: str, episode_type: str) -> str | None:
+def type_mismatch(explanation: str, episode_type: str, subtask_texts: Sequence[str] = ()) -> str | None:
     """The message of an ``explanation_type_mismatch`` finding, or None when consistent.
 
-    Outside the sub-task clauses, the text must name another type and not the episode's own.
+    Outside the sub-task clauses (and outside any of ``subtask_texts``, the tasks' paraphrases, which
+    answers quote: "failed to swing the lid open and let go"), the text must name another type and
+    not the episode's own.
     """
+    if subtask_texts:
+        lowered = explanation.lower()
+        for text in subtask_texts:  # longest first, so a paraphrase inside another is not half-masked
+            lowered = lowered.replace(text.lower(), " ")
+        explanation = lowered
     named = named_failure_types(explanation, mask_subtasks=True)
     if not named or episode_type in named:
         return None
@@ -236,7 +243,22 @@ def _label_findings(cur: Any) -> list[Finding]:
     return [Finding(r, q, m) for r, q, m in rows]
 
 
-def _text_findings(cur: Any) -> list[Finding]:
+def dataset_paraphrases(root: Path) -> list[str]:
+    """Every sub-task paraphrase of the task recipes copied into ``root/tasks/`` (longest first)."""
+    import yaml
+
+    texts: set[str] = set()
+    for path in sorted((root / "tasks").glob("*.yaml")):
+        try:
+            data = yaml.safe_load(path.read_text()) or {}
+        except (OSError, yaml.YAMLError):
+            continue  # a broken recipe only weakens the masking; the other checks still run
+        for kf in data.get("keyframes", []) or []:
+            texts.update(t for t in (kf.get("subtask") or []) if isinstance(t, str) and t.strip())
+    return sorted(texts, key=len, reverse=True)
+
+
+def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
     """Explanation and answer-word rules, evaluated once per distinct (text, label, type)."""
     combos = cur.execute(
         f"""SELECT DISTINCT coalesce(c.explanation, q.explanation), coalesce(c.label, q.label), e.failure_type
@@ -245,7 +267,7 @@ def _text_findings(cur: Any) -> list[Finding]:
     flagged: dict[str, list[str]] = {"expl": [], "label": [], "type": [], "rule": [], "message": []}
     for expl, label, ep_type in combos:
         problems = []
-        msg = type_mismatch(expl or "", ep_type)
+        msg = type_mismatch(expl or "", ep_type, paraphrases)
         if msg:
             problems.append(("explanation_type_mismatch", msg))
         word = answer_word(expl or "")
@@ -324,7 +346,7 @@ def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = 
         if selected & {"yes_after_failure", "no_before_failure", "no_on_nominal"}:
             found += _label_findings(cur)
         if selected & {"explanation_type_mismatch", "answer_label_mismatch"}:
-            found += _text_findings(cur)
+            found += _text_findings(cur, dataset_paraphrases(store.root))
         if selected & {"grid_missing", "grid_unreadable"} and images != "skip":
             found += _image_findings(store, cur, images, workers)
     findings = tuple(sorted((f for f in found if f.rule in selected), key=lambda f: (f.rule, f.qa_id, f.message)))

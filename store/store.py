@@ -8,6 +8,7 @@ time (DESIGN.md section 4): a second opener fails at once with the owner's pid a
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -204,10 +205,23 @@ class Store:
                 raise
             cur.execute("COMMIT")
 
-    def checkpoint(self) -> None:
-        """Write the WAL into the database file (``CHECKPOINT``)."""
-        with self.cursor() as cur:
-            cur.execute("CHECKPOINT")
+    def checkpoint(self, *, attempts: int = 20, wait_s: float = 0.05) -> bool:
+        """Write the WAL into the database file (``CHECKPOINT``); returns whether it ran.
+
+        DuckDB refuses a checkpoint while another cursor of this process has a write transaction
+        open (seen once after a large ingest). Committed data is already durable in the WAL, so after
+        a few short retries the checkpoint is left to the next one (or to close) instead of failing
+        the caller.
+        """
+        for attempt in range(attempts):
+            try:
+                with self.cursor() as cur:
+                    cur.execute("CHECKPOINT")
+                return True
+            except duckdb.TransactionException:
+                if attempt + 1 < attempts:
+                    time.sleep(wait_s)
+        return False
 
     def revision(self) -> int:
         """The store's annotation revision: the largest ``annotation_event.event_id``, 0 when none."""

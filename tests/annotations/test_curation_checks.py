@@ -142,3 +142,14 @@ def test_cli_check_json(store: Store, dataset: Dataset, capsys) -> None:
     assert q.qa_id in captured.out and "1 findings" in captured.err
     assert main(["check", root, "--rules", "bogus"]) == 2
     assert main(["check", str(Path(root) / "nope")]) == 2
+
+
+def test_quoted_paraphrases_of_the_task_do_not_name_a_failure_type() -> None:
+    from annotations.checks import type_mismatch
+
+    text = ("No, the robot could not move the gripper away from the lid because it had already failed to "
+            "swing the lid fully open and let go.")
+    paraphrase = "swing the lid fully open and let go"
+    assert type_mismatch(text, "rotation_z") is not None  # "let go" reads as a slip without the recipe
+    assert type_mismatch(text, "rotation_z", [paraphrase]) is None
+    assert type_mismatch("No, the red bar slipped out of the gripper.", "rotation_z", [paraphrase]) is not None
