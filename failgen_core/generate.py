@@ -458,6 +458,25 @@ def clean_temporaries(root: Path) -> int:
     return count
 
 
+def _refuse_stale_shards(root: Path, jobs: list[ShardJob]) -> None:
+    """Refuse to mix shards of the same (task, seed) made from other inputs (task file, config, options).
+
+    Their episodes would share ids with the new ones, and the store refuses duplicate episode ids.
+    """
+    if not (root / "shards").is_dir():
+        return
+    planned = {j.shard_id for j in jobs}
+    prefixes = {f"{j.task}-s{j.seed:04d}-" for j in jobs}
+    stale = sorted(p.name for p in (root / "shards").iterdir()
+                   if not p.name.startswith(".") and p.name not in planned
+                   and any(p.name.startswith(prefix) for prefix in prefixes))
+    if stale:
+        raise ValueError(
+            f"{root / 'shards'} already holds {len(stale)} shard(s) of the same tasks and seeds made from other "
+            f"inputs (task file, failure config or options changed), e.g. {stale[0]}; write to a new --out "
+            "folder or remove those shards")
+
+
 @dataclass
 class RunSummary:
     """Totals of a generate run."""
@@ -487,9 +506,10 @@ def run_generation(
     """Generate this process's share of the plan into ``options.root``."""
     t0 = time.perf_counter()
     tasks = [_task(n) for n in options.tasks]
+    jobs = select(plan_shards(options), options.shard_index, options.num_shards)
+    _refuse_stale_shards(options.root, jobs)  # before anything in ROOT is touched
     prepare_root(options, tasks)
     clean_temporaries(options.root)
-    jobs = select(plan_shards(options), options.shard_index, options.num_shards)
     run = RunSummary(shards_planned=len(jobs))
     todo = []
     for job in jobs:

@@ -212,3 +212,22 @@ def test_sweep_writes_break_rates_and_a_loadable_config(tmp_path: Path) -> None:
     assert all(0.0 <= r <= 1.0 for r in rates.values())
     loaded = load_failure_config(config, get_task("push_button"))
     assert {e.type for e in loaded.failures} <= {t for (t, _), r in rates.items() if r >= 0.34}
+
+
+def test_steps_floats_are_float32_byte_stream_split_without_dictionary(dataset: Path) -> None:
+    shard = next(p for p in (dataset / "shards").iterdir())
+    meta = pq.ParquetFile(shard / "steps.parquet").metadata
+    schema = pq.read_schema(shard / "steps.parquet")
+    assert str(schema.field("t").type) == "float" and schema.field("q").type.list_size == 9
+    for i in range(meta.num_columns):
+        column = meta.row_group(0).column(i)
+        if column.path_in_schema.split(".")[0] in ("t", "q", "ee_pos", "ee_quat", "gripper_command"):
+            assert "BYTE_STREAM_SPLIT" in column.encodings, column.path_in_schema
+            assert "RLE_DICTIONARY" not in column.encodings and "PLAIN_DICTIONARY" not in column.encodings
+
+
+def test_changed_inputs_do_not_mix_with_old_shards(dataset: Path) -> None:
+    proc = failatlas("generate", "--out", str(dataset), "--tasks", "pick_and_lift", "--types", "grasp",
+                     "--seeds", "2", *SMALL)
+    assert proc.returncode == 2
+    assert "same tasks and seeds made from other inputs" in proc.stderr and "pick_and_lift-s0000-" in proc.stderr
