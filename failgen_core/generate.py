@@ -506,8 +506,9 @@ def run_generation(
     """Generate this process's share of the plan into ``options.root``."""
     t0 = time.perf_counter()
     tasks = [_task(n) for n in options.tasks]
-    jobs = select(plan_shards(options), options.shard_index, options.num_shards)
-    _refuse_stale_shards(options.root, jobs)  # before anything in ROOT is touched
+    plan = plan_shards(options)
+    _refuse_stale_shards(options.root, plan)  # before anything in ROOT is touched
+    jobs = select(plan, options.shard_index, options.num_shards)
     prepare_root(options, tasks)
     clean_temporaries(options.root)
     run = RunSummary(shards_planned=len(jobs))
