@@ -24,21 +24,9 @@ from failgen_core.records import (
     columns_table,
     parquet_write_options,
 )
+from failgen_core.vocabulary import FAILURE_MODES
 
 TASKS = ("pick_cube", "stack_blocks", "open_drawer", "put_in_tray", "push_button", "lift_lid", "slide_block", "sort_colors")
-FAILURE_MODES = {
-    "grasp": "no_grasp",
-    "slip": "slip",
-    "translation_x": "translation",
-    "translation_y": "translation",
-    "translation_z": "translation",
-    "rotation_x": "rotation",
-    "rotation_y": "rotation",
-    "rotation_z": "rotation",
-    "no_rotation": "no_rotation",
-    "wrong_sequence": "wrong_action",
-    "wrong_object": "wrong_object",
-}
 FAILURE_TYPES = ("none", *FAILURE_MODES)
 _EXPLAIN = {
     "grasp": "the gripper reached the {o} but never closed on it",

@@ -99,6 +99,20 @@ def _inertial(mass: float, extent: float = 0.1, com: tuple[float, float, float] 
     )
 
 
+def _open_box(size: float, height: float, wall: float, color: tuple[float, ...]) -> str:
+    """Floor and four walls of a square open box centred on the origin (its floor at z = 0)."""
+    s, h, t = size, height, wall
+    return "".join(
+        [
+            _box((s, s, t), (0, 0, t / 2), color),
+            _box((s, t, h), (0, s / 2 - t / 2, h / 2), color),
+            _box((s, t, h), (0, -s / 2 + t / 2, h / 2), color),
+            _box((t, s, h), (s / 2 - t / 2, 0, h / 2), color),
+            _box((t, s, h), (-s / 2 + t / 2, 0, h / 2), color),
+        ]
+    )
+
+
 def _link(name: str, body: str, mass: float, extent: float = 0.1,
           com: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> str:
     return f'<link name="{name}">{_inertial(mass, extent, com)}{body}</link>'
@@ -180,15 +194,7 @@ def lidbox_urdf(
         The URDF text and local points: ``hinge_x``, ``hinge_z``, ``lid_length``, ``knob_height``.
     """
     s, h, t = size_m, height_m, 0.008
-    walls = "".join(
-        [
-            _box((s, s, t), (0, 0, t / 2), color),
-            _box((s, t, h), (0, s / 2 - t / 2, h / 2), color),
-            _box((s, t, h), (0, -s / 2 + t / 2, h / 2), color),
-            _box((t, s, h), (s / 2 - t / 2, 0, h / 2), color),
-            _box((t, s, h), (-s / 2 + t / 2, 0, h / 2), color),
-        ]
-    )
+    walls = _open_box(s, h, t, color)
     lid_t = 0.014
     lid_len = s + 0.004
     knob_h = 0.03
@@ -242,15 +248,7 @@ def tray_urdf(color: tuple[float, ...], *, size_m: float = 0.16, wall_h_m: float
         The URDF text and local points: ``inner_half`` (half inner width), ``floor_z``.
     """
     s, h, t = size_m, wall_h_m, 0.006
-    body = "".join(
-        [
-            _box((s, s, t), (0, 0, t / 2), color),
-            _box((s, t, h), (0, s / 2 - t / 2, h / 2), color),
-            _box((s, t, h), (0, -s / 2 + t / 2, h / 2), color),
-            _box((t, s, h), (s / 2 - t / 2, 0, h / 2), color),
-            _box((t, s, h), (-s / 2 + t / 2, 0, h / 2), color),
-        ]
-    )
+    body = _open_box(s, h, t, color)
     text = f"""<?xml version="1.0"?>
 <robot name="tray">{_link("tray", body, 1.0, 0.15)}</robot>"""
     return text, {"inner_half": s / 2 - t, "floor_z": t, "wall_h": h}
