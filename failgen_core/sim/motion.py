@@ -97,15 +97,9 @@ class Controller:
             math.ceil(ang / (lim.angular_speed_radps * TIME_STEP_S)),
         )
         ticks = 0
-        target = world.arm_target.copy()
         for i in range(1, n + 1):
             t = i / n
-            wp = start_pos + t * (pos - start_pos)
-            wq = slerp(start_quat, quat, t)
-            q = self.ik(wp, wq)
-            target = target + np.clip(q - target, -MAX_JOINT_STEP_RAD, MAX_JOINT_STEP_RAD)
-            world.command(arm_target=target)
-            world.step()
+            self._tick(start_pos + t * (pos - start_pos), slerp(start_quat, quat, t))
             ticks += 1
             if stop is not None and stop():
                 return ticks
@@ -113,14 +107,19 @@ class Controller:
             ee_pos, ee_quat = world.ee_pose()
             if np.linalg.norm(ee_pos - pos) < lim.tolerance_m and quat_angle(ee_quat, quat) < lim.tolerance_rad:
                 break
-            q = self.ik(pos, quat)
-            target = target + np.clip(q - target, -MAX_JOINT_STEP_RAD, MAX_JOINT_STEP_RAD)
-            world.command(arm_target=target)
-            world.step()
+            self._tick(pos, quat)
             ticks += 1
             if stop is not None and stop():
                 break
         return ticks
+
+    def _tick(self, pos: np.ndarray, quat: np.ndarray) -> None:
+        """One control tick towards a waypoint: IK, a bounded joint step, one physics step."""
+        world = self.world
+        q = self.ik(pos, quat)
+        target = world.arm_target + np.clip(q - world.arm_target, -MAX_JOINT_STEP_RAD, MAX_JOINT_STEP_RAD)
+        world.command(arm_target=target)
+        world.step()
 
     def hold(self, ticks: int) -> None:
         """Keep the current targets for ``ticks`` steps."""
