@@ -89,11 +89,16 @@ def cmd_generate(args: argparse.Namespace) -> int:
         rate = run.kept / run.seconds if run.seconds else 0.0
         bar.set_postfix(kept=run.kept, discarded=run.discarded, errors=run.errored, eps=f"{rate:.2f}/s")
 
+    if args.out.exists() and not args.out.is_dir():
+        return fail(f"--out {args.out} exists and is not a folder")
     try:
         run = run_generation(options, progress=progress)
     except (TaskFileError, ValueError) as exc:
         bar.close()
         return fail(str(exc))
+    except OSError as exc:  # e.g. permission denied or a full disk while preparing ROOT
+        bar.close()
+        return fail(f"cannot write the dataset folder: {exc}")
     bar.close()
     if args.json:
         print(json.dumps({"kept": run.kept, "discarded": run.discarded, "errors": run.errored,
@@ -113,6 +118,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     if args.seeds < 1 or args.workers < 1:
         return fail("--seeds and --workers must be >= 1")
+    if args.out.exists() and not args.out.is_dir():
+        return fail(f"--out {args.out} exists and is not a folder")
     try:
         result = run_sweep(args.task, seeds=args.seeds, root=args.out.resolve(), workers=args.workers,
                            write_config=args.write_config, min_break_rate=args.min_break_rate)
