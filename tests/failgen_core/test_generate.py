@@ -231,3 +231,11 @@ def test_changed_inputs_do_not_mix_with_old_shards(dataset: Path) -> None:
                      "--seeds", "2", *SMALL)
     assert proc.returncode == 2
     assert "same tasks and seeds made from other inputs" in proc.stderr and "pick_and_lift-s0000-" in proc.stderr
+
+
+def test_out_that_is_a_file_is_refused(tmp_path: Path) -> None:
+    target = tmp_path / "not_a_folder"
+    target.write_text("x")
+    proc = failatlas("generate", "--out", str(target), "--tasks", "push_button", "--seeds", "1", *SMALL)
+    assert proc.returncode == 2 and "is not a folder" in proc.stderr
+    assert target.read_text() == "x"
