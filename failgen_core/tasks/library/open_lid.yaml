@@ -6,10 +6,10 @@ success_condition: the lid is opened past 0.8 rad.
 fixtures:
   - {name: box, kind: lidbox, color: orange, description: box, place: {x: [0.45, 0.52], y: [-0.12, 0.12], yaw: [-0.2, 0.2]}}
 keyframes:
-  - {anchor: box, point: knob, offset: [0, 0, 0.1], orient: world, gripper: open, subtask: ["move above the lid's knob", "go over the knob of the lid"]}
-  - {anchor: box, point: knob, rpy: [3.14159265, 0, 1.5707963], gripper: close, subtask: ["grasp the knob", "close the gripper on the lid's knob"]}
+  - {anchor: box, point: knob, offset: [0, 0, 0.1], orient: world, gripper: open, subtask: ["move above the lid's handle", "go over the handle of the lid"]}
+  - {anchor: box, point: knob, rpy: [3.14159265, 0, 1.5707963], gripper: close, subtask: ["grasp the lid's handle", "close the gripper on the lid's handle"]}
   - {anchor: box, point: knob, angle: 0.6, rpy: [3.14159265, 0, 1.5707963], subtask: ["start lifting the lid", "swing the lid up part of the way"]}
-  - {anchor: box, point: knob, angle: 1.05, rpy: [3.14159265, 0, 1.5707963], gripper: open, subtask: ["swing the lid fully open and let go", "open the lid and release the knob"]}
+  - {anchor: box, point: knob, angle: 1.05, rpy: [3.14159265, 0, 1.5707963], gripper: open, subtask: ["swing the lid fully open and let go", "open the lid and release the handle"]}
   - {anchor: box, point: knob, angle: 1.05, rpy: [3.14159265, 0, 1.5707963], offset: [0.07, 0, 0.04], subtask: ["move the gripper away from the lid", "retreat from the box"]}
 success:
   joint_above: {fixture: box, value: 0.8}
