@@ -21,7 +21,7 @@ import numpy as np
 from failgen_core.sim import assets
 from failgen_core.sim.camera import CameraCalibration, Renderer
 from failgen_core.sim.motion import Controller, euler_to_quat
-from failgen_core.sim.world import FINGER_OPEN_M, World, yaw_of
+from failgen_core.sim.world import World, yaw_of
 from failgen_core.tasks.predicates import PredicateContext, evaluate
 from failgen_core.tasks.schema import KeyframeSpec, TaskSpec
 
@@ -446,4 +446,4 @@ def scene_json(scene: dict[str, Any]) -> str:
     return json.dumps(scene, sort_keys=True, separators=(",", ":"))
 
 
-__all__ = ["FINGER_OPEN_M", "Injection", "PlannedKeyframe", "Rollout", "Target", "build_scene", "run_episode"]
+__all__ = ["Injection", "PlannedKeyframe", "Rollout", "Target", "build_scene", "run_episode"]

@@ -329,7 +329,7 @@ def _keep_episode(
         context = AnswerContext(
             subtask_text=texts[k], params=params, object_descriptions=descriptions, subtask_texts=texts,
             subtask=k, failed_subtask=failed_subtask,
-            object=descriptions.get(task.keyframes[k].anchor) if task.keyframes[k].anchor in descriptions else None,
+            object=descriptions.get(task.keyframes[k].anchor),  # None for world / gripper anchors
         )
         explanation, terse = templates.answer_pair(label=label, failure_type=failure_type, context=context)
         question = build_question(task.keyframes[k].subtask, seed=seed, subtask=k,
