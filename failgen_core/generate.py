@@ -66,7 +66,7 @@ class GenerationOptions:
     image_size: int = 256  # pixels (square)
     templates: str | None = None  # answer template YAML; None = packaged default
     failures_dir: str | None = None  # directory of failure configs; None = packaged library
-    renderer: str = "tiny"  # "tiny" (CPU) or "egl"
+    renderer: str = "tiny"  # "tiny" (CPU) or "egl"; resolve "auto" with sim.camera.resolve_renderer first
     robot_visual: str = "light"  # Panda meshes in images: "light" (fast) or "detailed" (see sim.world.panda_urdf)
     workers: int = 1
     shard_index: int = 0

@@ -22,7 +22,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cameras", default="front,overhead,wrist", help="grid rows, top to bottom")
     p.add_argument("--templates", default=None, help="answer template YAML (default: the packaged set)")
     p.add_argument("--failures", default=None, help="folder of failure configs <task>.yaml (default: packaged)")
-    p.add_argument("--renderer", default="tiny", choices=("tiny", "egl"), help="tiny (CPU) or egl (GPU)")
+    p.add_argument("--renderer", default="auto", choices=("auto", "tiny", "egl"),
+                   help="auto (EGL when an NVIDIA GPU renders, else tiny), tiny (CPU TinyRenderer) or egl")
     p.add_argument("--robot-visual", default="light", choices=("light", "detailed"),
                    help="Panda meshes in images: light (arm drawn with collision meshes, ~2x faster) or detailed")
     p.add_argument("--shard-index", type=int, default=0, help="this array job's index (0-based)")
@@ -72,11 +73,14 @@ def cmd_generate(args: argparse.Namespace) -> int:
         return fail("--seeds and --workers must be >= 1 and --image-size within 16..1024")
     if args.num_shards < 1 or not 0 <= args.shard_index < args.num_shards:
         return fail(f"--shard-index must be within 0..{args.num_shards - 1}")
+    from failgen_core.sim.camera import resolve_renderer
+
+    renderer = resolve_renderer(args.renderer)
     names = ([str(Path(a).resolve()) if a.endswith((".yaml", ".yml")) else a for a in _split(args.tasks)]
              if args.tasks.strip() != "all" else [t.name for t in tasks])
     options = GenerationOptions(
         root=args.out.resolve(), tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
-        image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=args.renderer,
+        image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=renderer,
         robot_visual=args.robot_visual,
         workers=args.workers, shard_index=args.shard_index, num_shards=args.num_shards,
     )

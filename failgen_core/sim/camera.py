@@ -9,7 +9,9 @@ convention: x right, y down, z forward).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pybullet as pb
@@ -76,6 +78,39 @@ def wrist_eye(world: World) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     eye = pos + hand_x * 0.1 + hand_z * 0.03
     target = pos + hand_z * 0.3 - hand_x * 0.02
     return eye, target, hand_x
+
+
+def egl_available() -> bool:
+    """Whether pybullet's EGL plugin loads and renders here (probed once in a throw-away world)."""
+    from failgen_core.sim.world import World
+
+    world = World()
+    try:
+        world.reset()
+        Renderer(size=32, renderer="egl").render(world, "front")
+        return True
+    except Exception:  # noqa: BLE001 - any failure means "not available"
+        return False
+    finally:
+        world.close()
+
+
+def resolve_renderer(name: str) -> str:
+    """The renderer to use for ``name``: "tiny", "egl", or "auto".
+
+    "auto" picks hardware OpenGL through EGL when an NVIDIA GPU is present (``/dev/nvidia0``) and the
+    plugin renders, else TinyRenderer; ``FAILATLAS_RENDERER=tiny|egl`` overrides the detection.
+    """
+    if name in ("tiny", "egl"):
+        return name
+    if name != "auto":
+        raise ValueError(f"renderer must be 'auto', 'tiny' or 'egl', got {name!r}")
+    forced = os.environ.get("FAILATLAS_RENDERER", "").strip().lower()
+    if forced in ("tiny", "egl"):
+        return forced
+    if Path("/dev/nvidia0").exists() and egl_available():
+        return "egl"
+    return "tiny"
 
 
 class Renderer:

@@ -35,3 +35,20 @@ def test_same_trajectory_with_light_and_detailed_visuals() -> None:
     finally:
         light.close()
         detailed.close()
+
+
+def test_auto_renderer_resolution(monkeypatch: pytest.MonkeyPatch) -> None:
+    from failgen_core.sim.camera import resolve_renderer
+
+    assert resolve_renderer("tiny") == "tiny" and resolve_renderer("egl") == "egl"
+    monkeypatch.setenv("FAILATLAS_RENDERER", "egl")
+    assert resolve_renderer("auto") == "egl"
+    monkeypatch.setenv("FAILATLAS_RENDERER", "tiny")
+    assert resolve_renderer("auto") == "tiny"
+    monkeypatch.delenv("FAILATLAS_RENDERER")
+    from pathlib import Path
+
+    if not Path("/dev/nvidia0").exists():
+        assert resolve_renderer("auto") == "tiny"  # no GPU: CPU TinyRenderer
+    with pytest.raises(ValueError, match="renderer"):
+        resolve_renderer("opengl")
