@@ -260,3 +260,11 @@ def test_files_with_those_problems_never_produce_an_episode(tmp_path: Path, worl
             rollout.release()
             pytest.fail(f"{label}: an episode ran to completion")
     assert math.isfinite(world.ee_pose()[0][0])
+
+
+def test_loader_colour_names_match_the_asset_colours() -> None:
+    """The loader keeps its own list (to validate without importing pybullet); it must agree."""
+    from failgen_core.sim.assets import COLORS
+    from failgen_core.tasks.schema import COLOR_NAMES
+
+    assert set(COLOR_NAMES) == set(COLORS)
