@@ -8,7 +8,8 @@ DEMO_DIR ?= data/demo
 $(VENV)/.installed: pyproject.toml
 	python3 -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip
-	$(VENV)/bin/pip install -q -e '.[dev]'
+	$(VENV)/bin/pip install -q torch==2.13.0
+	$(VENV)/bin/pip install -q -e '.[dev,models]'
 	touch $@
 
 setup: $(VENV)/.installed

@@ -199,8 +199,19 @@ def _v3(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
 
 
+def _v4_predictions(cur: duckdb.DuckDBPyConnection) -> None:
+    """Prediction write side: run predictor spec, parsed failure type, per-item scores, metric counts."""
+    cur.execute("ALTER TABLE prediction_run ADD COLUMN predictor VARCHAR")  # e.g. 'jsonl:answers.jsonl'
+    cur.execute("ALTER TABLE prediction ADD COLUMN failure_type VARCHAR")  # parsed from text; NULL if none
+    cur.execute("ALTER TABLE metric ADD COLUMN n BIGINT")  # items the aggregate is over
+    cur.execute(
+        "CREATE TABLE prediction_score (run_id VARCHAR, qa_id VARCHAR, metric VARCHAR, value DOUBLE, "
+        "PRIMARY KEY (run_id, qa_id, metric))"
+    )
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4_predictions]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,6 +18,7 @@ from typing import Any
 
 import duckdb
 
+from store import predictions as pred_store
 from store import queries
 from store.detail import EpisodeDetail, build_detail
 from store.errors import ReadOnlyQueryError, StoreError, StoreNotFoundError
@@ -399,3 +400,47 @@ class Store:
             finally:
                 cur.execute("ROLLBACK")
         return SqlResult(columns=columns, rows=rows)
+
+    # ----------------------------------------------------------------- predictions (store/pred_store.py)
+
+    def create_prediction_run(
+        self, name: str, *, predictor: str, model: str | None = None, settings: dict[str, Any] | None = None
+    ) -> pred_store.RunInfo:
+        """Create (or update) the prediction run ``name``; see :func:`store.pred_store.create_run`."""
+        return pred_store.create_run(self, name, predictor=predictor, model=model, settings=settings)
+
+    def prediction_run(self, name_or_id: str) -> pred_store.RunInfo | None:
+        """The prediction run with this name or id, or None."""
+        return pred_store.get_run(self, name_or_id)
+
+    def add_predictions(
+        self, run_id: str, records: Iterable[pred_store.PredictionRecord], *, batch_size: int = pred_store.DEFAULT_BATCH
+    ) -> int:
+        """Store predictions in bulk, one transaction per batch, idempotent per (run, qa_id)."""
+        return pred_store.add_predictions(self, run_id, records, batch_size=batch_size)
+
+    def save_prediction_scores(self, run_id: str, scores: dict[str, dict[str, float | None]]) -> int:
+        """Store per-item scores ``{metric: {qa_id: value}}`` of a run; see :func:`store.pred_store.save_scores`."""
+        return pred_store.save_scores(self, run_id, scores)
+
+    def save_metrics(
+        self, run_id: str, rows: Sequence[pred_store.MetricRow], *, settings: dict[str, Any] | None = None
+    ) -> int:
+        """Replace the metric aggregates of a run."""
+        return pred_store.save_metrics(self, run_id, rows, settings=settings)
+
+    def metrics(self, run_id: str) -> list[pred_store.MetricRow]:
+        """The stored metric aggregates of a run."""
+        return pred_store.metric_rows(self, run_id)
+
+    def prediction_frame(self, run_id: str) -> Any:
+        """The predictions of a run as a pandas DataFrame (qa_id, text, label, failure_type, correct)."""
+        return pred_store.predictions_table(self, run_id).to_pandas()
+
+    def score_frame(self, run_id: str) -> Any:
+        """The per-item scores of a run as a pandas DataFrame: qa_id and one column per metric."""
+        return pred_store.scores_table(self, run_id).to_pandas()
+
+    def qa_predictions(self, qa_id: str) -> list[dict[str, Any]]:
+        """Every run's prediction for one QA pair, each with a ``scores`` dict {metric: value}."""
+        return pred_store.qa_scores(self, qa_id)

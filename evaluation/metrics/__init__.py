@@ -1,0 +1,134 @@
+"""Metrics of predictions against the effective labels: per item, then aggregated per scope.
+
+Per-item metrics (names as stored in ``prediction_score``):
+
+- ``binary``: 1 when the predicted label (AHA's rule, :func:`evaluation.parsing.parse_label`) equals
+  the effective label, else 0 (no label counts as wrong).
+- ``rouge_l``: AHA's composite (:func:`evaluation.metrics.rouge.aha_rouge_l`).
+- ``rouge_l_plain``: ROUGE-L F1 of the full texts.
+- ``cosine``: cosine similarity of MiniLM embeddings of the full texts (report it beside binary).
+- ``failure_type_acc``: on the failed sub-task only (whose reference answer names the failure type):
+  1 when the prediction names the same failure type, else 0; other items have no value.
+- ``judge``: LLM judge 1 / 0.5 / 0 (only when a judge is given); unparseable replies have no value.
+
+An item of the evaluated set with no prediction is scored as the empty answer (0 everywhere), so
+a predictor that skips items cannot gain by it; the number of such items is reported.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from evaluation.items import EvalItem
+from evaluation.metrics.cosine import EMBEDDER_NAME, Embedder, cosine_similarities
+from evaluation.metrics.judge import JUDGE_PROMPT_VERSION, LLMJudge
+from evaluation.metrics.rouge import ROUGE_SETTINGS, aha_rouge_l, rouge_l_f1
+from evaluation.parsing import LABEL_RULE, AnswerParser, parse_label
+from store.predictions import MetricRow
+
+__all__ = ["METRICS", "Scored", "aggregate", "score_items"]
+
+METRICS = ("binary", "rouge_l", "rouge_l_plain", "cosine", "failure_type_acc", "judge")
+SCOPES = ("overall", "failure_type", "failure_mode", "task", "split_part")
+
+
+@dataclass(frozen=True)
+class Scored:
+    """Per-item scores of one run over a set of items."""
+
+    scores: dict[str, dict[str, float | None]]  # metric -> qa_id -> value (None: not scored)
+    missing: int  # items with no prediction (scored as the empty answer)
+    settings: dict[str, Any] = field(default_factory=dict)  # how the metrics were computed
+    judge_unparseable: int = 0  # judge replies naming no verdict
+
+
+def score_items(
+    items: Sequence[EvalItem],
+    predictions: Mapping[str, Mapping[str, Any]],
+    *,
+    cosine: bool = True,
+    embedder: Embedder | None = None,
+    judge: LLMJudge | None = None,
+    parser: AnswerParser | None = None,
+) -> Scored:
+    """Score predictions (qa_id -> {"text", "label", "failure_type"}) against the items' effective answers.
+
+    ``label`` and ``failure_type`` of a prediction are re-parsed from its text when absent.
+    """
+    parser = parser or AnswerParser()
+    texts, labels, types = [], [], []
+    missing = 0
+    for it in items:
+        p = predictions.get(it.qa_id)
+        if p is None:
+            missing += 1
+            p = {"text": ""}
+        text = str(p.get("text") or "")
+        texts.append(text)
+        labels.append(p.get("label") if p.get("label") in ("yes", "no") else parse_label(text))
+        types.append(p.get("failure_type") if "failure_type" in p else parser.failure_type(text))
+    ids = [it.qa_id for it in items]
+    scores: dict[str, dict[str, float | None]] = {
+        "binary": {q: float(lab == it.label) for q, lab, it in zip(ids, labels, items, strict=True)},
+        "rouge_l": {q: aha_rouge_l(t, it.explanation, pred_label=lab, ref_label=it.label)
+                    for q, t, lab, it in zip(ids, texts, labels, items, strict=True)},
+        "rouge_l_plain": {q: rouge_l_f1(t, it.explanation) for q, t, it in zip(ids, texts, items, strict=True)},
+        "failure_type_acc": {q: (float(ft == it.failure_type) if it.names_failure else None)
+                             for q, ft, it in zip(ids, types, items, strict=True)},
+    }
+    settings: dict[str, Any] = {"label_rule": LABEL_RULE, "rouge": ROUGE_SETTINGS,
+                                "failure_type_parser": "dataset templates, then keyword patterns",
+                                "missing_predictions": "scored as the empty answer"}
+    if cosine:
+        sims = cosine_similarities(texts, [it.explanation for it in items], embedder=embedder)
+        scores["cosine"] = dict(zip(ids, sims, strict=True))
+        settings["embedder"] = EMBEDDER_NAME
+    unparseable = 0
+    if judge is not None:
+        result = judge.score([it.question for it in items], [it.explanation for it in items], texts)
+        scores["judge"] = dict(zip(ids, result.scores, strict=True))
+        unparseable = result.unparseable
+        settings["judge"] = {"url": judge.url, "model": judge.model, "prompt_version": JUDGE_PROMPT_VERSION,
+                             "unparseable": result.unparseable, "cache_hits": result.cache_hits}
+    return Scored(scores=scores, missing=missing, settings=settings, judge_unparseable=unparseable)
+
+
+def items_frame(items: Sequence[EvalItem], scores: Mapping[str, Mapping[str, float | None]]) -> Any:
+    """A pandas DataFrame: one row per item (qa_id, task, failure_type, failure_mode, split_part, label) + scores."""
+    import pandas as pd
+
+    from failgen_core.vocabulary import FAILURE_MODES
+
+    frame = pd.DataFrame(
+        {
+            "qa_id": [it.qa_id for it in items],
+            "task": [it.task for it in items],
+            "failure_type": [it.failure_type for it in items],
+            "failure_mode": [FAILURE_MODES.get(it.failure_type, "none") for it in items],
+            "split_part": [it.split_part or "all" for it in items],
+            "label": [it.label for it in items],
+        }
+    )
+    for metric, per_item in scores.items():
+        frame[metric] = [per_item.get(q) for q in frame["qa_id"]]
+        frame[metric] = frame[metric].astype("float64")
+    return frame
+
+
+def aggregate(frame: Any, metrics: Sequence[str]) -> list[MetricRow]:
+    """Means (and counts of scored items) of each metric overall and per failure type, mode, task, split part."""
+    rows: list[MetricRow] = []
+    for metric in metrics:
+        if metric not in frame:
+            continue
+        col = frame[metric]
+        rows.append(MetricRow(metric, "overall", "all", None if col.count() == 0 else float(col.mean()),
+                              int(col.count())))
+        for kind in SCOPES[1:]:
+            grouped = frame.groupby(kind)[metric]
+            for value, mean in grouped.mean().items():
+                n = int(grouped.count()[value])
+                rows.append(MetricRow(metric, kind, str(value), None if n == 0 else float(mean), n))
+    return rows

@@ -1,0 +1,302 @@
+"""``baseline:PATH``: a small CNN over a grid's cells, trained from scratch on CPU.
+
+Input of sub-task k: for every camera row, the cells of frame 0, frame k and frame k + 1 (the
+sub-task's result) and the difference of the last two, down-sampled to ``cell_px``; plus the
+sub-task's position (k / K, and whether it is the last). Output: one of ``yes``, ``after_failure``
+(a sub-task after the failed one) or one of the 11 failure types (on the failed sub-task). The
+label is "yes" for class ``yes`` and "no" otherwise; the answer is the dataset's template for
+the class (:func:`evaluation.answers.template_answer`).
+
+Training is deterministic for a seed (fixed seeds, deterministic algorithms, a fixed thread
+count and data order); the checkpoint holds the weights and every setting needed to predict.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evaluation.answers import template_answer
+from evaluation.items import EvalItem, EvaluationError
+from evaluation.parsing import parse_label
+from evaluation.predictors.base import PredictOutcome
+from failgen_core.qa.templates import TemplateSet
+from failgen_core.vocabulary import FAILURE_TYPES
+from store.predictions import PredictionRecord
+
+__all__ = ["CLASSES", "BaselineSettings", "BaselinePredictor", "TrainReport", "grid_features", "train_baseline"]
+
+CLASSES: tuple[str, ...] = ("yes", "after_failure", *FAILURE_TYPES)
+GAP_PX = 2  # white separator between grid cells (failgen_core.grid default)
+_SUBTASK_RE = re.compile(r"sub-task (\d+) of (\d+)")
+
+
+@dataclass(frozen=True)
+class BaselineSettings:
+    """Training settings; stored in the checkpoint."""
+
+    epochs: int = 12  # passes over the training items
+    seed: int = 0  # seeds weights, data order and augmentation
+    cell_px: int = 48  # cells are down-sampled to this size
+    batch_size: int = 64  # items per step
+    lr: float = 2e-3  # AdamW learning rate
+    weight_decay: float = 1e-4  # AdamW weight decay
+    width: int = 32  # channels of the first conv layer
+    threads: int = 2  # torch CPU threads (fixed: results depend on it)
+
+
+@dataclass(frozen=True)
+class TrainReport:
+    """What training did."""
+
+    path: Path  # the checkpoint written
+    items: int  # training items
+    epochs: int
+    seconds: float  # wall time of training (features included)
+    final_loss: float  # mean loss of the last epoch
+    train_accuracy: float  # class accuracy on the training items after the last epoch
+    class_counts: dict[str, int]  # training items per class
+
+
+def _subtask_position(item: EvalItem) -> tuple[float, float]:
+    match = _SUBTASK_RE.search(item.question)
+    if match:
+        k, total = int(match.group(1)), int(match.group(2))
+    else:
+        k, total = item.subtask + 1, max(item.subtask + 1, 1)
+    return k / max(total, 1), float(k == total)
+
+
+def grid_features(item: EvalItem, *, cell_px: int) -> np.ndarray:
+    """The CNN input of one item: (rows * 12, cell_px, cell_px) uint8 (frames 0, k, k+1 and |k+1 - k|).
+
+    Raises:
+        EvaluationError: the grid image is missing, unreadable or not a grid of square cells.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(item.image_path) as img:
+            grid = np.asarray(img.convert("RGB"))
+    except (OSError, UnidentifiedImageError) as exc:
+        raise EvaluationError(f"QA {item.qa_id}: cannot read grid image {item.image_path}: {exc}") from None
+    rows = max(1, len(item.camera_order))
+    height, width = grid.shape[:2]
+    cell = (height - GAP_PX * (rows - 1)) // rows
+    if cell <= 0 or (width + GAP_PX) % (cell + GAP_PX):
+        raise EvaluationError(f"QA {item.qa_id}: {item.image_path} ({width}x{height}) is not a grid of {rows} rows")
+    columns = (width + GAP_PX) // (cell + GAP_PX)
+    k = min(item.subtask, columns - 2)
+    step = max(1, cell // cell_px)
+    planes = []
+    for r in range(rows):
+        y = r * (cell + GAP_PX)
+        cells = []
+        for f in (0, k, k + 1):
+            x = f * (cell + GAP_PX)
+            patch = grid[y : y + cell, x : x + cell]
+            img = Image.fromarray(patch).resize((cell_px, cell_px), Image.BILINEAR) if step * cell_px != cell \
+                else Image.fromarray(patch[::step, ::step])
+            cells.append(np.asarray(img, dtype=np.int16))
+        diff = np.abs(cells[2] - cells[1])
+        for c in (*cells, diff):
+            planes.append(c.transpose(2, 0, 1).astype(np.uint8))
+    return np.concatenate(planes, axis=0)
+
+
+def _network(in_channels: int, width: int, classes: int) -> Any:
+    import torch
+    from torch import nn
+
+    class GridNet(nn.Module):
+        def __init__(self) -> None:
+            super().__init__()
+            w = width
+            self.features = nn.Sequential(
+                nn.Conv2d(in_channels, w, 3, padding=1), nn.BatchNorm2d(w), nn.ReLU(), nn.MaxPool2d(2),
+                nn.Conv2d(w, 2 * w, 3, padding=1), nn.BatchNorm2d(2 * w), nn.ReLU(), nn.MaxPool2d(2),
+                nn.Conv2d(2 * w, 4 * w, 3, padding=1), nn.BatchNorm2d(4 * w), nn.ReLU(), nn.MaxPool2d(2),
+                nn.Conv2d(4 * w, 4 * w, 3, padding=1), nn.BatchNorm2d(4 * w), nn.ReLU(),
+                nn.AdaptiveAvgPool2d(1), nn.Flatten(),
+            )
+            self.head = nn.Sequential(nn.Linear(4 * w + 2, 4 * w), nn.ReLU(), nn.Dropout(0.2), nn.Linear(4 * w, classes))
+
+        def forward(self, x: torch.Tensor, pos: torch.Tensor) -> torch.Tensor:
+            return self.head(torch.cat([self.features(x), pos], dim=1))
+
+    return GridNet()
+
+
+def _tensors(items: Sequence[EvalItem], cell_px: int, progress: Callable[[int], None] | None = None) -> tuple[Any, Any]:
+    import torch
+
+    feats, pos = [], []
+    for i, item in enumerate(items):
+        feats.append(grid_features(item, cell_px=cell_px))
+        pos.append(_subtask_position(item))
+        if progress is not None:
+            progress(i + 1)
+    shapes = {f.shape for f in feats}
+    if len(shapes) > 1:
+        raise EvaluationError(f"grids of different camera counts in one set: {sorted(shapes)}")
+    return torch.from_numpy(np.stack(feats)), torch.tensor(pos, dtype=torch.float32)
+
+
+def _seed_everything(seed: int, threads: int) -> None:
+    import random
+
+    import torch
+
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+    torch.set_num_threads(threads)
+    torch.use_deterministic_algorithms(True)
+
+
+def train_baseline(
+    items: Sequence[EvalItem], out: str | Path, *, settings: BaselineSettings = BaselineSettings(),
+    templates_name: str = "default", split: str | None = None, progress: bool = False,
+) -> TrainReport:
+    """Train the baseline on ``items`` and write a checkpoint to ``out``.
+
+    Raises:
+        EvaluationError: no items, or unreadable grid images.
+    """
+    import torch
+    from torch import nn
+
+    if not items:
+        raise EvaluationError("no training items: the split part is empty")
+    start = time.perf_counter()
+    _seed_everything(settings.seed, settings.threads)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(items), desc="grids", unit="item")
+    x, pos = _tensors(items, settings.cell_px, (lambda n: bar.update(1)) if bar else None)
+    if bar:
+        bar.close()
+    y = torch.tensor([CLASSES.index(it.target_class) for it in items], dtype=torch.long)
+    counts = torch.bincount(y, minlength=len(CLASSES)).float()
+    # Inverse-sqrt class weights: the 11 failure types are rare next to yes / after_failure.
+    weights = torch.where(counts > 0, (counts.sum() / counts.clamp(min=1)).sqrt(), torch.zeros_like(counts))
+    weights = weights / weights[counts > 0].mean()
+    model = _network(x.shape[1], settings.width, len(CLASSES))
+    optim = torch.optim.AdamW(model.parameters(), lr=settings.lr, weight_decay=settings.weight_decay)
+    steps = settings.epochs * ((len(items) + settings.batch_size - 1) // settings.batch_size)
+    sched = torch.optim.lr_scheduler.OneCycleLR(optim, max_lr=settings.lr, total_steps=max(steps, 1))
+    loss_fn = nn.CrossEntropyLoss(weight=weights, label_smoothing=0.05)
+    gen = torch.Generator().manual_seed(settings.seed)
+    epochs = range(settings.epochs)
+    if progress:
+        from tqdm import tqdm
+
+        epochs = tqdm(epochs, desc="train", unit="epoch")
+    last_loss = float("nan")
+    for _ in epochs:
+        model.train()
+        order = torch.randperm(len(items), generator=gen)
+        total, seen = 0.0, 0
+        for start_ix in range(0, len(items), settings.batch_size):
+            idx = order[start_ix : start_ix + settings.batch_size]
+            xb = x[idx].float() / 255.0
+            if torch.rand(1, generator=gen).item() < 0.5:  # mirror augmentation (scenes are near-symmetric)
+                xb = xb.flip(3)
+            logits = model(xb, pos[idx])
+            loss = loss_fn(logits, y[idx])
+            optim.zero_grad()
+            loss.backward()
+            optim.step()
+            sched.step()
+            total += float(loss) * len(idx)
+            seen += len(idx)
+        last_loss = total / max(seen, 1)
+        if progress and hasattr(epochs, "set_postfix"):
+            epochs.set_postfix(loss=f"{last_loss:.3f}")
+    model.eval()
+    with torch.no_grad():
+        pred = torch.cat([model(x[i : i + 256].float() / 255.0, pos[i : i + 256]).argmax(1)
+                          for i in range(0, len(items), 256)])
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    class_counts = {c: int(counts[i]) for i, c in enumerate(CLASSES)}
+    checkpoint = {
+        "format": "failatlas-baseline-v1",
+        "state_dict": model.state_dict(),
+        "settings": asdict(settings),
+        "classes": list(CLASSES),
+        "in_channels": int(x.shape[1]),
+        "rows": len(items[0].camera_order),
+        "trained_on": {"split": split, "items": len(items), "class_counts": class_counts,
+                       "tasks": sorted({it.task for it in items}), "templates": templates_name},
+    }
+    tmp = out.with_name(out.name + ".tmp")
+    torch.save(checkpoint, tmp)
+    tmp.replace(out)
+    return TrainReport(
+        path=out, items=len(items), epochs=settings.epochs, seconds=time.perf_counter() - start,
+        final_loss=last_loss, train_accuracy=float((pred == y).float().mean()), class_counts=class_counts,
+    )
+
+
+class BaselinePredictor:
+    """Answers with a trained baseline checkpoint."""
+
+    def __init__(self, path: str | Path, *, templates: TemplateSet) -> None:
+        import torch
+
+        self.path = Path(path)
+        self.spec = f"baseline:{path}"
+        if not self.path.is_file():
+            raise EvaluationError(f"baseline checkpoint {self.path} does not exist (train it with train-baseline)")
+        try:
+            ckpt = torch.load(self.path, map_location="cpu", weights_only=True)
+        except Exception as exc:  # noqa: BLE001 - any unreadable file is reported the same way
+            raise EvaluationError(f"cannot read baseline checkpoint {self.path}: {exc}") from None
+        if not isinstance(ckpt, dict) or ckpt.get("format") != "failatlas-baseline-v1":
+            raise EvaluationError(f"{self.path} is not a FailAtlas baseline checkpoint")
+        self.settings = BaselineSettings(**ckpt["settings"])
+        self.classes = tuple(ckpt["classes"])
+        self.trained_on = ckpt.get("trained_on", {})
+        self.model = _network(ckpt["in_channels"], self.settings.width, len(self.classes))
+        self.model.load_state_dict(ckpt["state_dict"])
+        self.model.eval()
+        self.templates = templates
+
+    def identity(self) -> tuple[str, dict[str, Any]]:
+        """The checkpoint name and digest; the training settings."""
+        digest = hashlib.sha256(self.path.read_bytes()).hexdigest()[:16]
+        return f"baseline {self.path.name} sha256:{digest}", {
+            "checkpoint": str(self.path.resolve()), "training": asdict(self.settings), "trained_on": self.trained_on,
+            "templates": self.templates.name,
+        }
+
+    def classify(self, items: Sequence[EvalItem], *, batch: int = 128) -> list[str]:
+        """The predicted class of each item."""
+        import torch
+
+        torch.set_num_threads(self.settings.threads)
+        out: list[str] = []
+        with torch.no_grad():
+            for i in range(0, len(items), batch):
+                x, pos = _tensors(items[i : i + batch], self.settings.cell_px)
+                out.extend(self.classes[j] for j in self.model(x.float() / 255.0, pos).argmax(1).tolist())
+        return out
+
+    def predict(self, items: Sequence[EvalItem], *, progress: bool = False) -> PredictOutcome:
+        """Classify the items and answer with the template of the predicted class."""
+        predictions = []
+        for item, cls in zip(items, self.classify(items), strict=True):
+            text = template_answer(self.templates, cls, item.question)
+            predictions.append(PredictionRecord(item.qa_id, text, parse_label(text),
+                                                cls if cls in FAILURE_TYPES else None))
+        return PredictOutcome(predictions=predictions, counts={"predicted": len(predictions)})
