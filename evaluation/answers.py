@@ -33,8 +33,9 @@ def dataset_templates(root: Path) -> TemplateSet:
     """The template set recorded in ``root/dataset.json``, else the packaged default."""
     try:
         meta = json.loads((Path(root) / "dataset.json").read_text(encoding="utf-8"))
-        source = (meta.get("template_set") or {}).get("source")
-        if source and Path(source).is_file():
+        tset = meta.get("template_set") if isinstance(meta, dict) else None
+        source = tset.get("source") if isinstance(tset, dict) else None
+        if isinstance(source, str) and Path(source).is_file():
             return load_templates(source)
     except (OSError, ValueError, TemplateError):
         pass

@@ -334,19 +334,20 @@ def metric_rows(source: CursorSource, run_id: str) -> list[MetricRow]:
 def predictions_table(source: CursorSource, run_id: str) -> pa.Table:
     """The predictions of a run as an Arrow table (qa_id, text, label, failure_type, correct), by qa_id."""
     with source.cursor() as cur:
-        return cur.execute(
+        return cur.sql(
             "SELECT qa_id, text, label, failure_type, correct FROM prediction WHERE run_id = ? ORDER BY qa_id",
-            [run_id],
-        ).fetch_arrow_table()
+            params=[run_id],
+        ).to_arrow_table()
 
 
 def scores_table(source: CursorSource, run_id: str, *, wide: bool = True) -> pa.Table:
     """The per-item scores of a run: one row per qa_id and a column per metric (or long: qa_id, metric, value)."""
     with source.cursor() as cur:
         if not wide:
-            return cur.execute(
-                "SELECT qa_id, metric, value FROM prediction_score WHERE run_id = ? ORDER BY qa_id, metric", [run_id]
-            ).fetch_arrow_table()
+            return cur.sql(
+                "SELECT qa_id, metric, value FROM prediction_score WHERE run_id = ? ORDER BY qa_id, metric",
+                params=[run_id],
+            ).to_arrow_table()
         names = [r[0] for r in cur.execute(
             "SELECT DISTINCT metric FROM prediction_score WHERE run_id = ? ORDER BY metric", [run_id]
         ).fetchall()]
@@ -355,10 +356,10 @@ def scores_table(source: CursorSource, run_id: str, *, wide: bool = True) -> pa.
         cols = ", ".join(
             f"max(value) FILTER (WHERE metric = ?) AS \"{n.replace(chr(34), '')}\"" for n in names
         )
-        return cur.execute(
+        return cur.sql(
             f"SELECT qa_id, {cols} FROM prediction_score WHERE run_id = ? GROUP BY qa_id ORDER BY qa_id",
-            [*names, run_id],
-        ).fetch_arrow_table()
+            params=[*names, run_id],
+        ).to_arrow_table()
 
 
 def qa_scores(source: CursorSource, qa_id: str) -> list[dict[str, Any]]:

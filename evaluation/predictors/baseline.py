@@ -217,7 +217,7 @@ def train_baseline(
             loss.backward()
             optim.step()
             sched.step()
-            total += float(loss) * len(idx)
+            total += float(loss.detach()) * len(idx)
             seen += len(idx)
         last_loss = total / max(seen, 1)
         if progress and hasattr(epochs, "set_postfix"):
