@@ -42,14 +42,14 @@ _SUBTASK_RE = re.compile(r"sub-task (\d+) of (\d+)")
 class BaselineSettings:
     """Training settings; stored in the checkpoint."""
 
-    epochs: int = 12  # passes over the training items
+    epochs: int = 8  # passes over the training items
     seed: int = 0  # seeds weights, data order and augmentation
-    cell_px: int = 48  # cells are down-sampled to this size
+    cell_px: int = 24  # cells are down-sampled to this size
     batch_size: int = 64  # items per step
     lr: float = 2e-3  # AdamW learning rate
     weight_decay: float = 1e-4  # AdamW weight decay
-    width: int = 32  # channels of the first conv layer
-    threads: int = 2  # torch CPU threads (fixed: results depend on it)
+    width: int = 16  # channels of the first conv layer
+    threads: int = 1  # torch CPU threads (fixed: results depend on it; 1 was fastest on 2 busy cores)
 
 
 @dataclass(frozen=True)
@@ -94,19 +94,16 @@ def grid_features(item: EvalItem, *, cell_px: int) -> np.ndarray:
         raise EvaluationError(f"QA {item.qa_id}: {item.image_path} ({width}x{height}) is not a grid of {rows} rows")
     columns = (width + GAP_PX) // (cell + GAP_PX)
     k = min(item.subtask, columns - 2)
-    step = max(1, cell // cell_px)
+    # Drop the white gaps, then shrink the whole grid at once (one box filter per item).
+    keep_y = np.concatenate([np.arange(r * (cell + GAP_PX), r * (cell + GAP_PX) + cell) for r in range(rows)])
+    keep_x = np.concatenate([np.arange(f * (cell + GAP_PX), f * (cell + GAP_PX) + cell) for f in (0, k, k + 1)])
+    cells = grid[np.ix_(keep_y, keep_x)]
+    small = np.asarray(Image.fromarray(cells).resize((3 * cell_px, rows * cell_px), Image.BOX), dtype=np.int16)
     planes = []
     for r in range(rows):
-        y = r * (cell + GAP_PX)
-        cells = []
-        for f in (0, k, k + 1):
-            x = f * (cell + GAP_PX)
-            patch = grid[y : y + cell, x : x + cell]
-            img = Image.fromarray(patch).resize((cell_px, cell_px), Image.BILINEAR) if step * cell_px != cell \
-                else Image.fromarray(patch[::step, ::step])
-            cells.append(np.asarray(img, dtype=np.int16))
-        diff = np.abs(cells[2] - cells[1])
-        for c in (*cells, diff):
+        row = small[r * cell_px : (r + 1) * cell_px]
+        frames = [row[:, i * cell_px : (i + 1) * cell_px] for i in range(3)]
+        for c in (*frames, np.abs(frames[2] - frames[1])):
             planes.append(c.transpose(2, 0, 1).astype(np.uint8))
     return np.concatenate(planes, axis=0)
 

@@ -18,7 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(p)
     p.add_argument("--split", required=True, help="NAME:PART to train on, e.g. demo:train")
     p.add_argument("--out", required=True, type=Path, help="checkpoint file to write (.pt)")
-    p.add_argument("--epochs", type=int, default=12, help="passes over the training items (default 12)")
+    p.add_argument("--epochs", type=int, default=8, help="passes over the training items (default 8)")
     p.add_argument("--seed", type=int, default=0, help="seed; the same seed gives the same checkpoint (default 0)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=cmd_train)
