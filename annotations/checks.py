@@ -29,6 +29,7 @@ from typing import Any
 import pyarrow as pa
 
 from annotations._files import PathResolver, parallel_map
+from store.effective import effective_sql
 
 RULES: dict[str, str] = {
     "explanation_type_mismatch": "the explanation names another failure type than the episode's",
@@ -213,16 +214,17 @@ def image_problem(path: Path, mode: str = "quick") -> tuple[str, str] | None:
     return None
 
 
-_BASE = """
+_EFF = effective_sql("q", "c")
+_BASE = f"""
     FROM qa q
     JOIN episode e ON e.episode_id = q.episode_id
-    LEFT JOIN current_label c ON c.qa_id = q.qa_id
-    WHERE coalesce(c.status, 'unreviewed') <> 'rejected'
+    {_EFF.join}
+    WHERE {_EFF.included}
 """
 
 _LABEL_RULES_SQL = f"""
     WITH t AS (
-      SELECT q.qa_id, coalesce(c.label, q.label) AS label, q.subtask, e.failed_subtask, e.failure_type AS ep_type
+      SELECT q.qa_id, {_EFF.label} AS label, q.subtask, e.failed_subtask, e.failure_type AS ep_type
       {_BASE}
     )
     SELECT 'yes_after_failure', qa_id,
@@ -261,7 +263,7 @@ def dataset_paraphrases(root: Path) -> list[str]:
 def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
     """Explanation and answer-word rules, evaluated once per distinct (text, label, type)."""
     combos = cur.execute(
-        f"""SELECT DISTINCT coalesce(c.explanation, q.explanation), coalesce(c.label, q.label), e.failure_type
+        f"""SELECT DISTINCT {_EFF.explanation}, {_EFF.label}, e.failure_type
             {_BASE}"""
     ).fetchall()
     flagged: dict[str, list[str]] = {"expl": [], "label": [], "type": [], "rule": [], "message": []}
@@ -283,8 +285,8 @@ def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
     try:
         rows = cur.execute(
             f"""SELECT f.rule, q.qa_id, f.message
-                {_BASE.replace('WHERE', 'JOIN _flagged_text f ON f.expl = coalesce(c.explanation, q.explanation) '
-                               'AND f.label = coalesce(c.label, q.label) AND f.type = e.failure_type WHERE')}"""
+                {_BASE.replace('WHERE', f'JOIN _flagged_text f ON f.expl = {_EFF.explanation} '
+                               f'AND f.label = {_EFF.label} AND f.type = e.failure_type WHERE')}"""
         ).fetchall()
     finally:
         cur.unregister("_flagged_text")

@@ -6,10 +6,12 @@ transaction (DESIGN.md section 5). A pair's *revision* is the id of its last eve
 has none); every single-item save carries the revision it was based on and a stale one is refused
 with a :class:`ConflictError` that names who changed the pair and when.
 
-Status rules: reject gives ``rejected``; edit, accept and import give ``corrected`` when the
+Status rules: reject gives ``rejected`` (the values stay as they were: a rejected correction is
+still shown, exports leave the pair out); edit, accept and import give ``corrected`` when the
 resulting values differ from the generator's, else ``accepted`` (so ``accepted`` and
-``unreviewed`` always carry the generator's values, as :mod:`store.queries` reads them); undo restores the values and
-status from before the latest event not yet undone (undos stack: undo twice reverts two events).
+``unreviewed`` always carry the generator's values); undo restores the values and status from
+before the latest event not yet undone (undos stack: undo twice reverts two events). What a pair
+*shows* is defined once, in :mod:`store.effective`, for every reader.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from annotations.text import (
     clean_label,
     clean_note,
 )
+from store.effective import ACCEPTED, CORRECTED, REJECTED, REVIEW_STATUSES, UNREVIEWED, effective_sql
 
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
@@ -137,11 +140,11 @@ _EVENT_SCHEMA = pa.schema([
     *[(name, pa.string()) for name in EVENT_COLUMNS[6:]],
 ])
 
-_STATE_SQL = """
-    SELECT q.qa_id, coalesce(c.label, q.label), coalesce(c.failure_type, q.failure_type),
-           coalesce(c.explanation, q.explanation), coalesce(c.status, 'unreviewed'),
-           coalesce(c.revision, 0), c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
-    FROM qa q LEFT JOIN current_label c ON c.qa_id = q.qa_id
+_EFF = effective_sql("q", "c")
+_STATE_SQL = f"""
+    SELECT q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
+           {_EFF.revision}, c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
+    FROM qa q {_EFF.join}
 """
 
 
@@ -208,7 +211,7 @@ def _undo_target(events: Sequence[AnnotationEvent]) -> AnnotationEvent | None:
 
 
 def _derive_status(values: tuple[str, str, str], state: LabelState) -> str:
-    return "accepted" if values == state.original_values else "corrected"
+    return ACCEPTED if values == state.original_values else CORRECTED
 
 
 def _plan(change: Change, state: LabelState, *, event_id: int, author: str, created_at: datetime,
@@ -231,13 +234,12 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
             change.failure_type if change.failure_type is not None else state.failure_type,
             change.explanation if change.explanation is not None else state.explanation,
         )
-        if change.action == "reject" or change.status == "rejected":
-            status = "rejected"
-        elif change.status == "unreviewed" and new == state.original_values:
-            status = "unreviewed"
+        if change.action == "reject" or change.status == REJECTED:
+            status = REJECTED
+        elif change.status == UNREVIEWED and new == state.original_values:
+            status = UNREVIEWED
         else:
-            # accepted/unreviewed always mean "the generator's values", corrected means "other
-            # values": the store's queries read the current_label values only when corrected.
+            # accepted/unreviewed always mean "the generator's values", corrected means "other values".
             status = _derive_status(new, state)
         if change.action == "edit" and new == state.values:
             raise AnnotationError(f"nothing to change on QA pair {state.qa_id}: the values are the current ones")
@@ -454,7 +456,7 @@ def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, 
         changes = []
         for qa_id in ids:
             state = states[qa_id]
-            target = "rejected" if action == "reject" else _derive_status(state.values, state)
+            target = REJECTED if action == "reject" else _derive_status(state.values, state)
             if state.status != target:
                 changes.append(Change(qa_id=qa_id, action=action, note=note, base_revision=state.revision))
         return apply_changes(store, changes, author=author, now=now) if changes else []
@@ -463,10 +465,7 @@ def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, 
 def status_counts(store: Any) -> dict[str, int]:
     """Number of QA pairs per review status (every status present, zero included)."""
     with store.cursor() as cur:
-        rows = cur.execute(
-            "SELECT coalesce(c.status, 'unreviewed'), count(*) FROM qa q "
-            "LEFT JOIN current_label c ON c.qa_id = q.qa_id GROUP BY 1"
-        ).fetchall()
-    out = dict.fromkeys(("unreviewed", "accepted", "corrected", "rejected"), 0)
+        rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q {_EFF.join} GROUP BY 1").fetchall()
+    out = dict.fromkeys(REVIEW_STATUSES, 0)
     out.update({str(s): int(n) for s, n in rows})
     return out

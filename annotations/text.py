@@ -13,13 +13,14 @@ import unicodedata
 
 from failgen_core.vocabulary import FAILURE_MODES as _GENERATOR_MODES
 from failgen_core.vocabulary import NOMINAL
+from store.effective import REVIEW_STATUSES
 
 MAX_EXPLANATION_CHARS = 2000  # longest explanation accepted (after sanitising)
 MAX_NOTE_CHARS = 2000  # longest note accepted on an annotation event
 MAX_AUTHOR_CHARS = 200  # longest author name
 
 LABELS = ("yes", "no")
-STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
+STATUSES = REVIEW_STATUSES  # defined once, in store.effective
 ACTIONS = ("edit", "accept", "reject", "undo", "import")
 
 # The 11 failure types of DESIGN.md section 2 in their 7 AHA modes, plus "none" (nominal).

@@ -1,8 +1,8 @@
 """Query building for the QA browser: filters, keyset pages, facets, stats.
 
-Every query here reads the *effective* values of a QA pair: a QA with a ``current_label`` row of
-status ``corrected`` shows the corrected label / failure type / explanation, any other QA shows
-the generator's. A QA without a ``current_label`` row is ``unreviewed``.
+Every query here reads the *effective* values of a QA pair, as defined once in
+:mod:`store.effective`: a QA with a ``current_label`` row shows that row's label / failure type /
+explanation (rejected ones included), any other QA shows the generator's and is ``unreviewed``.
 
 Pages are keyset-paged on ``qa_id`` (``qa_id > after ORDER BY qa_id``); the ``qa`` table is kept
 physically clustered by ``qa_id`` (see :func:`store.ingest.recluster_qa`), so that a page only
@@ -18,26 +18,24 @@ from typing import Any
 
 import duckdb
 
+from store.effective import REVIEW_STATUSES, UNREVIEWED, effective_sql
 from store.schema import qa_key_sql
 
-REVIEW_STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
-
-EFF_LABEL = "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.label, q.label) ELSE q.label END"
-EFF_FAILURE_TYPE = (
-    "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.failure_type, q.failure_type) ELSE q.failure_type END"
-)
-EFF_EXPLANATION = (
-    "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.explanation, q.explanation) ELSE q.explanation END"
-)
-REVIEW_STATUS = "coalesce(cl.status, 'unreviewed')"
+_EFF = effective_sql("q", "cl")
+EFF_LABEL = _EFF.label
+EFF_FAILURE_TYPE = _EFF.failure_type
+EFF_FAILURE_MODE = _EFF.failure_mode
+EFF_EXPLANATION = _EFF.explanation
+REVIEW_STATUS = _EFF.review_status
+EFFECTIVE_JOIN = _EFF.join  # "LEFT JOIN current_label cl ON cl.qa_id = q.qa_id"
 
 # The columns of a QA row as returned by pages, qa() and episode_detail().
 ROW_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {EFF_LABEL} AS label, {EFF_FAILURE_TYPE} AS failure_type, {EFF_EXPLANATION} AS explanation,
-  q.terse_explanation, q.failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
+  q.terse_explanation, {EFF_FAILURE_MODE} AS failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
   q.label AS original_label, q.failure_type AS original_failure_type,
-  q.explanation AS original_explanation,
-  {REVIEW_STATUS} AS review_status, cl.revision AS label_revision, cl.updated_by, cl.updated_at"""
+  q.explanation AS original_explanation, q.failure_mode AS original_failure_mode,
+  {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision, cl.updated_by, cl.updated_at"""
 
 Choice = str | tuple[str, ...] | None
 
@@ -51,7 +49,7 @@ class QAFilter:
 
     task: Choice = None  # task name(s), one or several
     failure_type: Choice = None  # effective failure type(s) ("none" for nominal), one or several
-    failure_mode: Choice = None  # the generator's failure mode(s), one or several
+    failure_mode: Choice = None  # effective failure mode(s) (of the effective type), one or several
     keyframe: int | None = None  # the episode's failure keyframe
     subtask: int | None = None  # sub-task index k
     label: Choice = None  # effective label(s): "yes" / "no"
@@ -92,12 +90,12 @@ class Page:
     next_after: str | None  # pass as ``after_qa_id`` for the next page; None on the last page
 
 
-# The value expressions of a QA pair: the effective ones (current label when corrected) or the
+# The value expressions of a QA pair: the effective ones (store.effective) or the
 # generator's (what a QA without a current_label row shows, used by the facet decomposition).
-EFFECTIVE = {"label": EFF_LABEL, "failure_type": EFF_FAILURE_TYPE, "explanation": EFF_EXPLANATION,
-             "review_status": REVIEW_STATUS}
-GENERATOR = {"label": "q.label", "failure_type": "q.failure_type", "explanation": "q.explanation",
-             "review_status": "'unreviewed'"}
+EFFECTIVE = {"label": EFF_LABEL, "failure_type": EFF_FAILURE_TYPE, "failure_mode": EFF_FAILURE_MODE,
+             "explanation": EFF_EXPLANATION, "review_status": REVIEW_STATUS}
+GENERATOR = {"label": "q.label", "failure_type": "q.failure_type", "failure_mode": "q.failure_mode",
+             "explanation": "q.explanation", "review_status": f"'{UNREVIEWED}'"}
 
 
 @dataclass
@@ -129,7 +127,7 @@ class SqlParts:
     @property
     def from_sql(self) -> str:
         """``FROM qa q LEFT JOIN current_label cl ...`` with the filter's joins."""
-        return " ".join(["FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id", *self.joins])
+        return " ".join(["FROM qa q", _EFF.join, *self.joins])
 
     @property
     def filter_from_sql(self) -> str:
@@ -199,7 +197,7 @@ def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, values: dict[
         parts.prediction_run = flt.prediction_run
     _choice(parts, "q.task", flt.task)
     _choice(parts, values["failure_type"], flt.failure_type)
-    _choice(parts, "q.failure_mode", flt.failure_mode)
+    _choice(parts, values["failure_mode"], flt.failure_mode)
     if flt.keyframe is not None:
         _condition(parts, "q.failure_keyframe = ?", flt.keyframe)
     if flt.subtask is not None:
@@ -308,7 +306,7 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
     ids = [r[0] for r in found]
     rows = fetch_dicts(
         cur,
-        f"SELECT {ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+        f"SELECT {ROW_COLUMNS} FROM qa q {_EFF.join} "
         "WHERE q.qa_id >= ? AND q.qa_id <= ? AND list_contains(?, q.qa_id) ORDER BY q.qa_id",
         [ids[0], ids[-1], ids],
     )
@@ -332,7 +330,7 @@ def _facet_columns(values: dict[str, str], parts: SqlParts) -> str:
     cols = {
         "task": "q.task",
         "failure_type": values["failure_type"],
-        "failure_mode": "q.failure_mode",
+        "failure_mode": values["failure_mode"],
         "keyframe": "q.failure_keyframe",
         "label": values["label"],
         "review_status": values["review_status"],
@@ -370,7 +368,8 @@ WITH reviewed AS MATERIALIZED (
   SELECT {gen.condition} AS m_gen, {eff.condition} AS m_eff,
     {_facet_columns(GENERATOR, gen)},
     {", ".join(f"{expr} AS e_{name}" for name, expr in
-               (("failure_type", EFF_FAILURE_TYPE), ("label", EFF_LABEL), ("review_status", REVIEW_STATUS)))}
+               (("failure_type", EFF_FAILURE_TYPE), ("failure_mode", EFF_FAILURE_MODE), ("label", EFF_LABEL),
+                ("review_status", REVIEW_STATUS)))}
   FROM current_label cl JOIN qa q ON q.qa_key = {qa_key_sql("cl.qa_id")} {gen.joins_sql}
 ),
 weighted AS (
@@ -378,7 +377,7 @@ weighted AS (
   UNION ALL
   SELECT -1, {", ".join(dims)} FROM reviewed WHERE m_gen
   UNION ALL
-  SELECT 1, task, e_failure_type, failure_mode, keyframe, e_label, e_review_status, split_part, correct
+  SELECT 1, task, e_failure_type, e_failure_mode, keyframe, e_label, e_review_status, split_part, correct
   FROM reviewed WHERE m_eff
 )
 SELECT {", ".join(f"GROUPING({d}) = 0" for d in grouped)}, {", ".join(grouped)}, sum(w)::BIGINT AS n
@@ -432,10 +431,7 @@ def stats(cur: duckdb.DuckDBPyConnection) -> dict[str, Any]:
         by_split.setdefault(name, {})[part] = int(n)
     for name, part, n in cur.execute(split_sql + "SELECT name, part, count(*) FROM sa GROUP BY ALL").fetchall():
         episodes_by_split.setdefault(name, {})[part] = int(n)
-    status_sql = (
-        "SELECT coalesce(cl.status, 'unreviewed'), count(*) FROM qa q "
-        "LEFT JOIN current_label cl ON cl.qa_id = q.qa_id GROUP BY ALL"
-    )
+    status_sql = f"SELECT {REVIEW_STATUS}, count(*) FROM qa q {_EFF.join} GROUP BY ALL"
     return {
         "episodes": int(one[0]),
         "qa": int(one[1]),

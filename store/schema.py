@@ -17,6 +17,7 @@ import duckdb
 import pyarrow as pa
 
 from failgen_core.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
+from store.effective import view_sql
 from store.errors import StoreVersionError
 
 # Tables that hold rows of a record type, keyed by table name.
@@ -199,8 +200,15 @@ def _v3(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
 
 
+def _v4(cur: duckdb.DuckDBPyConnection) -> None:
+    """qa_effective: a view of every QA pair with its effective (curated) values and review status."""
+    # Built from store.effective; a change of that rule needs a new migration that recreates the
+    # view (a test compares the stored view with store.effective.view_sql()).
+    cur.execute(view_sql())
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 

@@ -293,7 +293,7 @@ class Store:
         with self.cursor() as cur:
             rows = queries.fetch_dicts(
                 cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q {queries.EFFECTIVE_JOIN} "
                 "WHERE q.qa_id = ?",
                 [qa_id],
             )
@@ -341,7 +341,7 @@ class Store:
             keyframes = queries.fetch_dicts(cur, "SELECT * FROM keyframe WHERE episode_id = ? ORDER BY k", [episode_id])
             qa_rows = queries.fetch_dicts(
                 cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q {queries.EFFECTIVE_JOIN} "
                 "WHERE q.episode_id = ? ORDER BY q.subtask",
                 [episode_id],
             )

@@ -161,19 +161,17 @@ def test_finding_rule_uses_the_latest_check_run(curated: Store) -> None:
 def test_facets_match_counts(curated: Store) -> None:
     qa = curated.test_qa  # type: ignore[attr-defined]
     facets = curated.facets(QAFilter(failure_mode="rotation"))
-    rows = [r for r in qa if r["failure_mode"] == "rotation"]
-    generator_types = Counter(r["failure_type"] for r in rows)
+    # The mode is the effective one: pairs corrected to "slip" (qa 0..9) left the rotation mode.
     corrected_ids = {r["qa_id"] for r in qa[:10]}
-    moved = Counter(r["failure_type"] for r in rows if r["qa_id"] in corrected_ids)
-    expected_types = {k: v - moved.get(k, 0) for k, v in generator_types.items() if v - moved.get(k, 0)}
-    if sum(moved.values()):
-        expected_types["slip"] = sum(moved.values())
-    assert facets["failure_type"] == expected_types
+    rows = [r for r in qa if r["failure_mode"] == "rotation" and r["qa_id"] not in corrected_ids]
+    assert facets["failure_type"] == dict(Counter(r["failure_type"] for r in rows))
     assert facets["task"] == dict(Counter(r["task"] for r in rows))
     assert facets["failure_mode"] == {"rotation": len(rows)}
     assert sum(facets["review_status"].values()) == facets["total"] == len(rows)
     assert sum(facets["label"].values()) == len(rows)
     assert set(facets["keyframe"]) <= {0, 1, 2, 3}
+    slip = curated.facets(QAFilter(failure_mode="slip"))
+    assert slip["total"] == len([r for r in qa if r["failure_mode"] == "slip" or r["qa_id"] in corrected_ids])
 
 
 def test_next_unreviewed_skips_reviewed_and_wraps(curated: Store) -> None:
@@ -241,7 +239,13 @@ def test_store_path_defaults(tmp_path: Path) -> None:
 
 
 def _effective_rows(st: Store) -> list[dict[str, Any]]:
-    """Every QA pair with its effective values, computed in Python from the shards and current_label."""
+    """Every QA pair with its effective values, computed in Python from the shards and current_label.
+
+    The rule (store.effective): a current_label row's values win whatever its status; the mode
+    follows the effective failure type.
+    """
+    from failgen_core.vocabulary import FAILURE_MODES
+
     episodes = {r["episode_id"]: r for r in _shard_rows(st, "episodes.parquet")}
     with st.cursor() as cur:
         labels = {r[0]: r[1:] for r in cur.execute(
@@ -251,12 +255,13 @@ def _effective_rows(st: Store) -> list[dict[str, Any]]:
     out = []
     for r in _shard_rows(st, "qa.parquet"):
         label, ftype, expl, status = labels.get(r["qa_id"], (None, None, None, "unreviewed"))
-        corrected = status == "corrected"
+        ftype = ftype or r["failure_type"]
         out.append({
             **r,
-            "label": label if corrected else r["label"],
-            "failure_type": ftype if corrected else r["failure_type"],
-            "explanation": expl if corrected else r["explanation"],
+            "label": label or r["label"],
+            "failure_type": ftype,
+            "failure_mode": {"none": "none", **FAILURE_MODES}.get(ftype, r["failure_mode"]),
+            "explanation": expl or r["explanation"],
             "review_status": status,
             "keyframe": episodes[r["episode_id"]]["failure_keyframe"],
             "split_part": parts.get(r["episode_id"]),
