@@ -299,7 +299,7 @@ def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Findi
     for qa_id, rel in rows:
         by_path.setdefault(rel or "", []).append(qa_id)
 
-    resolve = PathResolver(store)
+    resolve = PathResolver(store.root)
 
     def check(rel: str) -> tuple[str, str] | None:
         try:

@@ -43,7 +43,9 @@ import pyarrow.parquet as pq
 
 from annotations._files import PathResolver, parallel_map
 from annotations.splits import PARTS, SplitError, parse_split_ref, resolve_version
-from annotations.text import FAILURE_MODES
+from store.effective import REJECTED
+from store.items import items_table
+from store.queries import QAFilter
 
 FORMATS = ("llava", "vqa", "parquet", "hf")
 IMAGE_MODES = ("link", "copy", "none")
@@ -74,33 +76,29 @@ class ExportResult:
     manifest: dict[str, Any]
 
 
-_MODE_CASE = "CASE ft " + " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in FAILURE_MODES.items()) + " ELSE NULL END"
+# The export's columns, in file order, from the store's item table (store.items).
+_EXPORT_COLUMNS = {"qa_id": "qa_id", "episode_id": "episode_id", "task": "task", "seed": "seed",
+                   "subtask": "subtask", "question": "question", "answer": "explanation", "label": "label",
+                   "failure_type": "failure_type", "failure_mode": "failure_mode", "status": "review_status",
+                   "image": "grid_path", "split": "part"}
 
-_SELECT_SQL = f"""
-    SELECT qa_id, episode_id, task, seed, subtask, question, answer, label, ft AS failure_type,
-           coalesce({_MODE_CASE}, failure_mode) AS failure_mode, status, image, part AS split
-    FROM (
-      SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask,
-             regexp_replace(q.question, '^\\s*<image>\\s*', '') AS question,
-             coalesce(c.explanation, q.explanation) AS answer,
-             coalesce(c.label, q.label) AS label,
-             coalesce(c.failure_type, q.failure_type) AS ft,
-             q.failure_mode, coalesce(c.status, 'unreviewed') AS status, q.grid_path AS image, a.part
-      FROM qa q
-      JOIN split_assignment a ON a.episode_id = q.episode_id AND a.name = ? AND a.version = ?
-      LEFT JOIN current_label c ON c.qa_id = q.qa_id
-      WHERE coalesce(c.status, 'unreviewed') <> 'rejected' AND (? IS NULL OR a.part = ?)
-    )
-    ORDER BY qa_id
-"""
 
-_REJECTED_SQL = """
-    SELECT a.part, count(*) FROM qa q
-    JOIN split_assignment a ON a.episode_id = q.episode_id AND a.name = ? AND a.version = ?
-    JOIN current_label c ON c.qa_id = q.qa_id
-    WHERE c.status = 'rejected' AND (? IS NULL OR a.part = ?)
-    GROUP BY 1
-"""
+def _select(cur: Any, name: str, version: int, part: str | None) -> tuple[pa.Table, dict[str, int]]:
+    """The exported rows of a split (rejected pairs left out) and the rejected count per part.
+
+    Reads :func:`store.items.items_table`, the same query as ``Store.items``: one definition of the
+    effective values (:mod:`store.effective`).
+    """
+    flt = QAFilter(split=name, split_version=version, split_part=part)
+    table = items_table(cur, flt, include_rejected=True)
+    rejected = pc.equal(table.column("review_status"), REJECTED)
+    counts = pc.value_counts(table.filter(rejected).column("part")).to_pylist()
+    table = table.filter(pc.invert(rejected))
+    question = pc.replace_substring_regex(table.column("question"), pattern=r"^\s*<image>\s*", replacement="",
+                                          max_replacements=1)
+    table = table.set_column(table.schema.get_field_index("question"), "question", question)
+    out = pa.table({new: table.column(old) for new, old in _EXPORT_COLUMNS.items()})
+    return out, {str(d["values"]): int(d["counts"]) for d in counts}
 
 
 def _sha256(path: Path) -> str:
@@ -134,7 +132,7 @@ def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, wo
 
     Serial by default: threads made hard links slower here (they contend on the folders' inodes).
     """
-    resolve = PathResolver(store)
+    resolve = PathResolver(store.root)
     dirs = sorted({os.path.dirname(p) for p in paths}) if dest is not None else []
     for d in dirs:
         (dest / d).mkdir(parents=True, exist_ok=True)  # type: ignore[operator]
@@ -166,7 +164,7 @@ def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, wo
 
 
 def _read_images(store: Any, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
-    resolve = PathResolver(store)
+    resolve = PathResolver(store.root)
 
     def read(rel: str) -> bytes | None:
         try:
@@ -315,8 +313,7 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
         params = json.loads(cur.execute("SELECT params FROM split WHERE name = ? AND version = ?",
                                         [ref.name, version]).fetchall()[0][0])
         say(f"selecting split {ref.name}@{version}{':' + ref.part if ref.part else ''}")
-        rows = cur.sql(_SELECT_SQL, params=[ref.name, version, ref.part, ref.part]).to_arrow_table()
-        rejected = dict(cur.execute(_REJECTED_SQL, [ref.name, version, ref.part, ref.part]).fetchall())
+        rows, rejected = _select(cur, ref.name, version, ref.part)
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
         revision = store.revision()  # under the same store lock as the selection: no write in between
     tmp = _prepare_out(out_dir, force)

@@ -10,6 +10,9 @@ Public API::
         more = st.page(QAFilter(task="pick_cube", label="no"), after_qa_id=page.next_after)
         counts = st.facets(QAFilter(task="pick_cube"))
         detail = st.episode_detail(page.rows[0]["episode_id"])
+        for item in st.items(split="aha", part="test"):     # QAItem: effective values, image_path
+            ...
+        frame = st.items_to_pandas(QAFilter(task="pick_cube"))
 
 One process owns a store at a time (an OS lock for the connection's lifetime); inside it, use
 :meth:`Store.cursor` / :meth:`Store.transaction` per request.
@@ -18,6 +21,7 @@ One process owns a store at a time (an OS lock for the connection's lifetime); i
 from __future__ import annotations
 
 from store.detail import EpisodeDetail
+from store.effective import REVIEW_STATUSES
 from store.errors import (
     PathEscapeError,
     ReadOnlyQueryError,
@@ -27,7 +31,9 @@ from store.errors import (
     StoreVersionError,
 )
 from store.ingest import IngestReport, ShardFailure, ShardResult
-from store.queries import REVIEW_STATUSES, Page, QAFilter
+from store.items import QAItem
+from store.protocols import StoreLike
+from store.queries import Page, QAFilter
 from store.schema import SCHEMA_VERSION
 from store.store import STORE_FILENAME, SqlResult, Store, default_store_path
 
@@ -40,12 +46,14 @@ __all__ = [
     "Page",
     "PathEscapeError",
     "QAFilter",
+    "QAItem",
     "ReadOnlyQueryError",
     "ShardFailure",
     "ShardResult",
     "SqlResult",
     "Store",
     "StoreError",
+    "StoreLike",
     "StoreLockedError",
     "StoreNotFoundError",
     "StoreVersionError",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path, PurePosixPath, PureWindowsPath
 
 from store.errors import PathEscapeError
@@ -32,3 +33,52 @@ def resolve_inside(root: Path, rel: str | PurePosixPath) -> Path:
     if target != base and base not in target.parents:
         raise PathEscapeError(f"path {text!r} escapes the dataset root {base}")
     return target
+
+
+class PathResolver:
+    """Resolve dataset-relative paths inside the root, as :func:`resolve_inside` does, but faster.
+
+    :func:`resolve_inside` resolves every component of every path (about 50 us each); grids share
+    folders, so this resolves each folder once, from its cached parent (one ``lstat``; a link is
+    resolved and checked to stay inside the root), and then only checks that the file itself is
+    not a symbolic link. Anything unusual (``..``, absolute paths, back-slashes,
+    links) goes through :func:`resolve_inside`, which raises ``PathEscapeError`` (a ValueError).
+    """
+
+    def __init__(self, root: str | os.PathLike[str]) -> None:
+        self._root = Path(root)
+        self._root_text = os.path.realpath(root)
+        self._root_prefix = self._root_text.rstrip(os.sep) + os.sep
+        self._dirs: dict[str, str] = {}
+
+    def __call__(self, rel: str) -> Path:
+        """The absolute path of ``rel``; raises ValueError when it escapes the root."""
+        parts = rel.split("/") if rel else []
+        if not parts or "\x00" in rel or "\\" in rel or rel.startswith("/") or ".." in parts or "" in parts:
+            return Path(resolve_inside(self._root, rel))
+        base = self._folder("/".join(parts[:-1]))
+        if base is None:
+            return Path(resolve_inside(self._root, rel))  # raises: the folder escapes the root
+        path = os.path.join(base, parts[-1])
+        if os.path.islink(path):
+            return Path(resolve_inside(self._root, rel))
+        return Path(path)
+
+    def _folder(self, folder: str) -> str | None:
+        """The real path of a folder inside the root (one lstat per new folder), None if it escapes."""
+        if not folder:
+            return self._root_text
+        known = self._dirs.get(folder)
+        if known is not None:
+            return known
+        parent, _, name = folder.rpartition("/")
+        base = self._folder(parent)
+        if base is None:
+            return None
+        real = os.path.join(base, name)
+        if os.path.islink(real):
+            real = os.path.realpath(real)
+            if real != self._root_text and not real.startswith(self._root_prefix):
+                return None
+        self._dirs[folder] = real
+        return real

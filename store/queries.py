@@ -168,10 +168,11 @@ def escape_like(text: str) -> str:
 
 def latest_split_version(cur: duckdb.DuckDBPyConnection, name: str) -> int | None:
     """The latest version of split ``name`` (from ``split`` or ``split_assignment``), None if unknown."""
-    row = cur.execute("SELECT max(version) FROM split WHERE name = ?", [name]).fetchone()
-    if row is None or row[0] is None:  # assignments written without their split row
-        row = cur.execute("SELECT max(version) FROM split_assignment WHERE name = ?", [name]).fetchone()
-    return None if row is None or row[0] is None else int(row[0])
+    # fetchall, not fetchone: an unfinished result would block the cursor's next statement.
+    row = cur.execute("SELECT max(version) FROM split WHERE name = ?", [name]).fetchall()[0]
+    if row[0] is None:  # assignments written without their split row
+        row = cur.execute("SELECT max(version) FROM split_assignment WHERE name = ?", [name]).fetchall()[0]
+    return None if row[0] is None else int(row[0])
 
 
 def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, values: dict[str, str] = EFFECTIVE) -> SqlParts:

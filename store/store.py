@@ -14,10 +14,12 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import duckdb
+import pyarrow as pa
 
+from store import items as _items
 from store import queries
 from store.detail import EpisodeDetail, build_detail
 from store.errors import ReadOnlyQueryError, StoreError, StoreNotFoundError
@@ -26,6 +28,9 @@ from store.lock import OwnerLock
 from store.paths import resolve_inside
 from store.queries import Page, QAFilter
 from store.schema import SCHEMA_VERSION, current_version, migrate
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 STORE_FILENAME = "store.duckdb"
 
@@ -354,6 +359,40 @@ class Store:
             shard_rel=shard[0] if shard else None,
             resolve=self.resolve_path,
         )
+
+    def items(self, filter: QAFilter | None = None, *, split: str | None = None,
+              part: str | tuple[str, ...] | None = None, include_rejected: bool = False,
+              batch_size: int = 10_000) -> Iterator[_items.QAItem]:
+        """The curated QA pairs matching ``filter`` as :class:`store.items.QAItem` records, in qa_id order.
+
+        Args:
+            filter: a browse filter (None: every pair).
+            split: a split name (its latest version unless the filter names ``split_version``);
+                the items then carry ``split`` and ``part``.
+            part: ``"train"``, ``"val"`` or ``"test"`` (or several); needs ``split``.
+            include_rejected: keep rejected pairs (left out by default, as in exports).
+            batch_size: rows fetched per keyset batch (each under the store's lock).
+
+        Returns:
+            An iterator of items with effective values and an absolute ``image_path`` resolved
+            inside the dataset root (None when the stored path escapes it).
+
+        Raises:
+            StoreError: ``part`` without ``split``.
+        """
+        return _items.iter_items(self, filter, split=split, part=part, include_rejected=include_rejected,
+                                 batch_size=batch_size)
+
+    def items_to_arrow(self, filter: QAFilter | None = None, *, split: str | None = None,
+                       part: str | tuple[str, ...] | None = None, include_rejected: bool = False) -> pa.Table:
+        """The items of :meth:`items` as one Arrow table (:data:`store.items.ITEM_SCHEMA`, no image_path)."""
+        with self.cursor() as cur:
+            return _items.items_table(cur, filter, split=split, part=part, include_rejected=include_rejected)
+
+    def items_to_pandas(self, filter: QAFilter | None = None, *, split: str | None = None,
+                        part: str | tuple[str, ...] | None = None, include_rejected: bool = False) -> pd.DataFrame:
+        """The items of :meth:`items` as a pandas DataFrame (the QAItem fields as columns; needs pandas)."""
+        return _items.items_to_pandas(self, filter, split=split, part=part, include_rejected=include_rejected)
 
     def stats(self) -> dict[str, Any]:
         """Dataset statistics; what ``failatlas stats --json`` prints (see :func:`store.queries.stats`)."""

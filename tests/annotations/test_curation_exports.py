@@ -189,7 +189,7 @@ def test_path_resolver_agrees_with_the_store_and_refuses_escapes(store: Store, d
                                                                   tmp_path: Path) -> None:
     from annotations._files import PathResolver
 
-    resolve = PathResolver(store)
+    resolve = PathResolver(store.root)
     for q in dataset.qa[:10]:
         assert resolve(q.grid_path) == store.resolve_path(q.grid_path)
     outside = tmp_path / "outside"
