@@ -21,8 +21,9 @@ import pyarrow as pa
 
 from store import items as _items
 from store import queries
+from store.console import check_query
 from store.detail import EpisodeDetail, build_detail
-from store.errors import ReadOnlyQueryError, StoreError, StoreNotFoundError
+from store.errors import StoreError, StoreNotFoundError
 from store.ingest import RECLUSTER_MIN_ROWS, IngestReport, ingest
 from store.lock import OwnerLock
 from store.paths import resolve_inside
@@ -35,9 +36,9 @@ if TYPE_CHECKING:
 STORE_FILENAME = "store.duckdb"
 
 # Extensions are never downloaded: parquet, json and icu are built in (PITFALLS.md, DuckDB).
-CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False}
-
-READ_ONLY_STATEMENTS = (duckdb.StatementType.SELECT, duckdb.StatementType.EXPLAIN)
+# Python variables are never scanned by name (a console query "FROM secrets" must not read one).
+CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False,
+                  "python_enable_replacements": False}
 
 # The store file is attached under this name and made every cursor's default database.
 DATABASE_ALIAS = "store"
@@ -414,22 +415,19 @@ class Store:
             return queries.fetch_dicts(cur, "SELECT * FROM split ORDER BY name, version DESC")
 
     def sql(self, query: str, params: Sequence[Any] | None = None) -> SqlResult:
-        """Run one read-only statement (SELECT / WITH / FROM / DESCRIBE / SHOW / SUMMARIZE / EXPLAIN).
+        """Run one read-only statement (SELECT / WITH / FROM / DESCRIBE / SHOW / SUMMARIZE / EXPLAIN SELECT).
 
-        The statement type is checked with DuckDB's parser, and the query runs inside a READ ONLY
-        transaction that is rolled back, so nothing it does can persist.
+        The query is checked first (:func:`store.console.check_query`): it may read the store's
+        tables and views, and files inside :attr:`root` only; it cannot write anything, attach,
+        load, set or run other SQL text. It then runs inside a READ ONLY transaction that is
+        rolled back, so nothing it does can persist.
 
         Raises:
-            ReadOnlyQueryError: more than one statement, or one that is not a read.
+            ReadOnlyQueryError: more than one statement, or one that could write or read outside the root.
             duckdb.Error: the query itself failed.
         """
-        statements = duckdb.extract_statements(query)
-        if len(statements) != 1:
-            raise ReadOnlyQueryError(f"expected exactly one SQL statement, got {len(statements)}")
-        kind = statements[0].type
-        if kind not in READ_ONLY_STATEMENTS:
-            raise ReadOnlyQueryError(f"only read-only queries are allowed (SELECT, EXPLAIN, ...); got {kind.name}")
         with self.cursor() as cur:
+            check_query(cur, query, root=self.root)
             cur.execute("BEGIN TRANSACTION READ ONLY")
             try:
                 cur.execute(query, list(params or []))
