@@ -65,10 +65,7 @@ def _refuse(message: str) -> ReadOnlyQueryError:
 
 def _statement(query: str) -> tuple[str, str]:
     """(kind, SELECT text to analyse): one SELECT, or EXPLAIN [ANALYZE] of one."""
-    try:
-        statements = duckdb.extract_statements(query)
-    except duckdb.Error as exc:
-        raise ReadOnlyQueryError(f"cannot parse the query: {exc}") from None
+    statements = duckdb.extract_statements(query)  # a syntax error raises duckdb.ParserException
     if len(statements) != 1:
         raise _refuse(f"expected exactly one SQL statement, got {len(statements)}")
     kind = statements[0].type
