@@ -20,7 +20,7 @@ demo: setup
 	$(VENV)/bin/failatlas stats $(DEMO_DIR)
 	$(VENV)/bin/failatlas check $(DEMO_DIR)
 	$(VENV)/bin/failatlas split $(DEMO_DIR) --name demo --heldout-tasks push_buttons_in_order --val-percent 55
-	$(VENV)/bin/failatlas export $(DEMO_DIR) --format llava --split demo --out $(DEMO_DIR)/exports/llava --force
+	$(VENV)/bin/failatlas export $(DEMO_DIR) --format llava --split demo --out $(DEMO_DIR)-exports/llava --force
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -29,6 +29,7 @@ from typing import Any
 import pyarrow as pa
 
 from annotations._files import PathResolver, parallel_map
+from failgen_core.errors import FailAtlasError
 from store.effective import effective_sql
 
 RULES: dict[str, str] = {
@@ -92,6 +93,10 @@ TYPE_PATTERNS: dict[str, tuple[str, ...]] = {
 _COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_TRAILER = b"IEND\xaeB`\x82"
+
+
+class CheckError(FailAtlasError, ValueError):
+    """A check run that cannot start (unknown rule or image mode)."""
 
 
 @dataclass(frozen=True)
@@ -334,14 +339,14 @@ def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = 
         The run number, the number of pairs checked and the findings (sorted by rule, then QA id).
 
     Raises:
-        ValueError: An unknown rule id or image mode.
+        CheckError: An unknown rule id or image mode.
     """
     selected = set(RULES if rules is None else rules)
     unknown = selected - set(RULES)
     if unknown:
-        raise ValueError(f"unknown rule(s) {', '.join(sorted(unknown))}; known: {', '.join(RULES)}")
+        raise CheckError(f"unknown rule(s) {', '.join(sorted(unknown))}; known: {', '.join(RULES)}")
     if images not in IMAGE_MODES:
-        raise ValueError(f"unknown image check mode {images!r}; expected one of {', '.join(IMAGE_MODES)}")
+        raise CheckError(f"unknown image check mode {images!r}; expected one of {', '.join(IMAGE_MODES)}")
     found: list[Finding] = []
     with store.cursor() as cur:
         checked = int(cur.execute(f"SELECT count(*) {_BASE}").fetchall()[0][0])

@@ -20,8 +20,8 @@ import threading
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields, replace
 from datetime import UTC, datetime
-from typing import Any
 
+import duckdb
 import pyarrow as pa
 
 from annotations.text import (
@@ -32,7 +32,9 @@ from annotations.text import (
     clean_label,
     clean_note,
 )
+from failgen_core.errors import FailAtlasError
 from store.effective import ACCEPTED, CORRECTED, REJECTED, REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.protocols import StoreLike
 
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
@@ -40,7 +42,7 @@ _WRITE_LOCK = threading.RLock()
 CHECKPOINT_AFTER_EVENTS = 1000  # a bulk write of at least this many events is followed by CHECKPOINT
 
 
-class AnnotationError(ValueError):
+class AnnotationError(FailAtlasError, ValueError):
     """A correction that cannot be applied (unknown QA pair, nothing to change or to undo)."""
 
 
@@ -152,7 +154,7 @@ def _now() -> datetime:
     return datetime.now(UTC).replace(tzinfo=None)
 
 
-def _states(cur: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
+def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, LabelState]:
     """Current states of ``qa_ids`` (unknown ids are absent from the result)."""
     unique = sorted(set(qa_ids))
     if not unique:
@@ -170,7 +172,7 @@ def _states(cur: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
     return {r[0]: LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10]) for r in rows}
 
 
-def get_label(store: Any, qa_id: str) -> LabelState:
+def get_label(store: StoreLike, qa_id: str) -> LabelState:
     """The current label of one QA pair.
 
     Raises:
@@ -183,13 +185,13 @@ def get_label(store: Any, qa_id: str) -> LabelState:
     return state
 
 
-def get_labels(store: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
+def get_labels(store: StoreLike, qa_ids: Sequence[str]) -> dict[str, LabelState]:
     """Current labels of several QA pairs, keyed by id (unknown ids are left out)."""
     with store.cursor() as cur:
         return _states(cur, qa_ids)
 
 
-def history(store: Any, qa_id: str) -> list[AnnotationEvent]:
+def history(store: StoreLike, qa_id: str) -> list[AnnotationEvent]:
     """Every event of one QA pair, oldest first."""
     cols = ", ".join(EVENT_COLUMNS)
     with store.cursor() as cur:
@@ -254,7 +256,7 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
     )
 
 
-def _write(cur: Any, events: Sequence[AnnotationEvent]) -> None:
+def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) -> None:
     """Append events and upsert the current labels they lead to (inside the caller's transaction)."""
     final: dict[str, AnnotationEvent] = {}
     for e in events:
@@ -297,9 +299,13 @@ def _write(cur: Any, events: Sequence[AnnotationEvent]) -> None:
         cur.unregister("_new_events")
 
 
-def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict: bool = True,
-                  now: datetime | None = None) -> list[AnnotationEvent]:
+def apply_changes(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool = True,
+                  now: datetime | None = None,
+                  conflicts: list[tuple[int, ConflictError]] | None = None) -> list[AnnotationEvent]:
     """Apply changes in order, in one transaction: all or nothing.
+
+    Revisions are checked inside the write transaction (under the write lock), against the
+    values the write will replace: a save that landed after the caller read its revisions is seen.
 
     Args:
         store: An open :class:`store.Store`.
@@ -307,6 +313,8 @@ def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict:
         author: Author of the events (a change's own ``author`` wins).
         strict: Check ``base_revision`` of changes that carry one (raise :class:`ConflictError`).
         now: Event time (defaults to the current UTC time).
+        conflicts: With ``strict``, collect ``(index, ConflictError)`` of stale changes here and
+            apply the others, instead of raising on the first.
 
     Returns:
         The events written (changes that changed nothing write none).
@@ -315,11 +323,12 @@ def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict:
         AnnotationError: Unknown pair, nothing to change or undo, or (ConflictError) a stale base.
         TextError: A value is invalid.
     """
-    return _apply(store, changes, author=author, strict=strict, now=now)[0]
+    return _apply(store, changes, author=author, strict=strict, now=now, conflicts=conflicts)[0]
 
 
-def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool = True,
-           now: datetime | None = None) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
+def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool = True,
+           now: datetime | None = None, conflicts: list[tuple[int, ConflictError]] | None = None,
+           ) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
     """See :func:`apply_changes`; also returns the new states of the touched pairs."""
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
@@ -341,10 +350,16 @@ def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool =
                 events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
         next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
         written: list[AnnotationEvent] = []
-        for change in changes:
+        for index, change in enumerate(changes):
             state = states[change.qa_id]
-            event = _plan(change, state, event_id=next_id, author=author, created_at=created_at,
-                          events_of=events_of, check_revision=strict)
+            try:
+                event = _plan(change, state, event_id=next_id, author=author, created_at=created_at,
+                              events_of=events_of, check_revision=strict)
+            except ConflictError as exc:
+                if conflicts is None:
+                    raise
+                conflicts.append((index, exc))
+                continue
             if event is None:
                 continue
             written.append(event)
@@ -363,12 +378,12 @@ def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool =
     return written, states
 
 
-def _single(store: Any, change: Change, author: str, now: datetime | None) -> LabelState:
+def _single(store: StoreLike, change: Change, author: str, now: datetime | None) -> LabelState:
     _, states = _apply(store, [change], author=author, now=now)
     return states[change.qa_id]
 
 
-def edit(store: Any, qa_id: str, *, author: str, base_revision: int, label: str | None = None,
+def edit(store: StoreLike, qa_id: str, *, author: str, base_revision: int, label: str | None = None,
          failure_type: str | None = None, explanation: str | None = None, note: str | None = None,
          now: datetime | None = None) -> LabelState:
     """Correct a pair's label, failure type and/or explanation.
@@ -402,21 +417,21 @@ def edit(store: Any, qa_id: str, *, author: str, base_revision: int, label: str 
     return _single(store, change, author, now)
 
 
-def accept(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+def accept(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
            now: datetime | None = None) -> LabelState:
     """Mark the pair's current label as reviewed and right (see :func:`edit` for the arguments)."""
     change = Change(qa_id=qa_id, action="accept", note=clean_note(note), base_revision=int(base_revision))
     return _single(store, change, author, now)
 
 
-def reject(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+def reject(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
            now: datetime | None = None) -> LabelState:
     """Mark the pair as rejected: exports leave it out (see :func:`edit` for the arguments)."""
     change = Change(qa_id=qa_id, action="reject", note=clean_note(note), base_revision=int(base_revision))
     return _single(store, change, author, now)
 
 
-def undo(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+def undo(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
          now: datetime | None = None) -> LabelState:
     """Append an event restoring the values from before the latest event not yet undone.
 
@@ -428,7 +443,7 @@ def undo(store: Any, qa_id: str, *, author: str, base_revision: int, note: str |
     return _single(store, change, author, now)
 
 
-def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, note: str | None = None,
+def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author: str, note: str | None = None,
                 now: datetime | None = None) -> list[AnnotationEvent]:
     """Accept or reject many pairs in one transaction; pairs already in that state are skipped.
 
@@ -462,7 +477,7 @@ def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, 
         return apply_changes(store, changes, author=author, now=now) if changes else []
 
 
-def status_counts(store: Any) -> dict[str, int]:
+def status_counts(store: StoreLike) -> dict[str, int]:
     """Number of QA pairs per review status (every status present, zero included)."""
     with store.cursor() as cur:
         rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q {_EFF.join} GROUP BY 1").fetchall()

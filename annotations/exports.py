@@ -19,8 +19,11 @@ Formats (files under the output folder ``DIR``; ``<part>`` is ``train``, ``val``
 For ``llava``, ``vqa`` and ``parquet`` the grids are hard-linked under ``DIR`` at their dataset
 path (copied when linking fails; ``images="copy"`` always copies; ``images="none"`` writes no
 images and the paths stay relative to the dataset root). Rejected pairs are left out, corrected
-pairs carry their corrected label, failure type and text, and pairs whose grid is missing are left
-out and counted. ``manifest.json`` holds counts per split, task, failure type and status, the
+pairs carry their corrected label, failure type and text. Every grid path must resolve inside the
+dataset root, and every grid an export ships (linked, copied, embedded or as ``image_bytes``) must
+exist and pass the PNG header / trailer check; pairs whose grid fails are left out and counted
+(``left_out.missing_image``, split by reason in ``left_out.image_problems``). The output folder
+must lie outside the dataset root and the store's folder. ``manifest.json`` holds counts per split, task, failure type and status, the
 store revision, the options and a sha256 of every data file. Rows are sorted by qa_id and no file
 holds a wall-clock time, so the same store revision and options give byte-identical files.
 The folder is written under a temporary name and renamed when complete.
@@ -42,9 +45,12 @@ import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from annotations._files import PathResolver, parallel_map
+from annotations.checks import image_problem
 from annotations.splits import PARTS, SplitError, parse_split_ref, resolve_version
+from failgen_core.errors import FailAtlasError
 from store.effective import REJECTED
 from store.items import items_table
+from store.protocols import StoreLike
 from store.queries import QAFilter
 
 FORMATS = ("llava", "vqa", "parquet", "hf")
@@ -53,7 +59,7 @@ HF_SPLIT_NAMES = {"train": "train", "val": "validation", "test": "test"}
 MANIFEST_VERSION = 1
 
 
-class ExportError(ValueError):
+class ExportError(FailAtlasError, ValueError):
     """An export that cannot run (bad format or split, output folder in the way)."""
 
 
@@ -109,6 +115,16 @@ def _sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
+def _refuse_out_inside(out_dir: Path, store: StoreLike) -> None:
+    """Refuse an output folder inside the dataset root or the store's folder (links would land there)."""
+    real = Path(os.path.realpath(out_dir))
+    for base, what in ((store.root, "the dataset root"), (store.path.parent, "the store's folder")):
+        folder = Path(os.path.realpath(base))
+        if real == folder or folder in real.parents:
+            raise ExportError(f"output folder {out_dir} is inside {what} {folder}; exports must be written "
+                              "outside the dataset and the store (choose another out_dir)")
+
+
 def _prepare_out(out_dir: Path, force: bool) -> Path:
     """Check the output folder and return the temporary folder to write into."""
     if out_dir.exists():
@@ -119,7 +135,7 @@ def _prepare_out(out_dir: Path, force: bool) -> Path:
                 raise ExportError(f"output folder {out_dir} is not empty and holds no FailAtlas export; "
                                   f"choose an empty or new folder")
             if not force:
-                raise ExportError(f"output folder {out_dir} holds an export; pass --force to replace it")
+                raise ExportError(f"output folder {out_dir} holds an export; use the force option to replace it")
     tmp = out_dir.with_name(f".{out_dir.name}.tmp-{os.getpid()}")
     if tmp.exists():
         shutil.rmtree(tmp)
@@ -127,23 +143,47 @@ def _prepare_out(out_dir: Path, force: bool) -> Path:
     return tmp
 
 
-def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, workers: int = 1) -> set[str]:
-    """Link or copy grids under ``dest`` (``None``: only check they exist); return the missing paths.
+IMAGE_PROBLEMS = ("missing", "unreadable", "escaping")  # why a row's grid was left out
+
+
+def _check_images(store: StoreLike, paths: list[str], *, verify: bool, workers: int = 8) -> dict[str, str]:
+    """The grids that cannot be exported: ``{path: "missing" | "unreadable" | "escaping"}``.
+
+    Every path must resolve inside the dataset root ("escaping" otherwise). With ``verify`` the
+    file must exist and pass the cheap header / trailer check of :func:`annotations.checks.image_problem`.
+    """
+    resolve = PathResolver(store.root)
+
+    def check(rel: str) -> str | None:
+        try:
+            path = resolve(rel)
+        except ValueError:  # PathEscapeError
+            return "escaping"
+        if not verify:
+            return None
+        problem = image_problem(path, "quick")
+        if problem is None:
+            return None
+        return "missing" if problem[0] == "grid_missing" else "unreadable"
+
+    results = parallel_map(check, paths, workers=workers)
+    return {p: r for p, r in zip(paths, results, strict=True) if r is not None}
+
+
+def _place_images(store: StoreLike, paths: list[str], dest: Path, mode: str, workers: int = 1) -> set[str]:
+    """Link or copy checked grids under ``dest``; return the paths that vanished meanwhile.
 
     Serial by default: threads made hard links slower here (they contend on the folders' inodes).
     """
     resolve = PathResolver(store.root)
-    dirs = sorted({os.path.dirname(p) for p in paths}) if dest is not None else []
-    for d in dirs:
-        (dest / d).mkdir(parents=True, exist_ok=True)  # type: ignore[operator]
+    for d in sorted({os.path.dirname(p) for p in paths}):
+        (dest / d).mkdir(parents=True, exist_ok=True)
 
     def place(rel: str) -> bool:
         try:
             src = resolve(rel)
         except ValueError:
             return False
-        if dest is None:
-            return src.is_file()
         target = dest / rel
         if mode == "link":
             try:
@@ -163,7 +203,7 @@ def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, wo
     return {p for p, good in zip(paths, ok, strict=True) if not good}
 
 
-def _read_images(store: Any, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
+def _read_images(store: StoreLike, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
     resolve = PathResolver(store.root)
 
     def read(rel: str) -> bytes | None:
@@ -205,7 +245,7 @@ def _write_vqa(cur: Any, table: pa.Table, questions: Path, answers: Path) -> Non
             fh.write("".join(line + "\n" for line in lines))
 
 
-def _write_parquet(store: Any, table: pa.Table, path: Path, with_bytes: bool) -> None:
+def _write_parquet(store: StoreLike, table: pa.Table, path: Path, with_bytes: bool) -> None:
     if with_bytes:
         paths = table.column("image").to_pylist()
         data = _read_images(store, sorted(set(paths)))
@@ -222,7 +262,7 @@ def _hf_features(schema: pa.Schema) -> dict[str, Any]:
     return features
 
 
-def _write_hf(store: Any, tables: dict[str, pa.Table], out: Path) -> dict[str, str]:
+def _write_hf(store: StoreLike, tables: dict[str, pa.Table], out: Path) -> dict[str, str]:
     (out / "data").mkdir()
     files: dict[str, str] = {}
     features: dict[str, Any] = {}
@@ -278,7 +318,7 @@ def _counts(tables: dict[str, pa.Table]) -> dict[str, Any]:
     }
 
 
-def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = False,
+def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bool = False,
            progress: Callable[[str], None] | None = None) -> ExportResult:
     """Export a split (or one part of it) of the store's curated labels.
 
@@ -305,6 +345,7 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
     except SplitError as exc:
         raise ExportError(str(exc)) from None
     out_dir = Path(out_dir)
+    _refuse_out_inside(out_dir, store)
     with store.cursor() as cur:
         try:
             version = resolve_version(cur, ref.name, ref.version)
@@ -319,20 +360,22 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
     tmp = _prepare_out(out_dir, force)
     try:
         image_mode = "embedded" if options.format == "hf" else options.images
+        ships = image_mode != "none" or options.with_image_bytes  # the export carries image files or bytes
         paths = sorted(set(rows.column("image").to_pylist()))
-        say(f"{'checking' if image_mode in ('none', 'embedded') else image_mode + 'ing'} {len(paths):,} grid images")
+        say(f"checking {len(paths):,} grid images" + ("" if ships else " (paths only)"))
+        problems = _check_images(store, paths, verify=ships)
         if image_mode in ("link", "copy"):
-            missing = _place_images(store, paths, tmp, image_mode)
-        elif image_mode == "embedded":
-            missing = _place_images(store, paths, None, image_mode)
-        else:
-            missing = set()  # not checked: the paths stay relative to the dataset root
-        if missing:
-            keep = pc.invert(pc.is_in(rows.column("image"), value_set=pa.array(sorted(missing), pa.string())))
+            good = [p for p in paths if p not in problems]
+            say(f"{image_mode}ing {len(good):,} grid images")
+            problems.update(dict.fromkeys(_place_images(store, good, tmp, image_mode), "missing"))
+        if problems:
+            bad = pa.array(sorted(problems), pa.string())
+            keep = pc.invert(pc.is_in(rows.column("image"), value_set=bad))
             dropped = rows.filter(pc.invert(keep))
             rows = rows.filter(keep)
         else:
             dropped = rows.slice(0, 0)
+        dropped_why = [problems[p] for p in dropped.column("image").to_pylist()]
         parts = [ref.part] if ref.part else list(PARTS)
         tables = {p: rows.filter(pc.equal(rows.column("split"), p)) for p in parts}
         files: dict[str, str] = {}
@@ -364,7 +407,9 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
             "counts": _counts(tables),
             "left_out": {
                 "rejected": {p: int(rejected.get(p, 0)) for p in parts},
+                # every row whose grid could not be shipped: missing, unreadable or escaping the root
                 "missing_image": dropped.num_rows,
+                "image_problems": {k: dropped_why.count(k) for k in IMAGE_PROBLEMS},
                 "missing_image_examples": sorted(dropped.column("qa_id").to_pylist())[:20],
             },
             "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},

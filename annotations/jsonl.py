@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import IO, Any
 
-from annotations.corrections import EVENT_COLUMNS, Change, apply_changes, get_labels
+from annotations.corrections import EVENT_COLUMNS, Change, ConflictError, apply_changes, get_labels
 from annotations.text import (
     TextError,
     clean_author,
@@ -95,7 +95,7 @@ def parse_line(text: str, line: int) -> ParsedLine | LineError:
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as exc:
-        return LineError(line, f"invalid JSON: {exc.msg} at column {exc.colno}")
+        return LineError(line, f"invalid JSON at column {exc.colno}: {exc.msg}")
     if not isinstance(obj, dict):
         return LineError(line, f"expected a JSON object, got {type(obj).__name__}")
     qa_id = obj.get("qa_id")
@@ -178,22 +178,16 @@ def import_corrections(store: Any, source: Path | IO[str] | Iterable[str], *, au
             errors.append(LineError(p.line, f"unknown QA pair {p.change.qa_id!r}"))
         else:
             good.append(p)
-    if strict:
-        # Check each line against the revision it would meet, in order: a line based on the
-        # revision written by the line before it is fine.
-        revision = {qa_id: s.revision for qa_id, s in known.items()}
-        kept = []
-        for p in good:
-            base = p.change.base_revision
-            if base is not None and base != revision[p.change.qa_id]:
-                errors.append(LineError(p.line, f"conflict: based on revision {base}, the pair is at "
-                                                f"revision {revision[p.change.qa_id]}"))
-                continue
-            kept.append(p)
-            revision[p.change.qa_id] = -1  # unknown until written: later lines must not carry a base
-        good = kept
-    changes = [replace(p.change, base_revision=None) for p in good]
-    events = apply_changes(store, changes, author=author, strict=False) if changes else []
+    # With strict, revisions are checked inside the write transaction (apply_changes), against the
+    # revision each line would meet: a line based on the revision written by the line before it
+    # (which its author cannot know) is a conflict, as is a save that landed after this read.
+    changes = [p.change if strict else replace(p.change, base_revision=None) for p in good]
+    conflicts: list[tuple[int, ConflictError]] = []
+    events = apply_changes(store, changes, author=author, strict=strict, conflicts=conflicts) if changes else []
+    for index, exc in conflicts:
+        errors.append(LineError(good[index].line, f"conflict: based on revision {exc.base_revision}, the pair is "
+                                                  f"at revision {exc.revision} (changed by {exc.updated_by or 'someone'})"))
+    changes = [c for i, c in enumerate(changes) if i not in {j for j, _ in conflicts}]
     errors.sort(key=lambda e: e.line)
     return ImportReport(applied=len(events), unchanged=len(changes) - len(events), errors=tuple(errors),
                         lines=count)

@@ -20,13 +20,14 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.ids import split_bucket
 
 PARTS = ("train", "val", "test")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 
 
-class SplitError(ValueError):
+class SplitError(FailAtlasError, ValueError):
     """A split request that cannot be honoured (bad name, unknown task or split, bad percent)."""
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import re
 import unicodedata
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.vocabulary import FAILURE_MODES as _GENERATOR_MODES
 from failgen_core.vocabulary import NOMINAL
 from store.effective import REVIEW_STATUSES
@@ -30,7 +31,7 @@ FAILURE_TYPES = tuple(FAILURE_MODES)
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 
 
-class TextError(ValueError):
+class TextError(FailAtlasError, ValueError):
     """A curated value that cannot be accepted (bad label, unknown type, text over a limit)."""
 
 

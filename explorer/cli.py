@@ -9,6 +9,12 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import traceback
+
+from failgen_core.errors import FailAtlasError
+
+BUG_EXIT = 70  # EX_SOFTWARE: an unexpected exception (a bug)
+USER_ERROR_EXIT = 2  # bad input or a refused operation (also argparse's code)
 
 # Modules of explorer.commands, in the order their verbs appear in --help.
 COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation")
@@ -33,8 +39,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _os_error_line(exc: OSError) -> str:
+    where = f"{exc.filename}: " if exc.filename else ""
+    return f"{where}{exc.strerror or exc}"
+
+
+def report_bug(exc: BaseException) -> None:
+    """Print a short traceback (the last frames) and say that this is a bug."""
+    frames = traceback.extract_tb(exc.__traceback__)[-4:]
+    print("failatlas: internal error (this is a bug; please report it with the lines below):", file=sys.stderr)
+    for line in traceback.format_list(frames):
+        print(line.rstrip(), file=sys.stderr)
+    print(f"{type(exc).__name__}: {exc}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the console script; returns the process exit code."""
+    """Entry point of the console script; returns the process exit code.
+
+    The one error wrapper of the CLI: a :class:`failgen_core.errors.FailAtlasError` (bad input, a
+    refused operation) or an OS error naming a file prints ``failatlas: error: ...`` and exits
+    with status 2; any other exception is a bug: a short traceback and exit status 70.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -42,6 +67,15 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except FailAtlasError as exc:
+        print(f"failatlas: error: {exc}", file=sys.stderr)
+        return USER_ERROR_EXIT
+    except OSError as exc:  # a file that vanished or cannot be read/written mid-command
+        print(f"failatlas: error: {_os_error_line(exc)}", file=sys.stderr)
+        return USER_ERROR_EXIT
+    except Exception as exc:  # noqa: BLE001 - the last resort: report it as a bug
+        report_bug(exc)
+        return BUG_EXIT
     return int(code or 0)
 
 

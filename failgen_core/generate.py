@@ -29,6 +29,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from failgen_core import ids
+from failgen_core.errors import GenerationError, InputFileError
 from failgen_core.failures.config import (
     FailureConfig,
     dump_config,
@@ -188,7 +189,8 @@ def plan_shards(options: GenerationOptions) -> list[ShardJob]:
 def select(jobs: list[ShardJob], shard_index: int, num_shards: int) -> list[ShardJob]:
     """This array job's share: shards whose position in the sorted plan is ``index mod num_shards``."""
     if num_shards < 1 or not 0 <= shard_index < num_shards:
-        raise ValueError(f"--shard-index must be in 0..{num_shards - 1}, got {shard_index}")
+        raise GenerationError(f"shard_index must be in 0..{num_shards - 1} (num_shards {num_shards}), "
+                              f"got {shard_index}")
     ordered = sorted(jobs, key=lambda j: j.shard_id)
     return [j for i, j in enumerate(ordered) if i % num_shards == shard_index]
 
@@ -216,8 +218,8 @@ def prepare_root(options: GenerationOptions, tasks: list[TaskSpec]) -> None:
         meta["created_at"] = old.get("created_at", meta["created_at"])
         for key in ("cameras", "image_size"):
             if old.get(key) != meta[key]:
-                raise ValueError(f"{meta_path}: {key} is {old.get(key)} but this run asks for {meta[key]}; "
-                                 "use another --out folder")
+                raise GenerationError(f"{meta_path}: {key} is {old.get(key)} but this run asks for {meta[key]}; "
+                                      "use another dataset folder")
     _atomic_write(meta_path, json.dumps(meta, indent=2, sort_keys=True))
     for task, name in zip(tasks, options.tasks, strict=True):
         src = _task_file(name)
@@ -471,9 +473,9 @@ def _refuse_stale_shards(root: Path, jobs: list[ShardJob]) -> None:
                    if not p.name.startswith(".") and p.name not in planned
                    and any(p.name.startswith(prefix) for prefix in prefixes))
     if stale:
-        raise ValueError(
+        raise GenerationError(
             f"{root / 'shards'} already holds {len(stale)} shard(s) of the same tasks and seeds made from other "
-            f"inputs (task file, failure config or options changed), e.g. {stale[0]}; write to a new --out "
+            f"inputs (task file, failure config or options changed), e.g. {stale[0]}; write to a new dataset "
             "folder or remove those shards")
 
 
@@ -491,6 +493,7 @@ class RunSummary:
     kept_by_type: Counter[str] = field(default_factory=Counter)
     seconds: float = 0.0
     failed_shards: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # inputs worth a word (tasks without a failure config)
 
     def line(self) -> str:
         """The one-line summary printed at the end."""
@@ -500,18 +503,88 @@ class RunSummary:
                 f"{self.seconds:.1f} s, {rate:.2f} kept episodes/s")
 
 
+def check_options(options: GenerationOptions) -> list[str]:
+    """Validate every input of a run before anything is written; returns notes worth printing.
+
+    Checks the numbers (seeds, workers, image size, shards), the cameras and failure types, that
+    every task file, the template file and the failure-config folder can be read, and every
+    failure config validates.
+
+    Returns:
+        One note per task that has no config in ``failures_dir`` (it gets the default: every
+        failure type at every keyframe where it applies).
+
+    Raises:
+        GenerationError: a parameter is out of range or names something unknown.
+        InputFileError: ``failures_dir`` is not a folder.
+        TaskFileError / TemplateError: a task, failure config or template file cannot be used.
+    """
+    from failgen_core.failures.config import LIBRARY_DIR, config_path_for
+    from failgen_core.sim.camera import CAMERAS, MAX_IMAGE_SIZE, MIN_IMAGE_SIZE
+
+    if options.seeds < 1:
+        raise GenerationError(f"seeds must be >= 1, got {options.seeds}")
+    if options.workers < 1:
+        raise GenerationError(f"workers must be >= 1, got {options.workers}")
+    if not MIN_IMAGE_SIZE <= options.image_size <= MAX_IMAGE_SIZE:
+        raise GenerationError(f"image_size must be within {MIN_IMAGE_SIZE}..{MAX_IMAGE_SIZE} pixels, "
+                              f"got {options.image_size}")
+    if options.num_shards < 1 or not 0 <= options.shard_index < options.num_shards:
+        raise GenerationError(f"shard_index must be in 0..{options.num_shards - 1} (num_shards "
+                              f"{options.num_shards}), got {options.shard_index}")
+    bad = [c for c in options.cameras if c not in CAMERAS]
+    if bad or not options.cameras or len(set(options.cameras)) != len(options.cameras):
+        raise GenerationError(f"cameras: expected distinct names from {', '.join(CAMERAS)}, "
+                              f"got {', '.join(options.cameras) or 'none'}")
+    unknown = [t for t in options.types if t not in FAILURE_TYPES]
+    if unknown or not options.types:
+        raise GenerationError(f"types: unknown failure type(s) {', '.join(unknown) or '(none given)'}; "
+                              f"known: {', '.join(FAILURE_TYPES)}")
+    if not options.tasks:
+        raise GenerationError("tasks: no task given")
+    directory = Path(options.failures_dir) if options.failures_dir else None
+    if directory is not None and not directory.is_dir():
+        what = "does not exist" if not directory.exists() else "is not a folder"
+        raise InputFileError(f"failure config folder {directory} {what}")
+    tasks = [_task(n) for n in options.tasks]
+    _templates(options.templates)  # raises TemplateError naming the file
+    notes = []
+    for task in tasks:
+        if directory is not None and not config_path_for(task.name, directory).exists():
+            packaged = config_path_for(task.name, LIBRARY_DIR).exists()
+            notes.append(f"task {task.name}: no failure config {task.name}.yaml in {directory}; using the default "
+                         "(every failure type at every keyframe where it applies)"
+                         + (", not the packaged config" if packaged else ""))
+        failure_config_for(task, directory)  # a broken config is refused now, not in a worker
+    return notes
+
+
 def run_generation(
     options: GenerationOptions, *, progress: Callable[[ShardSummary | None, RunSummary], None] | None = None
 ) -> RunSummary:
-    """Generate this process's share of the plan into ``options.root``."""
+    """Generate this process's share of the plan into ``options.root``.
+
+    Every input is checked first (:func:`check_options`); a refused run leaves no new folder behind.
+
+    Raises:
+        FailAtlasError: an input cannot be used (see :func:`check_options`), or the dataset
+            folder holds data of other inputs.
+    """
     t0 = time.perf_counter()
+    notes = check_options(options)
     tasks = [_task(n) for n in options.tasks]
     plan = plan_shards(options)
     _refuse_stale_shards(options.root, plan)  # before anything in ROOT is touched
     jobs = select(plan, options.shard_index, options.num_shards)
-    prepare_root(options, tasks)
+    created = not options.root.exists()
+    try:
+        prepare_root(options, tasks)
+    except BaseException:
+        if created:  # a refused run leaves no new folder behind
+            shutil.rmtree(options.root, ignore_errors=True)
+        raise
     clean_temporaries(options.root)
-    run = RunSummary(shards_planned=len(jobs))
+    run = RunSummary(shards_planned=len(jobs), notes=notes)
     todo = []
     for job in jobs:
         if shard_done(options.root, job.shard_id):

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from failgen_core.errors import FailAtlasError
 
-class StoreError(Exception):
+
+class StoreError(FailAtlasError):
     """Base class of the store's errors (all are user-facing: print the message, no traceback)."""
 
 
@@ -37,3 +39,7 @@ class PathEscapeError(StoreError, ValueError):
 
 class ReadOnlyQueryError(StoreError, ValueError):
     """A query given to :meth:`store.Store.sql` is not a single read-only statement."""
+
+
+class FilterError(StoreError, ValueError):
+    """A :class:`store.QAFilter` (or item selection) whose fields do not fit together."""

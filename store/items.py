@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 import pyarrow as pa
 
 from store.effective import effective_sql
-from store.errors import StoreError
+from store.errors import FilterError, StoreError
 from store.paths import PathResolver
 from store.queries import QAFilter, build_filter
 
@@ -91,11 +91,11 @@ def _merge_filter(flt: QAFilter | None, split: str | None, part: str | tuple[str
     flt = flt or QAFilter()
     if split is not None:
         if flt.split is not None and flt.split != split:
-            raise StoreError(f"split {split!r} given twice with different values (filter has {flt.split!r})")
+            raise FilterError(f"split {split!r} given twice with different values (filter has {flt.split!r})")
         flt = flt.replace(split=split)
     if part is not None:
         if flt.split is None:
-            raise StoreError("part needs split (the split whose part to read)")
+            raise FilterError("part needs split (the split whose part to read)")
         flt = flt.replace(split_part=part)
     return flt
 
@@ -161,7 +161,7 @@ def iter_items(store: StoreLike, flt: QAFilter | None = None, *, split: str | No
     run between batches; a save landing between two batches shows in the later one.
     """
     if batch_size < 1:
-        raise StoreError(f"batch_size must be >= 1, got {batch_size}")
+        raise FilterError(f"batch_size must be >= 1, got {batch_size}")
     flt = _merge_filter(flt, split, part)
     resolve = PathResolver(store.root)
     after: str | None = None

@@ -19,6 +19,7 @@ from typing import Any
 import duckdb
 
 from store.effective import REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.errors import FilterError
 from store.schema import qa_key_sql
 
 _EFF = effective_sql("q", "cl")
@@ -69,13 +70,13 @@ class QAFilter:
             if isinstance(value, Sequence) and not isinstance(value, str):
                 object.__setattr__(self, f.name, tuple(value))
         if self.correct is not None and self.prediction_run is None:
-            raise ValueError("QAFilter.correct needs prediction_run")
+            raise FilterError("QAFilter.correct needs prediction_run")
         if (self.split_part is not None or self.split_version is not None) and self.split is None:
-            raise ValueError("QAFilter.split_part / split_version need split")
+            raise FilterError("QAFilter.split_part / split_version need split")
         statuses = (self.review_status,) if isinstance(self.review_status, str) else self.review_status or ()
         unknown = [s for s in statuses if s not in REVIEW_STATUSES]
         if unknown:
-            raise ValueError(f"unknown review status {unknown}; expected one of {list(REVIEW_STATUSES)}")
+            raise FilterError(f"unknown review status {unknown}; expected one of {list(REVIEW_STATUSES)}")
 
     def replace(self, **changes: Any) -> QAFilter:
         """A copy with some fields changed."""
@@ -274,7 +275,7 @@ def _windows(after_qa_id: str | None, total_rows: int) -> list[tuple[str | None,
 def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int) -> Page:
     """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id."""
     if limit < 1:
-        raise ValueError(f"limit must be >= 1, got {limit}")
+        raise FilterError(f"limit must be >= 1, got {limit}")
     parts = build_filter(cur, flt)
     # The joined split part and prediction come along with the ids: no second look-up.
     extra = [

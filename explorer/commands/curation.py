@@ -18,18 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from annotations import checks, corrections, exports, jsonl, splits
-from annotations.text import FAILURE_TYPES, TextError
-from explorer.commands.errors import UserError, fail
-
-_USER_ERRORS: tuple[type[BaseException], ...] = (
-    UserError, TextError, corrections.AnnotationError, splits.SplitError, exports.ExportError,
-)
-try:  # the store's errors are user-facing too
-    from store.errors import StoreError
-
-    _USER_ERRORS = (*_USER_ERRORS, StoreError)
-except ImportError:  # pragma: no cover - the store package always ships with the CLI
-    pass
+from annotations.text import FAILURE_TYPES
+from explorer.commands.errors import UserError
 
 _PRINT_LIMIT = 50  # findings printed without --json
 
@@ -57,16 +47,8 @@ def _open_store(args: argparse.Namespace) -> Iterator[Any]:
 
 
 def _run(body: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
-    def wrapped(args: argparse.Namespace) -> int:
-        try:
-            return body(args)
-        except _USER_ERRORS as exc:
-            return fail(str(exc))
-        except OSError as exc:
-            return fail(f"{exc.filename or ''}: {exc.strerror or exc}".lstrip(": "))
-
-    wrapped.__doc__ = body.__doc__
-    return wrapped
+    """The verb itself; errors are printed by the one wrapper in :func:`explorer.cli.main`."""
+    return body
 
 
 def _csv(text: str | None) -> list[str]:
@@ -140,7 +122,8 @@ def _export(args: argparse.Namespace) -> int:
     parts = ", ".join(f"{p} {n:,}" for p, n in m["counts"]["per_split"].items())
     rejected = sum(m["left_out"]["rejected"].values())
     print(f"exported {result.rows:,} QA pairs ({parts}) as {args.format} to {result.out_dir}; left out "
-          f"{rejected:,} rejected, {m['left_out']['missing_image']:,} with a missing image", file=sys.stderr)
+          f"{rejected:,} rejected, {m['left_out']['missing_image']:,} with a missing or unreadable image",
+          file=sys.stderr)
     return 0
 
 

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import sys
 
+from failgen_core.errors import FailAtlasError
 
-class UserError(Exception):
-    """An error caused by the user's input; printed without a traceback."""
+
+class UserError(FailAtlasError):
+    """An error caused by the user's command line; printed without a traceback."""
 
 
 def fail(message: str, *, code: int = 2) -> int:

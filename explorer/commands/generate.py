@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from explorer.commands.errors import fail
+from failgen_core.sim.camera import MAX_IMAGE_SIZE, MIN_IMAGE_SIZE
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--types", default="all", help="comma-separated failure types, or 'all'")
     p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per task (default 3)")
     p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
-    p.add_argument("--image-size", type=int, default=256, help="square image size in pixels (default 256)")
+    p.add_argument("--image-size", type=int, default=256,
+                   help=f"square image size in pixels, {MIN_IMAGE_SIZE}..{MAX_IMAGE_SIZE} (default 256)")
     p.add_argument("--cameras", default="front,overhead,wrist", help="grid rows, top to bottom")
     p.add_argument("--templates", default=None, help="answer template YAML (default: the packaged set)")
     p.add_argument("--failures", default=None, help="folder of failure configs <task>.yaml (default: packaged)")
@@ -52,15 +54,11 @@ def cmd_generate(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from failgen_core.failures.types import FAILURE_TYPES
-    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.generate import GenerationOptions, check_options, run_generation
     from failgen_core.sim.camera import CAMERAS
     from failgen_core.tasks.library import select_tasks
-    from failgen_core.tasks.schema import TaskFileError
 
-    try:
-        tasks = select_tasks(args.tasks)
-    except TaskFileError as exc:
-        return fail(str(exc))
+    tasks = select_tasks(args.tasks)  # a missing or bad task file: one FailAtlasError naming it
     types = list(FAILURE_TYPES) if args.types.strip() == "all" else _split(args.types)
     unknown = [t for t in types if t not in FAILURE_TYPES]
     if unknown:
@@ -69,8 +67,11 @@ def cmd_generate(args: argparse.Namespace) -> int:
     bad = [c for c in cameras if c not in CAMERAS]
     if bad or not cameras or len(set(cameras)) != len(cameras):
         return fail(f"--cameras: expected distinct names from {', '.join(CAMERAS)}, got {args.cameras!r}")
-    if args.seeds < 1 or args.workers < 1 or not 16 <= args.image_size <= 1024:
-        return fail("--seeds and --workers must be >= 1 and --image-size within 16..1024")
+    if args.seeds < 1 or args.workers < 1 or not MIN_IMAGE_SIZE <= args.image_size <= MAX_IMAGE_SIZE:
+        return fail(f"--seeds and --workers must be >= 1 and --image-size within {MIN_IMAGE_SIZE}..{MAX_IMAGE_SIZE}")
+    if args.failures is not None and not Path(args.failures).is_dir():
+        what = "does not exist" if not Path(args.failures).exists() else "is not a folder"
+        return fail(f"--failures {args.failures} {what} (omit --failures to use the packaged configs)")
     if args.num_shards < 1 or not 0 <= args.shard_index < args.num_shards:
         return fail(f"--shard-index must be within 0..{args.num_shards - 1}")
     from failgen_core.sim.camera import resolve_renderer
@@ -95,15 +96,14 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
     if args.out.exists() and not args.out.is_dir():
         return fail(f"--out {args.out} exists and is not a folder")
+    for note in check_options(options):  # refused inputs raise here, before ROOT is touched
+        print(f"failatlas: note: {note}", file=sys.stderr)
     try:
         run = run_generation(options, progress=progress)
-    except (TaskFileError, ValueError) as exc:
-        bar.close()
-        return fail(str(exc))
     except OSError as exc:  # e.g. permission denied or a full disk while preparing ROOT
-        bar.close()
         return fail(f"cannot write the dataset folder: {exc}")
-    bar.close()
+    finally:
+        bar.close()
     if args.json:
         print(json.dumps({"kept": run.kept, "discarded": run.discarded, "errors": run.errored,
                           "shards_done": run.shards_done, "shards_skipped": run.shards_skipped,
@@ -118,16 +118,12 @@ def cmd_generate(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Try every failure type at every keyframe and write break rates."""
     from failgen_core.sweep import run_sweep
-    from failgen_core.tasks.schema import TaskFileError
 
     if args.seeds < 1 or args.workers < 1:
         return fail("--seeds and --workers must be >= 1")
     if args.out.exists() and not args.out.is_dir():
         return fail(f"--out {args.out} exists and is not a folder")
-    try:
-        result = run_sweep(args.task, seeds=args.seeds, root=args.out.resolve(), workers=args.workers,
-                           write_config=args.write_config, min_break_rate=args.min_break_rate)
-    except (TaskFileError, ValueError) as exc:
-        return fail(str(exc))
+    result = run_sweep(args.task, seeds=args.seeds, root=args.out.resolve(), workers=args.workers,
+                       write_config=args.write_config, min_break_rate=args.min_break_rate)
     print(result.line())
     return 0

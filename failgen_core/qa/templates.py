@@ -33,6 +33,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, create_model
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.qa._text import as_clause
 from failgen_core.qa.labels import answer_label
 from failgen_core.vocabulary import FAILURE_TYPES
@@ -93,7 +94,7 @@ _ANGLE_NAMES: Mapping[str, str] = {"x": "roll", "y": "pitch", "z": "yaw"}
 _FALLBACK_OBJECT = "object"  # templates say "the {object}", so this reads "the object"
 
 
-class TemplateError(ValueError):
+class TemplateError(FailAtlasError, ValueError):
     """A template file is malformed; the message names the file, the key path and the problem."""
 
 

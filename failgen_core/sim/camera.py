@@ -19,6 +19,8 @@ import pybullet as pb
 from failgen_core.sim.world import HAND_LINK, World
 
 CAMERA_NAMES = ("front", "overhead", "wrist")
+MIN_IMAGE_SIZE = 16  # smallest image side in pixels (the generator and the CLI use these limits)
+MAX_IMAGE_SIZE = 1024  # largest image side: a 13-frame grid of three 1024 px rows is already 13k px wide
 NEAR_M = 0.02
 FAR_M = 3.0
 
@@ -122,8 +124,8 @@ class Renderer:
     """
 
     def __init__(self, *, size: int = 256, renderer: str = "tiny") -> None:
-        if size < 16 or size > 2048:
-            raise ValueError(f"image size must be 16..2048 pixels, got {size}")
+        if not MIN_IMAGE_SIZE <= size <= MAX_IMAGE_SIZE:
+            raise ValueError(f"image size must be {MIN_IMAGE_SIZE}..{MAX_IMAGE_SIZE} pixels, got {size}")
         self.size = size
         if renderer not in ("tiny", "egl"):
             raise ValueError(f"renderer must be 'tiny' or 'egl', got {renderer!r}")

@@ -32,7 +32,15 @@ def get_task(name_or_path: str) -> TaskSpec:
         if name_or_path not in paths:
             raise TaskFileError(f"unknown task {name_or_path!r}; known: {', '.join(paths)}")
         path = paths[name_or_path]
-    return _load_cached(str(path), path.stat().st_mtime_ns)
+    try:
+        mtime_ns = path.stat().st_mtime_ns
+    except FileNotFoundError:
+        raise TaskFileError(f"{path}: no such task file") from None
+    except OSError as exc:
+        raise TaskFileError(f"{path}: cannot read task file ({exc.strerror or exc})") from None
+    if not path.is_file():
+        raise TaskFileError(f"{path}: not a task file (a folder?)")
+    return _load_cached(str(path), mtime_ns)
 
 
 def all_tasks() -> list[TaskSpec]:

@@ -16,6 +16,8 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from failgen_core.errors import FailAtlasError
+
 PI = math.pi
 
 # Named points a keyframe may use, per anchor kind (resolved in failgen_core.episode).
@@ -42,7 +44,7 @@ def _check_color(v: str | list[float]) -> str | list[float]:
     return v
 
 
-class TaskFileError(ValueError):
+class TaskFileError(FailAtlasError, ValueError):
     """A task (or failure) file that cannot be loaded; the message names file and key."""
 
 

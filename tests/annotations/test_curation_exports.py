@@ -163,7 +163,7 @@ def test_output_folder_rules(store: Store, curated: dict[str, str], tmp_path: Pa
     assert (other / "keep.txt").read_text() == "mine"
     out = tmp_path / "out"
     export(store, ExportOptions(format="llava", split="main"), out)
-    with pytest.raises(ExportError, match="--force"):
+    with pytest.raises(ExportError, match="force option"):
         export(store, ExportOptions(format="llava", split="main"), out)
     export(store, ExportOptions(format="parquet", split="main:train"), out, force=True)
     assert not (out / "train.json").exists() and (out / "train.parquet").exists()
