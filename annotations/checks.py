@@ -26,11 +26,13 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import duckdb
 import pyarrow as pa
 
 from annotations._files import PathResolver, parallel_map
 from failgen_core.errors import FailAtlasError
 from store.effective import effective_sql
+from store.protocols import StoreLike
 
 RULES: dict[str, str] = {
     "explanation_type_mismatch": "the explanation names another failure type than the episode's",
@@ -245,7 +247,7 @@ _LABEL_RULES_SQL = f"""
 """
 
 
-def _label_findings(cur: Any) -> list[Finding]:
+def _label_findings(cur: duckdb.DuckDBPyConnection) -> list[Finding]:
     rows = cur.execute(_LABEL_RULES_SQL).fetchall()
     return [Finding(r, q, m) for r, q, m in rows]
 
@@ -265,7 +267,7 @@ def dataset_paraphrases(root: Path) -> list[str]:
     return sorted(texts, key=len, reverse=True)
 
 
-def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
+def _text_findings(cur: duckdb.DuckDBPyConnection, paraphrases: Sequence[str] = ()) -> list[Finding]:
     """Explanation and answer-word rules, evaluated once per distinct (text, label, type)."""
     combos = cur.execute(
         f"""SELECT DISTINCT {_EFF.explanation}, {_EFF.label}, e.failure_type
@@ -298,7 +300,7 @@ def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
     return [Finding(r, q, m) for r, q, m in rows]
 
 
-def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Finding]:
+def _image_findings(store: StoreLike, cur: duckdb.DuckDBPyConnection, mode: str, workers: int) -> list[Finding]:
     rows = cur.execute(f"SELECT q.qa_id, q.grid_path {_BASE}").fetchall()
     by_path: dict[str, list[str]] = {}
     for qa_id, rel in rows:
@@ -323,7 +325,7 @@ def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Findi
     return out
 
 
-def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = "quick", workers: int = 8,
+def run_checks(store: StoreLike, *, rules: Iterable[str] | None = None, images: str = "quick", workers: int = 8,
                save: bool = True, now: datetime | None = None) -> CheckReport:
     """Run the consistency rules over every non-rejected QA pair and store the findings.
 
@@ -361,7 +363,7 @@ def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = 
     return CheckReport(check_run=run, checked=checked, findings=findings)
 
 
-def save_findings(store: Any, findings: Sequence[Finding], *, now: datetime | None = None) -> int:
+def save_findings(store: StoreLike, findings: Sequence[Finding], *, now: datetime | None = None) -> int:
     """Store findings as a new check run; returns its number (1, 2, ...)."""
     created_at = (now or datetime.now(UTC)).replace(tzinfo=None)
     with store.transaction() as cur:
@@ -387,7 +389,7 @@ def save_findings(store: Any, findings: Sequence[Finding], *, now: datetime | No
     return run
 
 
-def latest_findings(store: Any, *, rule: str | None = None, qa_id: str | None = None) -> list[Finding]:
+def latest_findings(store: StoreLike, *, rule: str | None = None, qa_id: str | None = None) -> list[Finding]:
     """Findings of the latest check run, optionally of one rule or one QA pair."""
     sql = ("SELECT rule, qa_id, message FROM finding WHERE check_run = (SELECT max(check_run) FROM finding) "
            "AND qa_id IS NOT NULL")

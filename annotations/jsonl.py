@@ -35,6 +35,7 @@ from annotations.text import (
     clean_note,
     clean_status,
 )
+from store.protocols import StoreLike
 
 MAX_LINE_CHARS = 100_000  # a longer line is reported, not parsed
 
@@ -153,7 +154,7 @@ def parse_lines(lines: Iterable[str]) -> tuple[list[ParsedLine], list[LineError]
     return parsed, errors, count
 
 
-def import_corrections(store: Any, source: Path | IO[str] | Iterable[str], *, author: str,
+def import_corrections(store: StoreLike, source: Path | IO[str] | Iterable[str], *, author: str,
                        strict: bool = False) -> ImportReport:
     """Apply a corrections JSONL file: bad lines are reported, the rest applied in one transaction.
 
@@ -199,7 +200,7 @@ def _event_json(row: tuple[Any, ...]) -> str:
     return json.dumps(obj, ensure_ascii=False)
 
 
-def export_corrections(store: Any, target: Path | IO[str], *, latest_only: bool = False) -> int:
+def export_corrections(store: StoreLike, target: Path | IO[str], *, latest_only: bool = False) -> int:
     """Write annotation events as JSONL, oldest first.
 
     Args:

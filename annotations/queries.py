@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
-
+from store.protocols import StoreLike
 from store.queries import QAFilter, build_filter
 
 
-def matching_ids(store: Any, flt: QAFilter) -> list[str]:
+def matching_ids(store: StoreLike, flt: QAFilter) -> list[str]:
     """Every qa_id matching ``flt`` (the store's browse filter), sorted.
 
     Args:

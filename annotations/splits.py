@@ -20,8 +20,11 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any
 
+import duckdb
+
 from failgen_core.errors import FailAtlasError
 from failgen_core.ids import split_bucket
+from store.protocols import StoreLike
 
 PARTS = ("train", "val", "test")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
@@ -114,7 +117,7 @@ def parse_split_ref(text: str) -> SplitRef:
     return SplitRef(name=name, version=version, part=part or None)
 
 
-def create_split(store: Any, name: str, *, heldout_tasks: Sequence[str] = (), val_percent: int = 10,
+def create_split(store: StoreLike, name: str, *, heldout_tasks: Sequence[str] = (), val_percent: int = 10,
                  seed: int | None = None, now: datetime | None = None) -> SplitInfo:
     """Assign every episode of the store to train/val/test and save it as a new split version.
 
@@ -172,7 +175,7 @@ def create_split(store: Any, name: str, *, heldout_tasks: Sequence[str] = (), va
     return get_split(store, name, version)
 
 
-def resolve_version(cur: Any, name: str, version: int | None) -> int:
+def resolve_version(cur: duckdb.DuckDBPyConnection, name: str, version: int | None) -> int:
     """The stored version of ``name`` (latest when ``version`` is None); raises SplitError if absent."""
     if version is None:
         latest = cur.execute("SELECT max(version) FROM split WHERE name = ?", [name]).fetchall()[0][0]
@@ -187,7 +190,7 @@ def resolve_version(cur: Any, name: str, version: int | None) -> int:
     return version
 
 
-def get_split(store: Any, name: str, version: int | None = None) -> SplitInfo:
+def get_split(store: StoreLike, name: str, version: int | None = None) -> SplitInfo:
     """A stored split version (the latest by default) with its counts per part, task and type."""
     with store.cursor() as cur:
         version = resolve_version(cur, name, version)
@@ -210,7 +213,7 @@ def get_split(store: Any, name: str, version: int | None = None) -> SplitInfo:
     return SplitInfo(name=name, version=version, created_at=created_at, params=json.loads(params), counts=counts)
 
 
-def list_splits(store: Any) -> list[tuple[str, int, datetime]]:
+def list_splits(store: StoreLike) -> list[tuple[str, int, datetime]]:
     """Every stored (name, version, created_at), sorted by name then version."""
     with store.cursor() as cur:
         rows = cur.execute("SELECT name, version, created_at FROM split ORDER BY name, version").fetchall()

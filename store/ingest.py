@@ -13,16 +13,14 @@ import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
 from failgen_core.records import FILE_RECORDS, arrow_schema
+from store.protocols import StoreLike
 from store.schema import TABLE_FILES, qa_key_sql, record_columns, record_table_ddl
-
-if TYPE_CHECKING:
-    from store.store import Store
 
 # Re-cluster qa by qa_id when the rows appended since the last clustering exceed this share of
 # the table (and RECLUSTER_MIN_ROWS): a page then reads only the row groups it needs.
@@ -137,7 +135,7 @@ def _check_files(folder: Path) -> None:
             raise ValueError(f"{path}: missing columns {missing}")
 
 
-def _ingest_shard(store: Store, folder: Path, rel: str) -> ShardResult:
+def _ingest_shard(store: StoreLike, folder: Path, rel: str) -> ShardResult:
     start = time.perf_counter()
     manifest_text = (folder / "shard.json").read_text()
     try:
@@ -189,7 +187,7 @@ def _ingest_shard(store: Store, folder: Path, rel: str) -> ShardResult:
     )
 
 
-def recluster_qa(store: Store) -> None:
+def recluster_qa(store: StoreLike) -> None:
     """Rewrite the qa table ordered by qa_id (one transaction), then CHECKPOINT."""
     with store.transaction() as cur:
         cur.execute(record_table_ddl("qa", name="qa__clustered"))
@@ -201,7 +199,7 @@ def recluster_qa(store: Store) -> None:
     store.checkpoint()
 
 
-def needs_recluster(store: Store, *, fraction: float = RECLUSTER_FRACTION, min_rows: int = RECLUSTER_MIN_ROWS) -> bool:
+def needs_recluster(store: StoreLike, *, fraction: float = RECLUSTER_FRACTION, min_rows: int = RECLUSTER_MIN_ROWS) -> bool:
     """Whether the unclustered tail of qa is large enough to re-cluster."""
     with store.cursor() as cur:
         row = cur.execute(
@@ -213,7 +211,7 @@ def needs_recluster(store: Store, *, fraction: float = RECLUSTER_FRACTION, min_r
 
 
 def ingest(
-    store: Store,
+    store: StoreLike,
     *,
     progress: bool = True,
     recluster_min_rows: int = RECLUSTER_MIN_ROWS,
@@ -261,7 +259,7 @@ def ingest(
     return report
 
 
-def _record_dataset(store: Store) -> None:
+def _record_dataset(store: StoreLike) -> None:
     path = store.root / "dataset.json"
     text = path.read_text() if path.is_file() else None
     with store.transaction() as cur:
