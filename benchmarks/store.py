@@ -7,7 +7,11 @@ split over every episode, a prediction run over the test part, findings), then m
 * ingest rows/s (QA rows; episodes and keyframes are ingested alongside, clustering included),
 * filtered page p50/p95 (several filters, random keyset cursors),
 * facets p50, substring-search page p50, point lookups and episode detail,
-* annotation save p50: one event plus the current label, one durable COMMIT each.
+* the three calls a browsing user feels most, through the same public calls the UI makes:
+  the first filtered page (``Store.page`` with task and failure type, no cursor), the first page
+  of a text search (``Store.page(QAFilter(text="slipped"))``), and one durable edit of an
+  explanation through ``annotations.corrections.edit`` (revision check, event, current label,
+  one COMMIT), based on the revision the previous edit returned, as the UI holds it.
 
 Also compares one variant as a ratio: pages on the qa table before and after clustering by qa_id.
 Each size prints the 1-minute load average: other work on the machine slows every figure.
@@ -37,11 +41,15 @@ from typing import Any
 _HERE = Path(__file__).resolve().parent
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 
+from annotations import corrections  # noqa: E402
 from store import QAFilter, Store  # noqa: E402
 from store.ingest import recluster_qa  # noqa: E402
 from store.synthetic import TASKS, write_synthetic_dataset_json, write_synthetic_shard  # noqa: E402
 
-BUDGETS_1M = {"ingest_rows_per_s": 100_000, "page_p50_ms": 20.0, "facets_p50_ms": 100.0, "save_p50_ms": 10.0}
+BUDGETS_1M = {"ingest_rows_per_s": 100_000, "page_p50_ms": 20.0, "facets_p50_ms": 100.0, "edit_p50_ms": 10.0}
+# Issue 8's targets for the three browse calls (FiftyOne's figures on the same rows: 9-14 ms,
+# 14-16 ms and 2.8-3.2 ms): first pages at 200k QA rows, the edit at 1M.
+TARGETS = {"first_page_p50_ms": 8.0, "first_search_page_p50_ms": 8.0, "edit_p50_ms": 10.0}
 KEYFRAMES = 4
 
 
@@ -139,45 +147,25 @@ def measure_pages(st: Store, cursors: list[str | None], reps: int) -> dict[str, 
     return out
 
 
-def save_once(st: Store, qa_id: str, author: str, *, upsert: bool = False) -> None:
-    """One annotation save: revision check, event, current label, one durable COMMIT.
+class Editor:
+    """Durable explanation edits through ``annotations.corrections.edit``, as the UI makes them.
 
-    The current label is written with UPDATE, then INSERT when no row was updated (the default),
-    or with ``INSERT OR REPLACE`` (``upsert=True``), which costs a delete and an insert in the
-    primary-key index.
+    Each pair's revision comes from the state the previous edit returned (the UI holds it), so
+    every edit is one call: revision check, event, current label, one COMMIT.
     """
-    with st.transaction() as cur:
-        row = cur.execute(
-            "SELECT (SELECT coalesce(max(event_id), 0) FROM annotation_event), "
-            "(SELECT revision FROM current_label WHERE qa_id = ?)",
-            [qa_id],
-        ).fetchone()
-        assert row is not None
-        event_id, base = int(row[0]) + 1, int(row[1] or 0)
-        text = f"No, edited {event_id}."
-        cur.execute(
-            "INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action, "
-            "new_label, new_explanation, new_status) VALUES (?, ?, ?, now()::TIMESTAMP, ?, 'edit', 'no', ?, 'corrected')",
-            [event_id, qa_id, author, base, text],
-        )
-        if upsert:
-            cur.execute(
-                "INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
-                "updated_by, updated_at) VALUES (?, 'no', NULL, ?, 'corrected', ?, ?, now()::TIMESTAMP)",
-                [qa_id, text, event_id, author],
-            )
-            return
-        updated = cur.execute(
-            "UPDATE current_label SET label = 'no', failure_type = NULL, explanation = ?, status = 'corrected', "
-            "revision = ?, updated_by = ?, updated_at = now()::TIMESTAMP WHERE qa_id = ?",
-            [text, event_id, author, qa_id],
-        ).fetchone()
-        if not updated or not updated[0]:
-            cur.execute(
-                "INSERT INTO current_label (qa_id, label, failure_type, explanation, status, revision, updated_by, "
-                "updated_at) VALUES (?, 'no', NULL, ?, 'corrected', ?, ?, now()::TIMESTAMP)",
-                [qa_id, text, event_id, author],
-            )
+
+    def __init__(self, st: Store, qa_ids: list[str]) -> None:
+        self.st = st
+        self.ids = qa_ids
+        self.i = 0
+        self.revision = {q: corrections.get_label(st, q).revision for q in qa_ids}
+
+    def __call__(self) -> None:
+        qa_id = self.ids[self.i % len(self.ids)]
+        self.i += 1
+        state = corrections.edit(self.st, qa_id, author="bench", base_revision=self.revision[qa_id],
+                                 explanation=f"No, edited {self.i}.")
+        self.revision[qa_id] = state.revision
 
 
 def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) -> dict[str, float]:
@@ -223,11 +211,10 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         episode_ids = [r["episode_id"] for r in st.page(limit=200).rows]
         detail = timed(lambda: st.episode_detail(rng.choice(episode_ids)), max(10, reps // 3))
         unreviewed = timed(lambda: st.next_unreviewed(QAFilter(task=TASKS[3]), after=rng.choice(all_ids)), reps)
-        # Saves alternate between new pairs and pairs saved before (their current_label row exists).
-        save_ids = rng.sample(all_ids, min(len(all_ids), reps + 3))
-        cycle = iter(save_ids * 8)
-        saves = timed(lambda: save_once(st, next(cycle), "bench"), 2 * reps)
-        upserts = timed(lambda: save_once(st, next(cycle), "bench", upsert=True), 2 * reps)
+        first_page = timed(lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50), reps)
+        first_search = timed(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
+        # Edits cycle over pairs: the first round creates their current_label rows, later ones update them.
+        edits = timed(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
         stats_ms = timed(st.stats, 3)
         figures = {
             "ingest_rows_per_s": round(rows_per_s),
@@ -237,9 +224,12 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "facets_p95_ms": round(pct(facets, 0.95), 2),
             "search_page_p50_ms": round(pct(search, 0.5), 2),
             "search_page_p95_ms": round(pct(search, 0.95), 2),
-            "save_p50_ms": round(pct(saves, 0.5), 2),
-            "save_p95_ms": round(pct(saves, 0.95), 2),
-            "save_upsert_p50_ms": round(pct(upserts, 0.5), 2),
+            "first_page_p50_ms": round(pct(first_page, 0.5), 2),
+            "first_page_p95_ms": round(pct(first_page, 0.95), 2),
+            "first_search_page_p50_ms": round(pct(first_search, 0.5), 2),
+            "first_search_page_p95_ms": round(pct(first_search, 0.95), 2),
+            "edit_p50_ms": round(pct(edits, 0.5), 2),
+            "edit_p95_ms": round(pct(edits, 0.95), 2),
             "qa_lookup_p50_ms": round(pct(point, 0.5), 2),
             "next_unreviewed_p50_ms": round(pct(unreviewed, 0.5), 2),
             "episode_detail_p50_ms": round(pct(detail, 0.5), 2),
@@ -253,8 +243,9 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "ingest": figures["ingest_rows_per_s"] >= BUDGETS_1M["ingest_rows_per_s"],
             "page": figures["page_p50_ms"] <= BUDGETS_1M["page_p50_ms"],
             "facets": figures["facets_p50_ms"] <= BUDGETS_1M["facets_p50_ms"],
-            "save": figures["save_p50_ms"] <= BUDGETS_1M["save_p50_ms"],
+            "edit": figures["edit_p50_ms"] <= BUDGETS_1M["edit_p50_ms"],
         }
+    summary["targets"] = {name: figures[name] <= limit for name, limit in TARGETS.items()}
     emit(**summary)
     if not keep:
         shutil.rmtree(root)
@@ -264,7 +255,7 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
 def main() -> None:
     """Parse arguments and run the benchmark for each size."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--sizes", default="50000,1000000", help="comma-separated QA row counts")
+    parser.add_argument("--sizes", default="200000,1000000", help="comma-separated QA row counts")
     parser.add_argument("--shard-qa", type=int, default=100_000, help="QA rows per synthetic shard")
     parser.add_argument("--reps", type=int, default=60, help="repetitions per measured query")
     parser.add_argument("--workdir", type=Path, default=None, help="where to build the stores (default: a temp dir)")

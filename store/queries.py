@@ -236,7 +236,7 @@ def fetch_dicts(cur: duckdb.DuckDBPyConnection, sql: str, params: Sequence[Any] 
 # splits, predictions) only sees the window's rows. Ids are hex hashes, so a window's share of
 # the key space is its share of the rows; correctness does not depend on that (windows tile the
 # key range after the cursor in string order), only speed does.
-FIRST_WINDOW_ROWS = 20_000
+FIRST_WINDOW_ROWS = 4_096
 WINDOW_GROWTH = 8
 _KEY_CHARS = 12
 _KEY_SPACE = 16**_KEY_CHARS
@@ -272,20 +272,35 @@ def _windows(after_qa_id: str | None, total_rows: int) -> list[tuple[str | None,
         lower, span = upper, span * WINDOW_GROWTH
 
 
-def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int) -> Page:
-    """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id."""
+def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int,
+         total_rows: int | None = None) -> Page:
+    """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id.
+
+    One statement per key window (a first page usually needs one): the window's matching ids,
+    then their full rows joined back by qa_id (the join's key range prunes qa's row groups).
+
+    Args:
+        cur: a store cursor.
+        flt: the filter.
+        after_qa_id: the previous page's ``next_after`` (None for the first page).
+        limit: rows per page.
+        total_rows: the number of rows of ``qa`` (sizes the windows; counted when None).
+    """
     if limit < 1:
         raise FilterError(f"limit must be >= 1, got {limit}")
     parts = build_filter(cur, flt)
     # The joined split part and prediction come along with the ids: no second look-up.
     extra = [
-        *(["sa.part"] if parts.split is not None else []),
-        *(["p.text", "p.label", "p.correct"] if parts.prediction_run is not None else []),
+        *([("sa.part", "_split_part")] if parts.split is not None else []),
+        *([("p.text", "_p_text"), ("p.label", "_p_label"), ("p.correct", "_p_correct")]
+          if parts.prediction_run is not None else []),
     ]
-    select = ", ".join(["q.qa_id", *extra])
-    total = cur.execute("SELECT count(*) FROM qa").fetchone()
-    found: list[tuple[Any, ...]] = []
-    for i, (lower, upper) in enumerate(_windows(after_qa_id, int(total[0]) if total else 0)):
+    hit_cols = ", ".join(["q.qa_id AS _hit", *(f"{expr} AS {alias}" for expr, alias in extra)])
+    out_cols = ", ".join([ROW_COLUMNS, *(f"h.{alias}" for _, alias in extra)])
+    if total_rows is None:
+        total_rows = int(cur.execute("SELECT count(*) FROM qa").fetchall()[0][0])
+    found: list[dict[str, Any]] = []
+    for i, (lower, upper) in enumerate(_windows(after_qa_id, total_rows)):
         where, params = [f"({c})" for c in parts.where], list(parts.params)
         if lower is not None:
             # The first window starts after the cursor; the next ones at the previous upper bound.
@@ -295,34 +310,23 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
             where.append("q.qa_id < ?")
             params.append(upper)
         sql = (
-            f"SELECT {select} {parts.filter_from_sql} WHERE {' AND '.join(where) or 'true'} "
-            "ORDER BY q.qa_id LIMIT ?"
+            f"WITH h AS MATERIALIZED (SELECT {hit_cols} {parts.filter_from_sql} "
+            f"WHERE {' AND '.join(where) or 'true'} ORDER BY q.qa_id LIMIT ?) "
+            f"SELECT {out_cols} FROM h JOIN qa q ON q.qa_id = h._hit {EFFECTIVE_JOIN} ORDER BY q.qa_id"
         )
-        found += cur.execute(sql, [*params, limit + 1 - len(found)]).fetchall()
+        found += fetch_dicts(cur, sql, [*params, limit + 1 - len(found)])
         if len(found) > limit:
             break
     more = len(found) > limit
-    found = found[:limit]
-    if not found:
-        return Page(rows=[], next_after=None)
-    ids = [r[0] for r in found]
-    rows = fetch_dicts(
-        cur,
-        f"SELECT {ROW_COLUMNS} FROM qa q {_EFF.join} "
-        "WHERE q.qa_id >= ? AND q.qa_id <= ? AND list_contains(?, q.qa_id) ORDER BY q.qa_id",
-        [ids[0], ids[-1], ids],
-    )
-    joined = {r[0]: list(r[1:]) for r in found}
+    rows = found[:limit]
     for row in rows:
-        values = joined[row["qa_id"]]
         if parts.split is not None:
             name, version = parts.split
-            row.update(split=name, split_version=version, split_part=values.pop(0))
+            row.update(split=name, split_version=version, split_part=row.pop("_split_part"))
         if parts.prediction_run is not None:
-            text, label, correct = values
-            row.update(prediction_run=parts.prediction_run, prediction_text=text, prediction_label=label,
-                       prediction_correct=correct)
-    return Page(rows=rows, next_after=ids[-1] if more else None)
+            row.update(prediction_run=parts.prediction_run, prediction_text=row.pop("_p_text"),
+                       prediction_label=row.pop("_p_label"), prediction_correct=row.pop("_p_correct"))
+    return Page(rows=rows, next_after=rows[-1]["qa_id"] if more else None)
 
 
 FACET_DIMENSIONS = ("task", "failure_type", "failure_mode", "keyframe", "label", "review_status")

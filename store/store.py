@@ -37,8 +37,11 @@ STORE_FILENAME = "store.duckdb"
 
 # Extensions are never downloaded: parquet, json and icu are built in (PITFALLS.md, DuckDB).
 # Python variables are never scanned by name (a console query "FROM secrets" must not read one).
+# Index scans are off: the optimizer otherwise probes current_label's primary-key index for the
+# key range of every joined page window, which made a first page 1.6x slower (benchmarks/store.py);
+# the tables it would help are small or clustered by qa_id, whose zonemaps prune row groups.
 CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False,
-                  "python_enable_replacements": False}
+                  "python_enable_replacements": False, "index_scan_max_count": 0, "index_scan_percentage": 0.0}
 
 # The store file is attached under this name and made every cursor's default database.
 DATABASE_ALIAS = "store"
@@ -95,6 +98,7 @@ class Store:
         self.path = path
         self._root = root
         self.migrated_from = migrated_from  # schema version found on open (0 for a new store)
+        self._qa_rows: int | None = None  # cached count of qa rows (sizes page windows); reset by ingest
 
     # ----------------------------------------------------------------- lifecycle
 
@@ -266,7 +270,11 @@ class Store:
 
     def ingest(self, *, progress: bool = False, recluster_min_rows: int = RECLUSTER_MIN_ROWS) -> IngestReport:
         """Ingest the new shards under ``root/shards`` (see :func:`store.ingest.ingest`)."""
-        return ingest(self, progress=progress, recluster_min_rows=recluster_min_rows)
+        self._qa_rows = None
+        try:
+            return ingest(self, progress=progress, recluster_min_rows=recluster_min_rows)
+        finally:
+            self._qa_rows = None
 
     # ----------------------------------------------------------------- queries
 
@@ -284,7 +292,14 @@ class Store:
             when the filter names a split or a prediction run) and the next cursor.
         """
         with self.cursor() as cur:
-            return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit)
+            return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit,
+                                total_rows=self._qa_count(cur))
+
+    def _qa_count(self, cur: duckdb.DuckDBPyConnection) -> int:
+        """Rows of qa, cached between ingests (only sizes page windows: a stale value costs speed only)."""
+        if self._qa_rows is None:
+            self._qa_rows = int(cur.execute("SELECT count(*) FROM qa").fetchall()[0][0])
+        return self._qa_rows
 
     def facets(self, filter: QAFilter | None = None) -> dict[str, Any]:
         """Counts per task, failure type, mode, keyframe, label, review status, split part, correctness.
@@ -323,9 +338,10 @@ class Store:
         """
         flt = (filter or QAFilter()).replace(review_status="unreviewed")
         with self.cursor() as cur:
-            found = queries.page(cur, flt, after_qa_id=after, limit=1)
+            total = self._qa_count(cur)
+            found = queries.page(cur, flt, after_qa_id=after, limit=1, total_rows=total)
             if not found.rows and after is not None:
-                found = queries.page(cur, flt, after_qa_id=None, limit=1)
+                found = queries.page(cur, flt, after_qa_id=None, limit=1, total_rows=total)
         return found.rows[0] if found.rows else None
 
     def episode(self, episode_id: str) -> dict[str, Any] | None:
