@@ -69,6 +69,22 @@ def timed(fn: Callable[[], Any], reps: int) -> list[float]:
     return out
 
 
+def timed_cpu(fn: Callable[[], Any], reps: int) -> tuple[list[float], list[float]]:
+    """Wall and process-CPU milliseconds of ``reps`` calls (after one warm-up call).
+
+    On a shared machine the wall time of a small query mostly measures waiting for a core; the
+    process CPU time (all threads) is the work the call did, close to its wall time on an idle core.
+    """
+    fn()
+    wall, cpu = [], []
+    for _ in range(reps):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        fn()
+        wall.append((time.perf_counter() - start) * 1000)
+        cpu.append((time.process_time() - start_cpu) * 1000)
+    return wall, cpu
+
+
 def pct(values: list[float], q: float) -> float:
     """The q-quantile (0..1) of values."""
     ordered = sorted(values)
@@ -211,10 +227,11 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         episode_ids = [r["episode_id"] for r in st.page(limit=200).rows]
         detail = timed(lambda: st.episode_detail(rng.choice(episode_ids)), max(10, reps // 3))
         unreviewed = timed(lambda: st.next_unreviewed(QAFilter(task=TASKS[3]), after=rng.choice(all_ids)), reps)
-        first_page = timed(lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50), reps)
-        first_search = timed(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
+        first_page, first_page_cpu = timed_cpu(
+            lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50), reps)
+        first_search, first_search_cpu = timed_cpu(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
         # Edits cycle over pairs: the first round creates their current_label rows, later ones update them.
-        edits = timed(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
+        edits, edits_cpu = timed_cpu(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
         stats_ms = timed(st.stats, 3)
         figures = {
             "ingest_rows_per_s": round(rows_per_s),
@@ -230,6 +247,9 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "first_search_page_p95_ms": round(pct(first_search, 0.95), 2),
             "edit_p50_ms": round(pct(edits, 0.5), 2),
             "edit_p95_ms": round(pct(edits, 0.95), 2),
+            "first_page_cpu_p50_ms": round(pct(first_page_cpu, 0.5), 2),
+            "first_search_page_cpu_p50_ms": round(pct(first_search_cpu, 0.5), 2),
+            "edit_cpu_p50_ms": round(pct(edits_cpu, 0.5), 2),
             "qa_lookup_p50_ms": round(pct(point, 0.5), 2),
             "next_unreviewed_p50_ms": round(pct(unreviewed, 0.5), 2),
             "episode_detail_p50_ms": round(pct(detail, 0.5), 2),

@@ -143,6 +143,42 @@ def test_same_revision_and_options_give_a_byte_identical_export(store: Store, cu
     assert _tree(tmp_path / "c")["manifest.json"] != first["manifest.json"]
 
 
+_SUBPROCESS_EXPORT = """
+import sys
+from pathlib import Path
+from annotations.exports import ExportOptions, export
+from store import Store
+root, fmt, out = Path(sys.argv[1]), sys.argv[2], Path(sys.argv[3])
+with Store.open(root / "store.duckdb", root=root) as st:
+    export(st, ExportOptions(format=fmt, split="main", with_image_bytes=fmt == "parquet"), out)
+"""
+
+
+def test_an_export_in_another_process_with_another_hash_seed_is_byte_identical(
+        store: Store, dataset: Dataset, curated: dict[str, str], tmp_path: Path) -> None:
+    """Row order must not depend on Python's per-process hash(): export again under other PYTHONHASHSEEDs."""
+    import os
+    import subprocess
+    import sys
+
+    fmts = ("llava", "vqa", "parquet", "hf")
+    for fmt in fmts:
+        export(store, ExportOptions(format=fmt, split="main", with_image_bytes=fmt == "parquet"), tmp_path / f"a-{fmt}")
+    store.close()
+    for seed in ("1", "2024"):
+        for fmt in fmts:
+            env = {**os.environ, "PYTHONHASHSEED": seed}
+            proc = subprocess.run([sys.executable, "-c", _SUBPROCESS_EXPORT, str(dataset.root), fmt,
+                                   str(tmp_path / f"b-{fmt}-{seed}")], env=env, capture_output=True, text=True,
+                                  timeout=120)
+            assert proc.returncode == 0, proc.stderr
+            assert _tree(tmp_path / f"b-{fmt}-{seed}") == _tree(tmp_path / f"a-{fmt}"), (fmt, seed)
+    rows = json.loads((tmp_path / "a-llava" / "train.json").read_text())
+    assert [r["id"] for r in rows] == sorted(r["id"] for r in rows)  # the order is qa_id order
+    table = pq.read_table(tmp_path / "a-parquet" / "train.parquet")
+    assert table.column("qa_id").to_pylist() == sorted(table.column("qa_id").to_pylist())
+
+
 def test_missing_images_are_left_out_and_counted(store: Store, dataset: Dataset, curated: dict[str, str],
                                                  tmp_path: Path) -> None:
     gone = next(q for q in dataset.qa if q.qa_id not in curated.values())

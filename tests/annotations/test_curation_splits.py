@@ -59,6 +59,9 @@ def test_no_group_crosses_splits(big_store, val_percent: int, seed: int | None) 
     assert all(len(parts) == 1 for parts in groups.values())
     test_tasks = {e.task for e in ds.episodes if part_of[e.episode_id] == "test"}
     assert test_tasks == {"task_5"}
+    # ... and every held-out episode is in test (not only: test holds only held-out tasks).
+    heldout = [e.episode_id for e in ds.episodes if e.task == "task_5"]
+    assert heldout and all(part_of[eid] == "test" for eid in heldout)
     val_groups = sum(1 for (t, _), p in groups.items() if t != "task_5" and p == {"val"})
     if val_percent == 0:
         assert val_groups == 0

@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pyarrow.parquet as pq
@@ -93,26 +91,58 @@ def test_rerun_does_no_new_work_and_keeps_ids(dataset: Path) -> None:
     assert sorted(e["episode_id"] for e in read_all(dataset, "episodes.parquet")) == ids_before
 
 
-def test_kill_9_mid_run_then_rerun_completes_without_duplicates(tmp_path: Path) -> None:
-    root = tmp_path / "killed"
-    args = [sys.executable, "-m", "explorer", "generate", "--out", str(root), "--tasks", "push_button,open_drawer",
-            "--types", "grasp,translation_z", "--seeds", "2", "--workers", "2", *SMALL]
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.time() + 240
-    while time.time() < deadline:
-        done = [p for p in (root / "shards").glob("*") if not p.name.startswith(".")] if (root / "shards").exists() else []
-        if done:
-            break
-        time.sleep(0.2)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    proc = subprocess.run(args, capture_output=True, text=True, timeout=400)
+# A generate run that SIGKILLs itself at the worst moment: its first shard is fully written
+# under its temporary name, and the rename that would publish it never happens.
+_KILLED_AT_RENAME = """
+import os, signal, sys
+import failgen_core.generate as g
+g.os.rename = lambda src, dst: os.kill(os.getpid(), signal.SIGKILL)
+from explorer.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_kill_9_leaves_real_temporaries_and_a_rerun_matches_an_uninterrupted_run(tmp_path: Path) -> None:
+    flags = ["--tasks", "push_button", "--types", "grasp,translation_z", "--seeds", "2", "--workers", "1", *SMALL]
+    killed, clean = tmp_path / "killed", tmp_path / "clean"
+    proc = subprocess.run([sys.executable, "-c", _KILLED_AT_RENAME, "generate", "--out", str(killed), *flags],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr
+    leftovers = [p for p in (killed / "shards").iterdir() if p.name.startswith(".tmp-")]
+    assert len(leftovers) == 1 and (leftovers[0] / "qa.parquet").is_file()  # a real, complete temporary
+    assert not [p for p in (killed / "shards").iterdir() if not p.name.startswith(".")]
+    proc = failatlas("generate", "--out", str(killed), *flags, timeout=400)
     assert proc.returncode == 0, proc.stderr
-    names = [p.name for p in (root / "shards").iterdir()]
-    assert not [n for n in names if n.startswith(".")], names
-    assert len(names) == 4
-    episodes = read_all(root, "episodes.parquet")
-    assert len({e["episode_id"] for e in episodes}) == len(episodes)
+    names = sorted(p.name for p in (killed / "shards").iterdir())
+    assert not [n for n in names if n.startswith(".")], names  # the leftover was cleaned up
+    proc = failatlas("generate", "--out", str(clean), *flags, timeout=400)
+    assert proc.returncode == 0, proc.stderr
+    assert names == sorted(p.name for p in (clean / "shards").iterdir())
+    for table, key in (("episodes.parquet", "episode_id"), ("qa.parquet", "qa_id")):
+        got = sorted(r[key] for r in read_all(killed, table))
+        assert got == sorted(r[key] for r in read_all(clean, table)) and len(set(got)) == len(got)
+
+
+def test_generate_ingest_split_export_on_real_data(dataset: Path, tmp_path: Path) -> None:
+    """The whole chain on the tiny generated dataset: every generated QA pair reaches an export."""
+    (tmp_path / "store").mkdir()
+    store = tmp_path / "store" / "store.duckdb"  # the export must be outside the store's folder
+    for args in (("ingest", str(dataset), "--store", str(store)),
+                 ("check", str(dataset), "--store", str(store)),
+                 ("split", str(dataset), "--store", str(store), "--name", "s", "--val-percent", "50"),
+                 ("export", str(dataset), "--store", str(store), "--format", "llava", "--split", "s",
+                  "--out", str(tmp_path / "llava"))):
+        proc = failatlas(*args)
+        assert proc.returncode == 0, (args, proc.stderr)
+    qa = read_all(dataset, "qa.parquet")
+    exported = [r for part in ("train", "val", "test") for r in json.loads((tmp_path / "llava" / f"{part}.json").read_text())]
+    assert sorted(r["id"] for r in exported) == sorted(r["qa_id"] for r in qa)
+    by_id = {r["qa_id"]: r for r in qa}
+    for row in exported:
+        assert row["conversations"][1]["value"] == by_id[row["id"]]["explanation"]
+        assert (tmp_path / "llava" / row["image"]).read_bytes() == (dataset / by_id[row["id"]]["grid_path"]).read_bytes()
+    manifest = json.loads((tmp_path / "llava" / "manifest.json").read_text())
+    assert manifest["left_out"]["missing_image"] == 0 and manifest["counts"]["total"] == len(qa)
 
 
 def test_broken_failure_config_names_file_and_key(tmp_path: Path) -> None:

@@ -223,10 +223,9 @@ def test_broken_task_error_names_file_and_key(tmp_path: Path, change: Callable[[
     assert key_path in message, message
 
 
-# ----------------------------------------------------------------------------- known validation gaps
-# Files that load without error but fail only when an episode runs (found while writing these tests).
-# Each test is marked xfail(strict=True): it fails today; once load_task catches the problem the test
-# passes, pytest reports XPASS as a failure, and the marker should be removed.
+# ----------------------------------------------------------------------------- closed validation gaps
+# Files that once loaded without error and failed only when an episode ran (found while writing these
+# tests). load_task now refuses each of them with the file and key path; these tests keep it so.
 GAPS: list[tuple[str, Callable[[dict[str, Any]], None], str]] = [
     # validate_predicate checks argument names, not their values: evaluate raises a numpy UFuncTypeError.
     ("predicate argument of the wrong type", _set("success.all.1.not.lifted.height_m", "ten cm"),
@@ -249,16 +248,19 @@ def test_load_rejects_what_would_fail_at_run_time(tmp_path: Path, change: Callab
     assert str(path) in str(info.value) and key_path in str(info.value)
 
 
-def test_files_with_those_problems_never_produce_an_episode(tmp_path: Path, world: World) -> None:
-    """Today they load and then raise mid-episode; once fixed, they raise TaskFileError (a ValueError) at load."""
+def test_files_with_those_problems_never_reach_an_episode(tmp_path: Path, world: World) -> None:
+    """They are refused at load (TaskFileError), not mid-episode by a KeyError or a numpy error."""
     from failgen_core.episode import run_episode
 
     for label, change, _ in GAPS:
         path = write_task(tmp_path, mutated(change))
-        with pytest.raises((KeyError, ValueError, TypeError)):
-            rollout = run_episode(world, load_task(path), 0)
-            rollout.release()
-            pytest.fail(f"{label}: an episode ran to completion")
+        try:
+            task = load_task(path)
+        except TaskFileError:
+            continue
+        rollout = run_episode(world, task, 0)  # reached only when the loader lets the file through
+        rollout.release()
+        pytest.fail(f"{label}: the file loaded and an episode ran")
     assert math.isfinite(world.ee_pose()[0][0])
 
 
