@@ -244,8 +244,9 @@ def load_yaml_file(path: Path) -> Any:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
-        where = f" line {mark.line + 1}" if mark is not None else ""
-        raise TaskFileError(f"{path}:{where} invalid YAML: {exc}") from exc
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise TaskFileError(f"{path}: invalid YAML{where}: {problem}") from None
 
 
 def format_validation_error(path: Path, exc: ValidationError) -> str:

@@ -94,3 +94,13 @@ def test_image_size_limits_agree(capsys: pytest.CaptureFixture[str], tmp_path: P
                  "--image-size", str(MAX_IMAGE_SIZE + 1)]) == 2
     assert f"16..{MAX_IMAGE_SIZE}" in capsys.readouterr().err
     check_options(GenerationOptions(root=tmp_path / "o", tasks=("pick_and_lift",), image_size=MAX_IMAGE_SIZE))
+
+
+def test_broken_yaml_task_file_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nkeyframes: [a\n  b: c\n")
+    out = tmp_path / "out"
+    assert main(["generate", "--out", str(out), "--tasks", str(bad)]) == 2
+    err = _error_lines(capsys)
+    assert len(err) == 1 and err[0].startswith(f"failatlas: error: {bad}: invalid YAML at line 3, column")
+    assert not out.exists()
