@@ -184,6 +184,38 @@ class Editor:
         self.revision[qa_id] = state.revision
 
 
+def compare_index_scans(st: Store, ids: list[str], reps: int) -> dict[str, float]:
+    """The three browse calls with DuckDB's default index scans and with ours (off), interleaved.
+
+    Returns p50 wall / CPU milliseconds per call and setting, and the ratio default / ours.
+    """
+    calls = {
+        "first_page": lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50),
+        "first_search_page": lambda: st.page(QAFilter(text="slipped"), limit=50),
+        "edit": Editor(st, ids[: reps + 1]),
+    }
+    settings = {"default": (2048, 0.001), "ours": (0, 0.0)}  # index_scan_max_count, index_scan_percentage
+    wall: dict[tuple[str, str], list[float]] = {}
+    cpu: dict[tuple[str, str], list[float]] = {}
+    for _ in range(reps):
+        for setting, (count, share) in settings.items():
+            with st.cursor() as cur:
+                cur.execute(f"SET GLOBAL index_scan_max_count = {count}")
+                cur.execute(f"SET GLOBAL index_scan_percentage = {share}")
+            for name, call in calls.items():
+                w, c = timed_cpu(call, 1)
+                wall.setdefault((name, setting), []).extend(w)
+                cpu.setdefault((name, setting), []).extend(c)
+    out: dict[str, float] = {}
+    for name in calls:
+        for setting in settings:
+            out[f"{name}_{setting}_p50_ms"] = round(pct(wall[name, setting], 0.5), 2)
+            out[f"{name}_{setting}_cpu_p50_ms"] = round(pct(cpu[name, setting], 0.5), 2)
+        out[f"{name}_ratio"] = round(pct(wall[name, "default"], 0.5) / pct(wall[name, "ours"], 0.5), 2)
+        out[f"{name}_cpu_ratio"] = round(pct(cpu[name, "default"], 0.5) / max(pct(cpu[name, "ours"], 0.5), 1e-3), 2)
+    return out
+
+
 def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) -> dict[str, float]:
     """Build, ingest and measure one store size; prints JSON lines and returns the headline figures."""
     root = workdir / f"store-{rows}"
@@ -232,6 +264,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         first_search, first_search_cpu = timed_cpu(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
         # Edits cycle over pairs: the first round creates their current_label rows, later ones update them.
         edits, edits_cpu = timed_cpu(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
+        index_variant = compare_index_scans(st, all_ids, max(10, reps // 2))
+        emit(bench="store", rows=rows, step="variant_index_scans", **index_variant)
         stats_ms = timed(st.stats, 3)
         figures = {
             "ingest_rows_per_s": round(rows_per_s),

@@ -11,7 +11,7 @@ from typing import Any
 import duckdb
 
 from explorer.commands.errors import fail
-from store import Store, StoreError, StoreNotFoundError, default_store_path
+from store import Store, StoreNotFoundError, default_store_path
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -61,12 +61,9 @@ def cmd_ingest(args: argparse.Namespace) -> int:
     """``failatlas ingest ROOT [--store PATH]``: 0 when every shard ingested or was already in, else 1."""
     if not args.root.is_dir():
         return fail(f"dataset folder {args.root} does not exist")
-    try:
-        with Store.open(_store_path(args), root=args.root) as st:
-            report = st.ingest(progress=not args.no_progress and sys.stderr.isatty())
-            totals = st.info()
-    except StoreError as exc:
-        return fail(str(exc))
+    with Store.open(_store_path(args), root=args.root) as st:  # a StoreError is printed by explorer.cli.main
+        report = st.ingest(progress=not args.no_progress and sys.stderr.isatty())
+        totals = st.info()
     for failure in report.failed:
         print(f"failatlas: shard failed: {failure.error}", file=sys.stderr)
     if args.json:
@@ -78,11 +75,8 @@ def cmd_ingest(args: argparse.Namespace) -> int:
 
 def cmd_stats(args: argparse.Namespace) -> int:
     """``failatlas stats ROOT [--json]``."""
-    try:
-        with _open_existing(args) as st:
-            stats = st.stats()
-    except StoreError as exc:
-        return fail(str(exc))
+    with _open_existing(args) as st:
+        stats = st.stats()
     if args.json:
         print(json.dumps(stats, default=_json_default))
         return 0
@@ -101,10 +95,8 @@ def cmd_sql(args: argparse.Namespace) -> int:
     try:
         with _open_existing(args) as st:
             result = st.sql(args.query)
-    except StoreError as exc:
-        return fail(str(exc))
-    except duckdb.Error as exc:
-        return fail(f"query failed: {exc}")
+    except duckdb.Error as exc:  # the query itself failed (syntax, unknown table): the user's input
+        return fail(f"query failed: {' '.join(str(exc).split())}")
     if args.json:
         print(json.dumps(result.dicts(), default=_json_default))
         return 0
