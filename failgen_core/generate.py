@@ -306,10 +306,14 @@ def _keep_episode(
 
     t0 = time.perf_counter()
     root = options.root
-    frames, calib = rollout.render(_renderer(options.image_size, options.renderer), tuple(options.cameras))
+    from failgen_core.scene_record import CalibrationLog, record_episode_scene
+
+    calib_log = CalibrationLog(_renderer(options.image_size, options.renderer))
+    frames, calib = rollout.render(calib_log, tuple(options.cameras))
     rollout.release()
     image_dir = root / "images" / task.name / episode_id
     image_dir.mkdir(parents=True, exist_ok=True)
+    record_episode_scene(image_dir, rollout, calib_log.per_camera)  # scene.json: geometry, frames, calibrations
     for cam in options.cameras:
         for f, image in enumerate(frames[cam]):
             save_grid_png(image, image_dir / f"{cam}_{f}.png")

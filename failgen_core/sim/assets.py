@@ -271,3 +271,15 @@ def marker_urdf(color: tuple[float, ...], *, size_m: float = 0.07) -> tuple[str,
     text = f"""<?xml version="1.0"?>
 <robot name="marker">{_link("marker", body, 0.0, size_m)}</robot>"""
     return text, {"half": size_m / 2}
+
+
+# Fixture kind -> URDF builder (colour -> URDF text, named local points). World.add_fixture loads these;
+# failgen_core.scene_record rebuilds the same text to record each fixture's visual geometry.
+FIXTURE_BUILDERS = {
+    "drawer": drawer_urdf,
+    "lidbox": lidbox_urdf,
+    "button": button_urdf,
+    "tray": tray_urdf,
+    "plate": plate_urdf,
+    "marker": marker_urdf,
+}
