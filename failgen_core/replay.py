@@ -117,12 +117,47 @@ def _axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
     ])
 
 
+def joint_motions(joint_type: str, axis: Any, values: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) motions of a joint at ``values`` (vectorised :func:`joint_motion`; NaN gives identity)."""
+    values = np.nan_to_num(np.asarray(values, dtype=float), nan=0.0)
+    n = len(values)
+    out = np.tile(np.eye(4), (n, 1, 1))
+    ax = np.asarray(axis, dtype=float)
+    if joint_type not in ("prismatic", "revolute", "continuous") or not np.any(ax):
+        return out
+    ax = ax / np.linalg.norm(ax)
+    if joint_type == "prismatic":
+        out[:, :3, 3] = values[:, None] * ax[None, :]
+    elif joint_type in ("revolute", "continuous"):
+        x, y, z = ax
+        c, s = np.cos(values), np.sin(values)
+        t = 1 - c
+        out[:, 0, 0], out[:, 0, 1], out[:, 0, 2] = t * x * x + c, t * x * y - s * z, t * x * z + s * y
+        out[:, 1, 0], out[:, 1, 1], out[:, 1, 2] = t * x * y + s * z, t * y * y + c, t * y * z - s * x
+        out[:, 2, 0], out[:, 2, 1], out[:, 2, 2] = t * x * z - s * y, t * y * z + s * x, t * z * z + c
+    return out
+
+
+def quats_to_matrices(quats: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) rotations of (n, 4) quaternions (x, y, z, w)."""
+    q = np.asarray(quats, dtype=float)
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    out = np.empty((len(q), 3, 3))
+    out[:, 0, 0], out[:, 0, 1], out[:, 0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+    out[:, 1, 0], out[:, 1, 1], out[:, 1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+    out[:, 2, 0], out[:, 2, 1], out[:, 2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+    return out
+
+
 def joint_motion(joint_type: str, axis: Any, value: float) -> np.ndarray:
     """4x4 motion of a joint at ``value`` (m for prismatic, rad for revolute/continuous)."""
     out = np.eye(4)
     if value != value:  # NaN: not articulated
         return out
     ax = np.asarray(axis, dtype=float)
+    if not np.any(ax):
+        return out
     if joint_type == "prismatic":
         out[:3, 3] = ax / np.linalg.norm(ax) * value
     elif joint_type in ("revolute", "continuous"):
@@ -197,6 +232,21 @@ class BodyTrack:
                 continue
             value = float(self.joint[i]) if j.type != "fixed" else float("nan")
             poses[link.name] = poses[j.parent] @ np.array(j.parent_from_joint) @ joint_motion(j.type, j.axis, value)
+        return poses
+
+    def link_poses_all(self) -> dict[str, np.ndarray]:
+        """(n, 4, 4) ``world_from_link`` of every link at every step (vectorised :meth:`link_poses`)."""
+        base = np.tile(np.eye(4), (len(self.positions), 1, 1))
+        base[:, :3, :3] = quats_to_matrices(self.quats)
+        base[:, :3, 3] = self.positions
+        poses = {self.links[0].name: base}
+        for link in self.links[1:]:
+            j = link.joint
+            if j is None:
+                poses[link.name] = base
+                continue
+            values = self.joint if j.type != "fixed" else np.full(len(base), np.nan)
+            poses[link.name] = poses[j.parent] @ np.array(j.parent_from_joint) @ joint_motions(j.type, j.axis, values)
         return poses
 
 
@@ -297,6 +347,22 @@ class RobotModel:
             if joint["mimic"] is not None:
                 value = values.get(joint["mimic"], 0.0)
             poses[link] = poses[joint["parent"]] @ joint["origin"] @ joint_motion(joint["type"], joint["axis"], value)
+        return poses
+
+    def link_poses_batch(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """(n, 4, 4) ``world_from_link`` of every link for (n, 9) joint positions (vectorised)."""
+        q = np.asarray(q, dtype=float).reshape(-1, len(self.joint_names))
+        index = {name: i for i, name in enumerate(self.joint_names)}
+        tree = self._tree
+        poses: dict[str, np.ndarray] = {}
+        for link in tree["order"]:
+            joint = tree["joint_of"].get(link)
+            if joint is None:
+                poses[link] = np.tile(np.eye(4), (len(q), 1, 1))
+                continue
+            name = joint["mimic"] or joint["name"]
+            values = q[:, index[name]] if name in index else np.zeros(len(q))
+            poses[link] = poses[joint["parent"]] @ joint["origin"] @ joint_motions(joint["type"], joint["axis"], values)
         return poses
 
     def filename_handler(self, fname: str) -> str:

@@ -242,3 +242,16 @@ def test_fixture_link_poses_match_pybullet(world, task_name: str) -> None:  # no
             assert abs(body.joint[-1] - world.joint_position(body.name)) < 1e-5
     finally:
         rollout.release()
+
+
+def test_vectorised_poses_equal_per_step_poses(dataset: Path) -> None:
+    ep = next(e for e in episodes(dataset) if e["task"] == "open_drawer")
+    replay = read_episode(dataset, ep["episode_id"])
+    batch = replay.robot.link_poses_batch(replay.q)
+    bodies = {b.name: b.link_poses_all() for b in replay.bodies}
+    for i in (0, replay.num_steps // 2, replay.num_steps - 1):
+        single = replay.robot.link_poses(replay.q[i])
+        assert all(np.allclose(batch[name][i], single[name], atol=1e-9) for name in single)
+        for body in replay.bodies:
+            one = body.link_poses(i)
+            assert all(np.allclose(bodies[body.name][name][i], one[name], atol=1e-9) for name in one)
