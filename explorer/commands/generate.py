@@ -29,6 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--shard-index", type=int, default=0, help="this array job's index (0-based)")
     p.add_argument("--num-shards", type=int, default=1, help="number of array jobs sharing the plan")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--rerun", type=Path, default=None, metavar="DIR",
+                   help="also write a Rerun recording per kept episode to DIR/<task>/<episode_id>.rrd")
     p.set_defaults(func=cmd_generate)
 
     s = sub.add_parser("sweep", help="try every failure type at every keyframe and report break rates")
@@ -86,7 +88,15 @@ def cmd_generate(args: argparse.Namespace) -> int:
     )
     bar = tqdm(desc="generate", unit="shard", file=sys.stderr, disable=True if args.json else None)
 
+    recorder = None
+    if args.rerun is not None:
+        from explorer.rerun_log import ShardRecorder
+
+        recorder = ShardRecorder(options.root, args.rerun.resolve())
+
     def progress(result, run) -> None:  # noqa: ANN001
+        if recorder is not None and result is not None and not result.skipped:
+            recorder.record_shard(result.shard_id)  # never raises: problems are printed
         if bar.total is None:
             bar.total = run.shards_planned - run.shards_skipped
         bar.update(1)
@@ -111,6 +121,8 @@ def cmd_generate(args: argparse.Namespace) -> int:
                           "seconds": round(run.seconds, 2), "failed_shards": run.failed_shards}, indent=2))
     for line in run.failed_shards:
         print(f"failed shard {line}", file=sys.stderr)
+    if recorder is not None:
+        print(f"rerun: {recorder.written} recordings in {args.rerun} ({recorder.failed} failed)", file=sys.stderr)
     print(run.line(), file=sys.stderr if args.json else sys.stdout)
     return 1 if run.shards_failed else 0
 
