@@ -390,19 +390,35 @@ def save_episode(
     return path
 
 
+class ViewerUnreachableError(RuntimeError):
+    """A live viewer did not take the recording in time."""
+
+
 def stream_episode(
     episode: EpisodeReplay, *, spawn: bool = False, connect_url: str | None = None,
     nominal: EpisodeReplay | None = None, extras: EpisodeExtras | None = None, options: RerunOptions | None = None,
+    timeout_s: float = 30.0,
 ) -> None:
-    """Send one episode to a live viewer: a spawned one, or one listening at ``connect_url``."""
+    """Send one episode to a live viewer: a spawned one, or one listening at ``connect_url``.
+
+    Raises:
+        ViewerUnreachableError: the data was not delivered within ``timeout_s``.
+    """
     rec = new_recording(episode)
     blueprint = episode_blueprint(episode)
-    if spawn:
-        rec.spawn(default_blueprint=blueprint)
-    else:
-        rec.connect_grpc(connect_url, default_blueprint=blueprint)
-    log_episode(rec, episode, nominal=nominal, extras=extras, options=options)
-    rec.flush()
+    where = "the spawned viewer" if spawn else (connect_url or "the default viewer address")
+    try:
+        if spawn:
+            rec.spawn(default_blueprint=blueprint)
+        else:
+            rec.connect_grpc(connect_url, default_blueprint=blueprint)
+        log_episode(rec, episode, nominal=nominal, extras=extras, options=options)
+        rec.flush(timeout_sec=timeout_s)
+    except RerunUnavailableError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the SDK raises plain exceptions on sink failures
+        raise ViewerUnreachableError(f"could not send episode {episode.episode_id} to {where} within "
+                                     f"{timeout_s:g} s ({type(exc).__name__}: {exc})") from None
 
 
 def read_with_nominal(root: Path, episode_id: str, *, shard_id: str | None = None) -> tuple[EpisodeReplay, EpisodeReplay | None]:
@@ -473,6 +489,6 @@ class ShardRecorder:
 
 __all__ = [
     "CuratedQA", "EpisodeExtras", "INSTALL_HINT", "PredictionText", "RerunOptions", "RerunUnavailableError",
-    "ShardRecorder", "episode_blueprint", "import_rerun", "log_episode", "read_with_nominal", "save_episode",
+    "ShardRecorder", "ViewerUnreachableError", "episode_blueprint", "import_rerun", "log_episode", "read_with_nominal", "save_episode",
     "stream_episode", "try_save_episode",
 ]

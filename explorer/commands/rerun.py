@@ -26,6 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="store for curated labels, predictions and --where (default: ROOT/store.duckdb if present)")
     p.add_argument("--no-store", action="store_true", help="use the dataset folder only (generated labels)")
     p.add_argument("--limit", type=int, default=200, help="at most this many episodes for --where (default 200)")
+    p.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for a live viewer (default 30)")
     p.add_argument("--jpeg-quality", type=int, default=80, help="JPEG quality of camera images (default 80)")
     p.add_argument("--robot-meshes", default="collision", choices=("collision", "visual", "none"),
                    help="Panda meshes: collision (0.4 MB, default), visual (9 MB) or none")
@@ -105,7 +106,7 @@ def cmd_rerun(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace, store: Any, options: Any) -> int:
     import duckdb
 
-    from explorer.rerun_log import read_with_nominal, save_episode, stream_episode
+    from explorer.rerun_log import ViewerUnreachableError, read_with_nominal, save_episode, stream_episode
     from failgen_core.replay import ReplayError
 
     try:
@@ -128,8 +129,11 @@ def _run(args: argparse.Namespace, store: Any, options: Any) -> int:
             return fail(str(exc))
         extras = _extras(store, episode) if store is not None else None
         if out is None:
-            stream_episode(episode, spawn=args.spawn, connect_url=args.connect, nominal=nominal, extras=extras,
-                           options=options)
+            try:
+                stream_episode(episode, spawn=args.spawn, connect_url=args.connect, nominal=nominal, extras=extras,
+                               options=options, timeout_s=args.timeout)
+            except ViewerUnreachableError as exc:
+                return fail(str(exc))
             print(f"sent {episode_id} ({episode.task}, {episode.failure_type})")
             written += 1
             continue
