@@ -197,3 +197,26 @@ def test_logging_never_raises_into_its_caller(generated: tuple[Path, Path], tmp_
     recorder.record_shard(sorted(p.name for p in (root / "shards").iterdir())[0])
     recorder.record_shard("no-such-shard")
     assert recorder.written == 0 and recorder.failed >= 2
+
+
+def test_connect_streams_to_a_listening_viewer(generated: tuple[Path, Path]) -> None:
+    import socket
+
+    root, _ = generated
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen(
+        [sys.executable, "-c", "import rerun as rr, sys, time; rec = rr.RecordingStream('viewer'); "
+         f"print(rec.serve_grpc(grpc_port={port}), flush=True); time.sleep(120)"],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        url = server.stdout.readline().strip()
+        assert url.endswith(f":{port}/proxy")
+        eid = episodes(root)[0]["episode_id"]
+        proc = failatlas("rerun", str(root), "--episode", eid, "--connect", url, "--no-store", "--timeout", "30")
+        assert proc.returncode == 0, proc.stderr
+        assert f"sent {eid}" in proc.stdout
+    finally:
+        server.kill()
+        server.wait()
