@@ -220,3 +220,16 @@ def test_connect_streams_to_a_listening_viewer(generated: tuple[Path, Path]) -> 
     finally:
         server.kill()
         server.wait()
+
+
+def test_generation_recorder_without_rerun_only_warns(generated: tuple[Path, Path], tmp_path: Path,
+                                                      monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    from explorer.rerun_log import ShardRecorder
+
+    root, _ = generated
+    monkeypatch.setitem(sys.modules, "rerun", None)
+    recorder = ShardRecorder(root, tmp_path / "rrd")
+    recorder.record_shard(sorted(p.name for p in (root / "shards").iterdir())[0])
+    assert not recorder.available and recorder.written == 0 and not (tmp_path / "rrd").exists()
+    assert "pip install 'failatlas[rerun]'" in capsys.readouterr().err
