@@ -82,7 +82,7 @@ def test_body_poses_equal_objects_parquet_and_interpolate_between(dataset: Path)
         rows = shard_rows(dataset, ep["episode_id"], "objects.parquet")
         scene = json.loads(ep["scene"])
         names = {r["object"] for r in rows}
-        assert {b.name for b in replay.bodies} == names == {n for n in scene if n != "press_steps"}
+        assert {b.name for b in replay.bodies} == names == {n for n, v in scene.items() if isinstance(v, dict) and "kind" in v}
         for body in replay.bodies:
             mine = sorted((r for r in rows if r["object"] == body.name), key=lambda r: r["step"])
             for r in mine:
