@@ -72,7 +72,10 @@ def _extras(store: Any, episode: Any) -> Any:
 
 def _targets(args: argparse.Namespace, store: Any) -> list[tuple[str, str | None]]:
     if args.episode:
-        return [(e, None) for e in args.episode]
+        if store is None:
+            return [(e, None) for e in args.episode]
+        found = [(e, store.episode(e)) for e in args.episode]  # the store knows the shard: no folder scan
+        return [(e, row.get("shard_id") if row else None) for e, row in found]
     result = store.sql(f"SELECT episode_id, shard_id FROM episode WHERE ({args.where}) ORDER BY episode_id "
                        f"LIMIT {int(args.limit)}")
     return [(row[0], row[1]) for row in result.rows]

@@ -233,3 +233,14 @@ def test_generation_recorder_without_rerun_only_warns(generated: tuple[Path, Pat
     recorder.record_shard(sorted(p.name for p in (root / "shards").iterdir())[0])
     assert not recorder.available and recorder.written == 0 and not (tmp_path / "rrd").exists()
     assert "pip install 'failatlas[rerun]'" in capsys.readouterr().err
+
+
+def test_example_05_replays_and_writes_a_recording(tmp_path: Path) -> None:
+    script = Path(__file__).resolve().parents[2] / "examples" / "05_replay_and_rerun.py"
+    assert script.read_text().lstrip().startswith('"""')
+    proc = subprocess.run([sys.executable, str(script), "--out", str(tmp_path / "ds"), "--image-size", "32"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "(perturbed)" in proc.stdout and "leaves the nominal path at step" in proc.stdout
+    recs, rows = read_rrd(tmp_path / "ds" / "episode.rrd")
+    assert len(recs) == 1 and "/world/bodies/drawer/drawer" in rows
