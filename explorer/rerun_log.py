@@ -77,6 +77,7 @@ class PredictionText:
     text: str
     label: str | None
     correct: bool | None
+    scores: dict[str, float | None] = field(default_factory=dict)  # metric -> value, when scored
 
 
 @dataclass(frozen=True)
@@ -292,7 +293,8 @@ def _qa_texts(episode: EpisodeReplay, k: int, extras: EpisodeExtras) -> dict[str
         lines = []
         for p in preds:
             verdict = "" if p.correct is None else (" (correct)" if p.correct else " (wrong)")
-            lines.append(f"[{p.run}] {p.label or '?'}{verdict}: {p.text}")
+            scored = ", ".join(f"{m} {v:.3f}" for m, v in sorted(p.scores.items()) if v is not None)
+            lines.append(f"[{p.run}] {p.label or '?'}{verdict}: {p.text}" + (f"\n  scores: {scored}" if scored else ""))
         texts["qa/predictions"] = "\n\n".join(lines)
     else:
         texts["qa/predictions"] = "no predictions"

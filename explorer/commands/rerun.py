@@ -63,8 +63,11 @@ def _extras(store: Any, episode: Any) -> Any:
                 label=row["label"], explanation=row["explanation"], failure_type=row["failure_type"],
                 review_status=row["review_status"], updated_by=row.get("updated_by"),
                 updated_at=str(row["updated_at"]) if row.get("updated_at") is not None else None)
+        # With the evaluation tables, qa_predictions adds each run's scores; else plain predictions.
+        rows = store.qa_predictions(item.qa_id) if hasattr(store, "qa_predictions") else store.predictions(item.qa_id)
         preds = [PredictionText(run=p.get("run_name") or p["run_id"], text=p.get("text") or "",
-                                label=p.get("label"), correct=p.get("correct")) for p in store.predictions(item.qa_id)]
+                                label=p.get("label"), correct=p.get("correct"), scores=dict(p.get("scores") or {}))
+                 for p in rows]
         if preds:
             predictions[item.subtask] = preds
     return EpisodeExtras(curated=curated, predictions=predictions)

@@ -155,6 +155,10 @@ def test_curated_explanation_replaces_the_generated_one(generated: tuple[Path, P
         assert st.ingest().ok
         state = get_label(st, target.qa_id)
         edit(st, target.qa_id, author="tester", base_revision=state.revision, explanation=new_text)
+        with st.transaction() as cur:
+            cur.execute("INSERT INTO prediction_run (run_id, name, model, created_at) VALUES ('r1', 'cnn', 'tiny', now())")
+            cur.execute("INSERT INTO prediction (run_id, qa_id, text, label, correct) VALUES "
+                        "('r1', ?, 'Yes, the drawer opened.', 'yes', false)", [target.qa_id])
     out = tmp_path / "one.rrd"
     proc = failatlas("rerun", str(root), "--episode", ep["episode_id"], "--out", str(out))
     assert proc.returncode == 0, proc.stderr
@@ -164,6 +168,8 @@ def test_curated_explanation_replaces_the_generated_one(generated: tuple[Path, P
     assert new_text in curated[target.subtask] and "corrected by tester" in curated[target.subtask]
     assert target.explanation not in curated[target.subtask]
     assert target.explanation in truth[target.subtask]  # the generated text stays visible as such
+    predictions = {r["subtask"]: r["TextDocument:text"][0] for r in rows["/qa/predictions"]}
+    assert predictions[target.subtask].startswith("[cnn] yes (wrong): Yes, the drawer opened.")
     # --where goes through the store: several episodes, one recording each in a folder.
     folder = tmp_path / "many"
     proc = failatlas("rerun", str(root), "--where", "failure_type <> 'none'", "--out", str(folder))
