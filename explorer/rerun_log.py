@@ -12,7 +12,8 @@ One recording per episode (``application_id="failatlas"``, ``recording_id`` = th
   ``world/nominal/ee_path``: the nominal episode's path as a faint ghost and where the two diverge.
 - ``world/keyframes/k<k>``: keyframe targets (perturbed ones red, labelled with type and
   parameters, the nominal target beside them).
-- ``world/cameras/<camera>``: each camera's pose and pinhole, with its JPEG image at every frame.
+- ``world/cameras/<camera>``: each camera's pose at every frame; ``.../image``: its pinhole and its JPEG
+  image at every frame.
 - ``grid``: the QA grid of each sub-task; ``qa/question``, ``qa/ground_truth``, ``qa/curated``,
   ``qa/predictions``: text documents per sub-task; ``episode``: the episode's metadata.
 - ``scalars/...``: gripper opening and command, joint positions, the held body when recorded.
@@ -262,16 +263,17 @@ def _log_keyframes(rec: Any, rr: Any, episode: EpisodeReplay) -> None:
 
 def _log_cameras(rec: Any, rr: Any, episode: EpisodeReplay, options: RerunOptions) -> None:
     for name, cam in episode.cameras.items():
-        entity = f"world/cameras/{name}"
-        rec.log(entity, rr.Pinhole(image_from_camera=cam.intrinsics, resolution=[cam.width, cam.height],
-                                   camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.12), static=True)
+        entity = f"world/cameras/{name}"  # its pose (world_from_camera) per frame; the pinhole and image below
+        rec.log(f"{entity}/image", rr.Pinhole(image_from_camera=cam.intrinsics, resolution=[cam.width, cam.height],
+                                              camera_xyz=rr.ViewCoordinates.RDF, image_plane_distance=0.12),
+                static=True)
         for f, row in enumerate(episode.frame_rows):
             _set_step(rec, episode, row)
             pose = cam.at_frame(f)
             rec.log(entity, rr.Transform3D(translation=pose[:3, 3], quaternion=_quat(pose[:3, :3])))
             path = episode.images.get((name, f))
             if path is not None:
-                rec.log(entity, _jpeg(rr, path, options.jpeg_quality))
+                rec.log(f"{entity}/image", _jpeg(rr, path, options.jpeg_quality))
     rec.reset_time()
 
 
@@ -353,7 +355,7 @@ def episode_blueprint(episode: EpisodeReplay) -> Any:
     """The layout: 3D scene and scalars left; cameras, grid and texts right; the step timeline."""
     import rerun.blueprint as rrb
 
-    cameras = [rrb.Spatial2DView(origin=f"/world/cameras/{c}", name=c) for c in episode.cameras]
+    cameras = [rrb.Spatial2DView(origin=f"/world/cameras/{c}/image", name=c) for c in episode.cameras]
     texts = rrb.Tabs(*[rrb.TextDocumentView(origin=f"/{e}", name=e.split("/")[-1])
                        for e in ("qa/question", "qa/ground_truth", "qa/curated", "qa/predictions", "episode")])
     return rrb.Blueprint(

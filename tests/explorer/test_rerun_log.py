@@ -89,8 +89,12 @@ def test_recording_content_matches_the_dataset(generated: tuple[Path, Path]) -> 
     from PIL import Image
 
     for cam in ("front", "overhead", "wrist"):
-        entity = rows[f"/world/cameras/{cam}"]
+        entity = rows[f"/world/cameras/{cam}/image"]
         images = [r for r in entity if r.get("EncodedImage:blob") is not None]
+        poses = [r for r in rows[f"/world/cameras/{cam}"] if r.get("Transform3D:translation") is not None]
+        assert sorted(r["step"] for r in poses) == list(replay.frame_steps)
+        assert np.allclose(sorted(poses, key=lambda r: r["step"])[-1]["Transform3D:translation"][0],
+                           replay.cameras[cam].at_frame(replay.num_frames - 1)[:3, 3], atol=1e-6)
         assert sorted(r["step"] for r in images) == list(replay.frame_steps)
         assert all(r["EncodedImage:media_type"] == ["image/jpeg"] for r in images)
         with Image.open(io.BytesIO(bytes(images[0]["EncodedImage:blob"][0]))) as im:
