@@ -121,6 +121,9 @@ def _run(args: argparse.Namespace, store: Any, options: Any) -> int:
         return fail(f"--where: {exc}")
     if not targets:
         return fail(f"no episode matches --where {args.where!r}")
+    if args.where is not None and len(targets) == args.limit:
+        print(f"failatlas: warning: writing the first {args.limit} matching episodes; raise --limit for more",
+              file=sys.stderr)
     out: Path | None = args.out
     folder = out is not None and (len(targets) > 1 or out.suffix != ".rrd" or out.is_dir())
     if out is not None and len(targets) > 1 and out.suffix == ".rrd" and not out.is_dir():

@@ -188,6 +188,14 @@ def test_urdf_paths_and_joint_names_for_the_ui(dataset: Path) -> None:
     text = robot.urdf_path.read_text()
     meshes = re.findall(r'filename="([^"]+)"', text)
     assert len(meshes) >= 20 and all(Path(robot.filename_handler(m)).exists() for m in meshes)
+    # yourdfpy's actuated joints (ViserUrdf's update_cfg order): movable, not mimicking, in file order.
+    import xml.etree.ElementTree as ET
+
+    joints = ET.parse(robot.urdf_path).getroot().findall("joint")
+    actuated = [j.get("name") for j in joints if j.get("type") != "fixed" and j.find("mimic") is None]
+    assert tuple(actuated) == ACTUATED_JOINT_NAMES
+    movable = [j.get("name") for j in joints if j.get("type") != "fixed"]
+    assert tuple(movable) == robot.joint_names
     visual = robot.mesh_files(kind="visual")
     assert {"panda_link1", "panda_hand", "panda_leftfinger"} <= set(visual)
 
