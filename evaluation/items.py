@@ -8,16 +8,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-from store import QAFilter, Store
+from failgen_core.errors import FailAtlasError
+from store import Store
 
 __all__ = ["EvalItem", "EvaluationError", "SplitPart", "load_items", "parse_split_part"]
 
 PARTS = ("train", "val", "test")
 
 
-class EvaluationError(ValueError):
+class EvaluationError(FailAtlasError, ValueError):
     """Bad evaluation input (unknown split or run, a malformed predictions file, bad settings)."""
 
 
@@ -77,57 +77,49 @@ def _known_split(store: Store, name: str) -> bool:
     return bool(store.sql("SELECT count(*) FROM split_assignment WHERE name = ?", [name]).rows[0][0])
 
 
-def load_items(store: Store, split: SplitPart | None = None, *, page_size: int = 5000) -> list[EvalItem]:
+def load_items(store: Store, split: SplitPart | None = None) -> list[EvalItem]:
     """All QA items of a split part (or of the whole store), ordered by qa_id, rejected ones left out.
+
+    Reads :meth:`store.Store.items` (the one definition of effective labels) and adds what scoring
+    needs: whether the item is the episode's failed sub-task (its answer names the failure type).
 
     Args:
         store: an open store.
         split: the split and part; None for every QA pair.
-        page_size: rows per keyset page.
 
     Raises:
         EvaluationError: the split does not exist.
     """
     if split is not None and not _known_split(store, split.name):
         raise EvaluationError(f"unknown split {split.name!r}; create it with `failatlas split`")
-    flt = QAFilter(
-        split=split.name if split else None,
-        split_part=split.part if split else None,
-        review_status=("unreviewed", "accepted", "corrected"),
-    )
-    rows: list[dict[str, Any]] = []
-    after: str | None = None
-    while True:
-        page = store.page(flt, after_qa_id=after, limit=page_size)
-        rows.extend(page.rows)
-        if page.next_after is None:
-            break
-        after = page.next_after
+    rows = list(store.items(split=split.name if split else None, part=split.part if split else None))
     failed = _failed_subtasks(store)
     # The first "no" of each episode, for episodes whose failed sub-task is not recorded.
     first_no: dict[str, int] = {}
     for r in rows:
-        if r["label"] == "no":
-            first_no[r["episode_id"]] = min(first_no.get(r["episode_id"], 1 << 30), int(r["subtask"]))
+        if r.label == "no":
+            first_no[r.episode_id] = min(first_no.get(r.episode_id, 1 << 30), r.subtask)
     items = []
     for r in rows:
-        fs = failed.get(r["episode_id"])
+        if r.image_path is None:
+            raise EvaluationError(f"QA {r.qa_id}: grid path {r.grid_path!r} escapes the dataset root {store.root}")
+        fs = failed.get(r.episode_id)
         if fs is None:
-            fs = first_no.get(r["episode_id"])
+            fs = first_no.get(r.episode_id)
         items.append(
             EvalItem(
-                qa_id=r["qa_id"],
-                episode_id=r["episode_id"],
-                task=r["task"],
-                subtask=int(r["subtask"]),
-                question=r["question"],
-                label=r["label"],
-                failure_type=r["failure_type"] or "none",
-                explanation=r["explanation"] or "",
-                image_path=store.resolve_path(r["grid_path"]),
-                camera_order=tuple(c for c in (r.get("camera_order") or "").split(",") if c),
-                split_part=r.get("split_part"),
-                names_failure=r["label"] == "no" and fs is not None and int(r["subtask"]) == fs,
+                qa_id=r.qa_id,
+                episode_id=r.episode_id,
+                task=r.task,
+                subtask=int(r.subtask),
+                question=r.question,
+                label=r.label,
+                failure_type=r.failure_type or "none",
+                explanation=r.explanation or "",
+                image_path=r.image_path,
+                camera_order=tuple(c for c in (r.camera_order or "").split(",") if c),
+                split_part=r.part,
+                names_failure=r.label == "no" and fs is not None and r.subtask == fs,
             )
         )
     return items

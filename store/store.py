@@ -14,26 +14,35 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import duckdb
+import pyarrow as pa
 
+from store import items as _items
 from store import predictions as pred_store
 from store import queries
+from store.console import check_query
 from store.detail import EpisodeDetail, build_detail
-from store.errors import ReadOnlyQueryError, StoreError, StoreNotFoundError
+from store.errors import StoreError, StoreNotFoundError
 from store.ingest import RECLUSTER_MIN_ROWS, IngestReport, ingest
 from store.lock import OwnerLock
 from store.paths import resolve_inside
 from store.queries import Page, QAFilter
 from store.schema import SCHEMA_VERSION, current_version, migrate
 
+if TYPE_CHECKING:
+    import pandas as pd
+
 STORE_FILENAME = "store.duckdb"
 
 # Extensions are never downloaded: parquet, json and icu are built in (PITFALLS.md, DuckDB).
-CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False}
-
-READ_ONLY_STATEMENTS = (duckdb.StatementType.SELECT, duckdb.StatementType.EXPLAIN)
+# Python variables are never scanned by name (a console query "FROM secrets" must not read one).
+# Index scans are off: the optimizer otherwise probes current_label's primary-key index for the
+# key range of every joined page window, which made a first page 1.6x slower (benchmarks/store.py);
+# the tables it would help are small or clustered by qa_id, whose zonemaps prune row groups.
+CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False,
+                  "python_enable_replacements": False, "index_scan_max_count": 0, "index_scan_percentage": 0.0}
 
 # The store file is attached under this name and made every cursor's default database.
 DATABASE_ALIAS = "store"
@@ -90,6 +99,7 @@ class Store:
         self.path = path
         self._root = root
         self.migrated_from = migrated_from  # schema version found on open (0 for a new store)
+        self._qa_rows: int | None = None  # cached count of qa rows (sizes page windows); reset by ingest
 
     # ----------------------------------------------------------------- lifecycle
 
@@ -261,7 +271,11 @@ class Store:
 
     def ingest(self, *, progress: bool = False, recluster_min_rows: int = RECLUSTER_MIN_ROWS) -> IngestReport:
         """Ingest the new shards under ``root/shards`` (see :func:`store.ingest.ingest`)."""
-        return ingest(self, progress=progress, recluster_min_rows=recluster_min_rows)
+        self._qa_rows = None
+        try:
+            return ingest(self, progress=progress, recluster_min_rows=recluster_min_rows)
+        finally:
+            self._qa_rows = None
 
     # ----------------------------------------------------------------- queries
 
@@ -279,7 +293,14 @@ class Store:
             when the filter names a split or a prediction run) and the next cursor.
         """
         with self.cursor() as cur:
-            return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit)
+            return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit,
+                                total_rows=self._qa_count(cur))
+
+    def _qa_count(self, cur: duckdb.DuckDBPyConnection) -> int:
+        """Rows of qa, cached between ingests (only sizes page windows: a stale value costs speed only)."""
+        if self._qa_rows is None:
+            self._qa_rows = int(cur.execute("SELECT count(*) FROM qa").fetchall()[0][0])
+        return self._qa_rows
 
     def facets(self, filter: QAFilter | None = None) -> dict[str, Any]:
         """Counts per task, failure type, mode, keyframe, label, review status, split part, correctness.
@@ -294,7 +315,7 @@ class Store:
         with self.cursor() as cur:
             rows = queries.fetch_dicts(
                 cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q {queries.EFFECTIVE_JOIN} "
                 "WHERE q.qa_id = ?",
                 [qa_id],
             )
@@ -318,9 +339,10 @@ class Store:
         """
         flt = (filter or QAFilter()).replace(review_status="unreviewed")
         with self.cursor() as cur:
-            found = queries.page(cur, flt, after_qa_id=after, limit=1)
+            total = self._qa_count(cur)
+            found = queries.page(cur, flt, after_qa_id=after, limit=1, total_rows=total)
             if not found.rows and after is not None:
-                found = queries.page(cur, flt, after_qa_id=None, limit=1)
+                found = queries.page(cur, flt, after_qa_id=None, limit=1, total_rows=total)
         return found.rows[0] if found.rows else None
 
     def episode(self, episode_id: str) -> dict[str, Any] | None:
@@ -342,7 +364,7 @@ class Store:
             keyframes = queries.fetch_dicts(cur, "SELECT * FROM keyframe WHERE episode_id = ? ORDER BY k", [episode_id])
             qa_rows = queries.fetch_dicts(
                 cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q {queries.EFFECTIVE_JOIN} "
                 "WHERE q.episode_id = ? ORDER BY q.subtask",
                 [episode_id],
             )
@@ -355,6 +377,40 @@ class Store:
             shard_rel=shard[0] if shard else None,
             resolve=self.resolve_path,
         )
+
+    def items(self, filter: QAFilter | None = None, *, split: str | None = None,
+              part: str | tuple[str, ...] | None = None, include_rejected: bool = False,
+              batch_size: int = 10_000) -> Iterator[_items.QAItem]:
+        """The curated QA pairs matching ``filter`` as :class:`store.items.QAItem` records, in qa_id order.
+
+        Args:
+            filter: a browse filter (None: every pair).
+            split: a split name (its latest version unless the filter names ``split_version``);
+                the items then carry ``split`` and ``part``.
+            part: ``"train"``, ``"val"`` or ``"test"`` (or several); needs ``split``.
+            include_rejected: keep rejected pairs (left out by default, as in exports).
+            batch_size: rows fetched per keyset batch (each under the store's lock).
+
+        Returns:
+            An iterator of items with effective values and an absolute ``image_path`` resolved
+            inside the dataset root (None when the stored path escapes it).
+
+        Raises:
+            StoreError: ``part`` without ``split``.
+        """
+        return _items.iter_items(self, filter, split=split, part=part, include_rejected=include_rejected,
+                                 batch_size=batch_size)
+
+    def items_to_arrow(self, filter: QAFilter | None = None, *, split: str | None = None,
+                       part: str | tuple[str, ...] | None = None, include_rejected: bool = False) -> pa.Table:
+        """The items of :meth:`items` as one Arrow table (:data:`store.items.ITEM_SCHEMA`, no image_path)."""
+        with self.cursor() as cur:
+            return _items.items_table(cur, filter, split=split, part=part, include_rejected=include_rejected)
+
+    def items_to_pandas(self, filter: QAFilter | None = None, *, split: str | None = None,
+                        part: str | tuple[str, ...] | None = None, include_rejected: bool = False) -> pd.DataFrame:
+        """The items of :meth:`items` as a pandas DataFrame (the QAItem fields as columns; needs pandas)."""
+        return _items.items_to_pandas(self, filter, split=split, part=part, include_rejected=include_rejected)
 
     def stats(self) -> dict[str, Any]:
         """Dataset statistics; what ``failatlas stats --json`` prints (see :func:`store.queries.stats`)."""
@@ -376,22 +432,19 @@ class Store:
             return queries.fetch_dicts(cur, "SELECT * FROM split ORDER BY name, version DESC")
 
     def sql(self, query: str, params: Sequence[Any] | None = None) -> SqlResult:
-        """Run one read-only statement (SELECT / WITH / FROM / DESCRIBE / SHOW / SUMMARIZE / EXPLAIN).
+        """Run one read-only statement (SELECT / WITH / FROM / DESCRIBE / SHOW / SUMMARIZE / EXPLAIN SELECT).
 
-        The statement type is checked with DuckDB's parser, and the query runs inside a READ ONLY
-        transaction that is rolled back, so nothing it does can persist.
+        The query is checked first (:func:`store.console.check_query`): it may read the store's
+        tables and views, and files inside :attr:`root` only; it cannot write anything, attach,
+        load, set or run other SQL text. It then runs inside a READ ONLY transaction that is
+        rolled back, so nothing it does can persist.
 
         Raises:
-            ReadOnlyQueryError: more than one statement, or one that is not a read.
+            ReadOnlyQueryError: more than one statement, or one that could write or read outside the root.
             duckdb.Error: the query itself failed.
         """
-        statements = duckdb.extract_statements(query)
-        if len(statements) != 1:
-            raise ReadOnlyQueryError(f"expected exactly one SQL statement, got {len(statements)}")
-        kind = statements[0].type
-        if kind not in READ_ONLY_STATEMENTS:
-            raise ReadOnlyQueryError(f"only read-only queries are allowed (SELECT, EXPLAIN, ...); got {kind.name}")
         with self.cursor() as cur:
+            check_query(cur, query, root=self.root)
             cur.execute("BEGIN TRANSACTION READ ONLY")
             try:
                 cur.execute(query, list(params or []))

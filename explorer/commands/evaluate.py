@@ -155,9 +155,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 def cmd_convert(args: argparse.Namespace) -> int:
     """Convert an original LLaVA checkpoint."""
-    from evaluation.llava_convert import convert_llava
-
     from evaluation.items import EvaluationError
+    from evaluation.llava_convert import convert_llava
 
     try:
         report = convert_llava(args.src, args.clip_dir, args.out)

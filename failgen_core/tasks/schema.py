@@ -16,6 +16,8 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from failgen_core.errors import FailAtlasError
+
 PI = math.pi
 
 # Named points a keyframe may use, per anchor kind (resolved in failgen_core.episode).
@@ -42,7 +44,7 @@ def _check_color(v: str | list[float]) -> str | list[float]:
     return v
 
 
-class TaskFileError(ValueError):
+class TaskFileError(FailAtlasError, ValueError):
     """A task (or failure) file that cannot be loaded; the message names file and key."""
 
 
@@ -242,8 +244,9 @@ def load_yaml_file(path: Path) -> Any:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
-        where = f" line {mark.line + 1}" if mark is not None else ""
-        raise TaskFileError(f"{path}:{where} invalid YAML: {exc}") from exc
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise TaskFileError(f"{path}: invalid YAML{where}: {problem}") from None
 
 
 def format_validation_error(path: Path, exc: ValidationError) -> str:
