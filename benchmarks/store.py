@@ -130,9 +130,10 @@ def add_curation(st: Store) -> None:
                SELECT 'main', 1, episode_id, CASE WHEN b < 70 THEN 'train' WHEN b < 85 THEN 'val' ELSE 'test' END
                FROM (SELECT episode_id, ('0x' || left(md5(task || ':' || seed), 8))::UBIGINT % 100 AS b FROM episode)"""
         )
-        cur.execute("INSERT INTO prediction_run VALUES ('bench', 'bench', 'synthetic', now()::TIMESTAMP, '{}')")
+        cur.execute("INSERT INTO prediction_run (run_id, name, model, created_at, settings) "
+                    "VALUES ('bench', 'bench', 'synthetic', now()::TIMESTAMP, '{}')")
         cur.execute(
-            """INSERT INTO prediction
+            """INSERT INTO prediction (run_id, qa_id, text, label, correct)
                SELECT 'bench', q.qa_id, 'Yes.', 'yes', q.label = 'yes'
                FROM qa q JOIN split_assignment sa ON sa.episode_id = q.episode_id AND sa.part = 'test'"""
         )

@@ -39,9 +39,9 @@ def curated(ingested: Store) -> Store:
             for i, ep in enumerate(episodes):
                 part = ("train", "val", "test")[(i + version) % 3]
                 cur.execute("INSERT INTO split_assignment VALUES ('main', ?, ?, ?)", [version, ep, part])
-        cur.execute("INSERT INTO prediction_run VALUES ('run1', 'first', 'llava', now()::TIMESTAMP, '{}')")
+        cur.execute("INSERT INTO prediction_run (run_id, name, model, created_at, settings) VALUES ('run1', 'first', 'llava', now()::TIMESTAMP, '{}')")
         for i, row in enumerate(qa[:100]):
-            cur.execute("INSERT INTO prediction VALUES ('run1', ?, 'Yes.', 'yes', ?)", [row["qa_id"], i % 3 != 0])
+            cur.execute("INSERT INTO prediction (run_id, qa_id, text, label, correct) VALUES ('run1', ?, 'Yes.', 'yes', ?)", [row["qa_id"], i % 3 != 0])
         for run, ids in ((1, qa[:5]), (2, qa[5:8])):
             for row in ids:
                 cur.execute("INSERT INTO finding VALUES (?, 'yes_after_failure', ?, 'msg', now()::TIMESTAMP)",
