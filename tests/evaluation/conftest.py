@@ -48,10 +48,8 @@ def write_grids(st: Store) -> int:
     return len(rows)
 
 
-@pytest.fixture
-def eval_store(tmp_path: Path) -> Iterator[Store]:
-    """An open store over 2 synthetic shards (48 episodes, 192 QA pairs), grids on disk, split 'ev'."""
-    root = tmp_path / "ds"
+def build_eval_root(root: Path) -> Path:
+    """Write, ingest and split a tiny dataset at ``root`` (2 shards, 48 episodes, 192 QA pairs); store closed."""
     write_synthetic_dataset_json(root)
     for i in range(2):
         write_synthetic_shard(root, f"shard-{i:03d}", n_episodes=24, seed=i)
@@ -59,4 +57,17 @@ def eval_store(tmp_path: Path) -> Iterator[Store]:
         assert st.ingest().ok
         write_grids(st)
         create_split(st, "ev", heldout_tasks=["pick_cube", "open_drawer"], val_percent=0)
+    return root
+
+
+@pytest.fixture
+def eval_root(tmp_path: Path) -> Path:
+    """A closed dataset folder with its store (see :func:`build_eval_root`)."""
+    return build_eval_root(tmp_path / "ds")
+
+
+@pytest.fixture
+def eval_store(eval_root: Path) -> Iterator[Store]:
+    """An open store over :func:`build_eval_root`'s dataset (split 'ev': train and test parts)."""
+    with Store.open(eval_root / "store.duckdb") as st:
         yield st
