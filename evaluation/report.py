@@ -47,6 +47,7 @@ def load_metrics(store: Store, run: str) -> MetricsTable:
         row = table.setdefault((r.scope_kind, r.scope_value),
                                {"scope_kind": r.scope_kind, "scope_value": r.scope_value, "n": 0})
         row[r.metric] = r.value
+        row[f"n_{r.metric}"] = r.n  # items with this score (failure_type_acc: failed sub-tasks only)
         if r.metric == "binary" or not row["n"]:
             row["n"] = r.n
         if r.metric not in present:
@@ -61,13 +62,28 @@ def _fmt(value: Any) -> str:
     return "-" if value is None else f"{value:.3f}"
 
 
+def _columns(table: MetricsTable) -> list[str]:
+    cols = list(table.metrics)
+    if "failure_type_acc" in cols:  # scored on the failed sub-tasks only: show how many
+        cols.insert(cols.index("failure_type_acc") + 1, "n_failure_type_acc")
+    return cols
+
+
+def _cell(row: dict[str, Any], column: str) -> str:
+    value = row.get(column)
+    if column.startswith("n_"):
+        return "0" if value is None else str(value)
+    return _fmt(value)
+
+
 def format_table(table: MetricsTable, kinds: tuple[str, ...] = ("overall", "failure_type", "task")) -> str:
     """A plain-text table of the chosen scopes."""
-    header = ["scope", "value", "n", *table.metrics]
+    cols = _columns(table)
+    header = ["scope", "value", "n", *cols]
     lines = [header]
     for kind in kinds:
         for r in table.scope(kind):
-            lines.append([kind, r["scope_value"], str(r["n"]), *(_fmt(r.get(m)) for m in table.metrics)])
+            lines.append([kind, r["scope_value"], str(r["n"]), *(_cell(r, c) for c in cols)])
     widths = [max(len(row[i]) for row in lines) for i in range(len(header))]
     return "\n".join("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in lines)
 
@@ -81,11 +97,12 @@ def _markdown(table: MetricsTable, info: dict[str, Any]) -> str:
         rows = table.scope(kind)
         if not rows:
             continue
-        out += ["", f"## {title}", "", "| " + " | ".join(["scope", "n", *table.metrics]) + " |",
-                "|" + "---|" * (2 + len(table.metrics))]
+        cols = _columns(table)
+        out += ["", f"## {title}", "", "| " + " | ".join(["scope", "n", *cols]) + " |", "|" + "---|" * (2 + len(cols))]
         for r in rows:
-            out.append("| " + " | ".join([r["scope_value"], str(r["n"]), *(_fmt(r.get(m)) for m in table.metrics)]) + " |")
-    out += ["", "Cosine similarity is lenient (a wrong verdict with similar words scores high): read it next to "
+            out.append("| " + " | ".join([r["scope_value"], str(r["n"]), *(_cell(r, c) for c in cols)]) + " |")
+    out += ["", "failure_type_acc is scored on the failed sub-tasks only (their answers name the failure type); "
+            "n_failure_type_acc counts them.", "", "Cosine similarity is lenient (a wrong verdict with similar words scores high): read it next to "
             "binary success."]
     return "\n".join(out) + "\n"
 

@@ -118,17 +118,22 @@ def items_frame(items: Sequence[EvalItem], scores: Mapping[str, Mapping[str, flo
 
 
 def aggregate(frame: Any, metrics: Sequence[str]) -> list[MetricRow]:
-    """Means (and counts of scored items) of each metric overall and per failure type, mode, task, split part."""
+    """Means (and counts of scored items) of each metric overall and per failure type, mode, task, split part.
+
+    A scope where no item has a score of the metric gets no row (so every stored value is a number).
+    """
     rows: list[MetricRow] = []
     for metric in metrics:
         if metric not in frame:
             continue
         col = frame[metric]
-        rows.append(MetricRow(metric, "overall", "all", None if col.count() == 0 else float(col.mean()),
-                              int(col.count())))
+        if col.count() == 0:
+            continue  # no item has this score (e.g. no failed sub-task in the set): no row
+        rows.append(MetricRow(metric, "overall", "all", float(col.mean()), int(col.count())))
         for kind in SCOPES[1:]:
             grouped = frame.groupby(kind)[metric]
+            counts = grouped.count()
             for value, mean in grouped.mean().items():
-                n = int(grouped.count()[value])
-                rows.append(MetricRow(metric, kind, str(value), None if n == 0 else float(mean), n))
+                if int(counts[value]):
+                    rows.append(MetricRow(metric, kind, str(value), float(mean), int(counts[value])))
     return rows

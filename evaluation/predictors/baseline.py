@@ -49,6 +49,7 @@ class BaselineSettings:
     lr: float = 2e-3  # AdamW learning rate
     weight_decay: float = 1e-4  # AdamW weight decay
     width: int = 16  # channels of the first conv layer
+    class_weight_power: float = 0.5  # loss weight of a class = (items / class items) ** power
     threads: int = 1  # torch CPU threads (fixed: results depend on it; 1 was fastest on 2 busy cores)
 
 
@@ -184,8 +185,9 @@ def train_baseline(
         bar.close()
     y = torch.tensor([CLASSES.index(it.target_class) for it in items], dtype=torch.long)
     counts = torch.bincount(y, minlength=len(CLASSES)).float()
-    # Inverse-sqrt class weights: the 11 failure types are rare next to yes / after_failure.
-    weights = torch.where(counts > 0, (counts.sum() / counts.clamp(min=1)).sqrt(), torch.zeros_like(counts))
+    # Inverse-frequency class weights (to a power): the 11 failure types are rare next to yes / after_failure.
+    weights = torch.where(counts > 0, (counts.sum() / counts.clamp(min=1)) ** settings.class_weight_power,
+                          torch.zeros_like(counts))
     weights = weights / weights[counts > 0].mean()
     model = _network(x.shape[1], settings.width, len(CLASSES))
     optim = torch.optim.AdamW(model.parameters(), lr=settings.lr, weight_decay=settings.weight_decay)

@@ -30,3 +30,9 @@ def test_01_run_a_task() -> None:
 def test_02_generate_and_inspect(tmp_path: Path) -> None:
     out = run("02_generate_and_inspect.py", "--out", str(tmp_path / "ds"), "--image-size", "32")
     assert "kept episodes" in out and "yes:" in out and " no:" in out
+
+
+def test_03_evaluate_predictions(tmp_path: Path) -> None:
+    out = run("03_evaluate_predictions.py", "--out", str(tmp_path / "ds"), "--image-size", "32", "--epochs", "1")
+    assert "baseline: {" in out and '"binary"' in out and "always-yes: imported" in out
+    assert "binary" in out.splitlines()[-1] or "rouge_l" in out
