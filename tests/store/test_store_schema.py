@@ -101,6 +101,7 @@ def test_older_store_is_migrated_and_keeps_its_rows(make_root: MakeRoot) -> None
         migrated = _columns(st, "qa")
     with Store.open(path) as st:
         assert st.migrated_from == SCHEMA_VERSION and st.stats()["qa"] == 20
+        assert st.sql("SELECT count(*), min(review_status) FROM qa_effective").rows == [(20, "unreviewed")]
     with Store.open(root / "fresh.duckdb") as fresh:
         assert _columns(fresh, "qa") == migrated  # a migrated store has the schema of a new one
 
