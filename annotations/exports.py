@@ -150,17 +150,18 @@ def _check_images(store: StoreLike, paths: list[str], *, verify: bool, workers: 
     """The grids that cannot be exported: ``{path: "missing" | "unreadable" | "escaping"}``.
 
     Every path must resolve inside the dataset root ("escaping" otherwise). With ``verify`` the
-    file must exist and pass the cheap header / trailer check of :func:`annotations.checks.image_problem`.
+    file must exist and pass the cheap header / trailer check of :func:`annotations.checks.image_problem`;
+    without it only the path and its folder are checked (no file is touched: ``images="none"``).
     """
     resolve = PathResolver(store.root)
 
     def check(rel: str) -> str | None:
+        if not verify:  # the path is passed on, not opened: a cheap check (no stat of the file)
+            return None if resolve.folder_inside(rel) else "escaping"
         try:
             path = resolve(rel)
         except ValueError:  # PathEscapeError
             return "escaping"
-        if not verify:
-            return None
         problem = image_problem(path, "quick")
         if problem is None:
             return None

@@ -64,6 +64,22 @@ class PathResolver:
             return Path(resolve_inside(self._root, rel))
         return Path(path)
 
+    def folder_inside(self, rel: str) -> bool:
+        """Whether ``rel`` is a plain relative path whose folder resolves inside the root.
+
+        The cheap check for paths that are passed on, not opened: no ``..``, not absolute, and
+        its folder (resolved once per folder, links followed) inside the root. A link at the file
+        itself is not looked at (opening the file would: use ``__call__`` for that).
+        """
+        parts = rel.split("/") if rel else []
+        if not parts or "\x00" in rel or "\\" in rel or rel.startswith("/") or ".." in parts or "" in parts:
+            try:
+                resolve_inside(self._root, rel)
+            except ValueError:
+                return False
+            return True
+        return self._folder("/".join(parts[:-1])) is not None
+
     def _folder(self, folder: str) -> str | None:
         """The real path of a folder inside the root (one lstat per new folder), None if it escapes."""
         if not folder:
