@@ -49,7 +49,7 @@ class BaselineSettings:
     lr: float = 2e-3  # AdamW learning rate
     weight_decay: float = 1e-4  # AdamW weight decay
     width: int = 16  # channels of the first conv layer
-    class_weight_power: float = 0.5  # loss weight of a class = (items / class items) ** power
+    class_weight_power: float = 0.75  # loss weight of a class = (items / class items) ** power (README: 0.5 vs 1.0)
     threads: int = 1  # torch CPU threads (fixed: results depend on it; 1 was fastest on 2 busy cores)
 
 
