@@ -17,6 +17,10 @@ from evaluation.predictors.base import Predictor, PredictOutcome
 __all__ = ["PREDICTOR_KINDS", "PredictOutcome", "Predictor", "make_predictor"]
 
 PREDICTOR_KINDS = ("jsonl", "baseline", "llava", "openai")
+_OPTIONS = {
+    "llava": frozenset({"device", "dtype", "batch_size", "max_new_tokens", "prompt"}),
+    "openai": frozenset({"model", "concurrency", "timeout_s", "retries", "backoff_s", "api_key", "max_tokens"}),
+}
 
 
 def make_predictor(spec: str, *, root: Path, options: Mapping[str, Any] | None = None) -> Predictor:
@@ -35,6 +39,11 @@ def make_predictor(spec: str, *, root: Path, options: Mapping[str, Any] | None =
     if not sep or not target or kind not in PREDICTOR_KINDS:
         raise EvaluationError(f"bad predictor {spec!r}: expected one of {', '.join(k + ':...' for k in PREDICTOR_KINDS)}")
     opts = dict(options or {})
+    allowed = _OPTIONS.get(kind, frozenset())
+    unknown = sorted(k for k in opts if k not in allowed)
+    if unknown:
+        raise EvaluationError(f"predictor {kind}: unsupported option(s) {', '.join(unknown)}; "
+                              f"supported: {', '.join(sorted(allowed)) or 'none'}")
     templates = dataset_templates(root)
     parser = answer_parser(templates)
     if kind == "jsonl":
