@@ -29,6 +29,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from failgen_core import ids
+from failgen_core.executors import Executor, LocalExecutor
 from failgen_core.failures.config import (
     FailureConfig,
     dump_config,
@@ -37,7 +38,6 @@ from failgen_core.failures.config import (
     sample_params,
 )
 from failgen_core.failures.types import FAILURE_MODES, FAILURE_TYPES, make_injection
-from failgen_core.parallel import map_unordered
 from failgen_core.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
@@ -505,9 +505,13 @@ class RunSummary:
 
 
 def run_generation(
-    options: GenerationOptions, *, progress: Callable[[ShardSummary | None, RunSummary], None] | None = None
+    options: GenerationOptions, *, progress: Callable[[ShardSummary | None, RunSummary], None] | None = None,
+    executor: Executor | None = None,
 ) -> RunSummary:
-    """Generate this process's share of the plan into ``options.root``."""
+    """Generate this process's share of the plan into ``options.root``.
+
+    ``executor`` maps the shard jobs (default: the local process pool with ``options.workers``).
+    """
     t0 = time.perf_counter()
     tasks = [_task(n) for n in options.tasks]
     plan = plan_shards(options)
@@ -522,7 +526,8 @@ def run_generation(
             run.shards_skipped += 1
         else:
             todo.append(job)
-    for job, result, error in map_unordered(generate_shard, todo, workers=options.workers):
+    executor = executor or LocalExecutor(workers=options.workers)
+    for job, result, error in executor.map(generate_shard, todo):
         if error is not None or result is None:
             run.shards_failed += 1
             run.failed_shards.append(f"{job.shard_id}: {error.exception if error else 'no result'}")
@@ -537,5 +542,8 @@ def run_generation(
         run.seconds = time.perf_counter() - t0
         if progress is not None:
             progress(result, run)
+    for job in todo:  # what a worker killed mid-shard left (its retry wrote the shard under another name)
+        for tmp in (options.root / "shards").glob(f".tmp-{job.shard_id}-*"):
+            shutil.rmtree(tmp, ignore_errors=True)
     run.seconds = time.perf_counter() - t0
     return run

@@ -28,6 +28,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="Panda meshes in images: light (arm drawn with collision meshes, ~2x faster) or detailed")
     p.add_argument("--shard-index", type=int, default=0, help="this array job's index (0-based)")
     p.add_argument("--num-shards", type=int, default=1, help="number of array jobs sharing the plan")
+    p.add_argument("--backend", default="local", choices=("local", "ray"),
+                   help="local (process pool, default) or ray (one Ray task per shard; pip install 'failatlas[ray]')")
+    p.add_argument("--address", default=None,
+                   help="Ray cluster address for --backend ray (default: start a local Ray with --workers CPUs)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--rerun", type=Path, default=None, metavar="DIR",
                    help="also write a Rerun recording per kept episode to DIR/<task>/<episode_id>.rrd")
@@ -86,6 +90,11 @@ def cmd_generate(args: argparse.Namespace) -> int:
         robot_visual=args.robot_visual,
         workers=args.workers, shard_index=args.shard_index, num_shards=args.num_shards,
     )
+    if args.address is not None and args.backend != "ray":
+        return fail("--address needs --backend ray")
+    from failgen_core.executors import make_executor
+
+    executor = make_executor(args.backend, workers=args.workers, address=args.address)
     bar = tqdm(desc="generate", unit="shard", file=sys.stderr, disable=True if args.json else None)
 
     recorder = None
@@ -106,7 +115,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir():
         return fail(f"--out {args.out} exists and is not a folder")
     try:
-        run = run_generation(options, progress=progress)
+        run = run_generation(options, progress=progress, executor=executor)
     except (TaskFileError, ValueError) as exc:
         bar.close()
         return fail(str(exc))
