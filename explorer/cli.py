@@ -11,7 +11,7 @@ import importlib
 import sys
 
 # Modules of explorer.commands, in the order their verbs appear in --help.
-COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation", "rerun")
+COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation", "rerun", "lake")
 
 
 def build_parser() -> argparse.ArgumentParser:
