@@ -13,7 +13,8 @@ from explorer.commands.errors import fail
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``generate`` and ``sweep`` verbs."""
     p = sub.add_parser("generate", help="generate a failure dataset folder (DESIGN.md section 3)")
-    p.add_argument("--out", required=True, type=Path, help="dataset folder to write (resumable)")
+    p.add_argument("--out", required=True, type=_out_arg,
+                   help="dataset folder to write (resumable), or an fsspec URL such as s3://bucket/ds")
     p.add_argument("--tasks", default="all", help="comma-separated task names (or YAML paths), or 'all'")
     p.add_argument("--types", default="all", help="comma-separated failure types, or 'all'")
     p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per task (default 3)")
@@ -47,6 +48,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     s.add_argument("--write-config", nargs="?", const="", default=None, metavar="PATH",
                    help="also write a failure config of what breaks (default ROOT/sweeps/<task>.failures.yaml)")
     s.set_defaults(func=cmd_sweep)
+
+
+def _out_arg(value: str) -> Path | str:
+    return value if "://" in value else Path(value)  # a URL stays text (Path would fold its slashes)
 
 
 def _split(value: str) -> list[str]:
@@ -84,8 +89,12 @@ def cmd_generate(args: argparse.Namespace) -> int:
     renderer = resolve_renderer(args.renderer)
     names = ([str(Path(a).resolve()) if a.endswith((".yaml", ".yml")) else a for a in _split(args.tasks)]
              if args.tasks.strip() != "all" else [t.name for t in tasks])
+    url = args.out if isinstance(args.out, str) else None
+    if url is not None and args.rerun is not None:
+        return fail("--rerun needs a local --out folder")
     options = GenerationOptions(
-        root=args.out.resolve(), tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
+        root=Path(".").resolve() if url else args.out.resolve(),  # a URL: root unused (remote.py)
+        tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
         image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=renderer,
         robot_visual=args.robot_visual,
         workers=args.workers, shard_index=args.shard_index, num_shards=args.num_shards,
@@ -112,10 +121,15 @@ def cmd_generate(args: argparse.Namespace) -> int:
         rate = run.kept / run.seconds if run.seconds else 0.0
         bar.set_postfix(kept=run.kept, discarded=run.discarded, errors=run.errored, eps=f"{rate:.2f}/s")
 
-    if args.out.exists() and not args.out.is_dir():
+    if url is None and args.out.exists() and not args.out.is_dir():
         return fail(f"--out {args.out} exists and is not a folder")
     try:
-        run = run_generation(options, progress=progress, executor=executor)
+        if url is not None:
+            from failgen_core.remote import run_generation_to_url
+
+            run = run_generation_to_url(options, url, executor=executor, progress=progress)
+        else:
+            run = run_generation(options, progress=progress, executor=executor)
     except (TaskFileError, ValueError) as exc:
         bar.close()
         return fail(str(exc))

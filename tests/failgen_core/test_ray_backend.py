@@ -149,3 +149,18 @@ def test_importing_failgen_core_does_not_import_ray() -> None:
     code = ("import sys, failgen_core, failgen_core.generate, failgen_core.executors; "
             "assert 'ray' not in sys.modules, 'ray imported'")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_ray_writes_to_an_fsspec_url_with_the_same_files(ray_address: str, local_root: Path, tmp_path: Path) -> None:
+    pytest.importorskip("fsspec")
+    from failgen_core.remote import run_generation_to_url
+
+    root = tmp_path / "remote"
+    url = f"file://{root}"
+    run = run_generation_to_url(_options(tmp_path / "unused"), url, executor=RayExecutor(workers=2))
+    assert run.shards_done == 2 and run.shards_failed == 0, run.failed_shards
+    assert not (tmp_path / "unused").exists()
+    assert _files(root) == _files(local_root)
+    assert _rows(root, "qa.parquet") == _rows(local_root, "qa.parquet")
+    again = run_generation_to_url(_options(tmp_path / "unused"), url, executor=RayExecutor(workers=2))
+    assert again.shards_skipped == 2 and again.shards_done == 0
