@@ -101,9 +101,12 @@ def cmd_generate(args: argparse.Namespace) -> int:
     )
     if args.address is not None and args.backend != "ray":
         return fail("--address needs --backend ray")
-    from failgen_core.executors import make_executor
+    from failgen_core.executors import ExecutorError, make_executor
 
-    executor = make_executor(args.backend, workers=args.workers, address=args.address)
+    try:
+        executor = make_executor(args.backend, workers=args.workers, address=args.address)
+    except ExecutorError as exc:  # e.g. Ray not installed
+        return fail(str(exc))
     bar = tqdm(desc="generate", unit="shard", file=sys.stderr, disable=True if args.json else None)
 
     recorder = None
