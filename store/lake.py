@@ -1,7 +1,8 @@
 """A Parquet lake of the store: its tables as hive-partitioned Parquet folders (``task=<name>/``).
 
 ``write_lake(store, out)`` writes one folder per table under ``out`` (``episodes/``, ``keyframes/``,
-``qa/``, ``current_labels/``, ``annotation_events/``, ``predictions/``, ``split_assignments/``,
+``qa/``, ``current_labels/``, ``annotation_events/``, ``predictions/`` (and ``prediction_scores/`` where the
+store has them), ``split_assignments/``,
 partitioned by task; ``prediction_runs/`` and ``splits/`` unpartitioned) and ``lake.json`` (counts,
 store revision). The ``task`` column is kept inside the files too, so readers that ignore hive
 folders (``datasets``, plain ``pyarrow.parquet``) still see it. Any engine that reads hive-partitioned
@@ -61,6 +62,8 @@ TABLES: tuple[LakeTable, ...] = (
               "SELECT a.*, q.task FROM annotation_event a JOIN qa q USING (qa_id)", order="event_id"),
     LakeTable("predictions", ("prediction", "qa"),
               "SELECT p.*, q.task FROM prediction p JOIN qa q USING (qa_id)", order="run_id, qa_id"),
+    LakeTable("prediction_scores", ("prediction_score", "qa"),
+              "SELECT p.*, q.task FROM prediction_score p JOIN qa q USING (qa_id)", order="run_id, qa_id, metric"),
     LakeTable("prediction_runs", ("prediction_run",), "SELECT * FROM prediction_run", partitioned=False,
               order="run_id"),
     LakeTable("split_assignments", ("split_assignment", "episode"),
