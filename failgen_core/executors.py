@@ -24,6 +24,7 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any, Protocol, TypeVar
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.parallel import ItemError, _call, map_unordered
 
 T = TypeVar("T")
@@ -32,7 +33,7 @@ R = TypeVar("R")
 BACKENDS = ("local", "ray")
 
 
-class ExecutorError(ValueError):
+class ExecutorError(FailAtlasError, ValueError):
     """An executor cannot be created or started (unknown backend, Ray missing or unreachable)."""
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.executors import Executor, LocalExecutor
 from failgen_core.generate import (
     GenerationOptions,
@@ -33,7 +34,7 @@ from failgen_core.generate import (
 )
 
 
-class RemoteError(ValueError):
+class RemoteError(FailAtlasError, ValueError):
     """The URL cannot be written (no fsspec, unknown protocol, or a dataset of other settings)."""
 
 
