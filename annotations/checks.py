@@ -19,7 +19,6 @@ and its findings are stored in the ``finding`` table, so the UI can filter on th
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -29,6 +28,7 @@ from typing import Any
 import pyarrow as pa
 
 from annotations._files import PathResolver, parallel_map
+from failgen_core.vocabulary import TYPE_PATTERNS, UNKNOWN, answer_word, named_failure_types  # noqa: F401 (re-exported)
 
 RULES: dict[str, str] = {
     "explanation_type_mismatch": "the explanation names another failure type than the episode's",
@@ -41,54 +41,6 @@ RULES: dict[str, str] = {
 }
 IMAGE_MODES = ("quick", "full", "skip")
 
-# Phrases that clearly name a failure type in an answer text (lower-cased). They cover the
-# default templates (failgen_core/qa/default.yaml) and common paraphrases; a test checks that
-# every default template names its own type and no other.
-TYPE_PATTERNS: dict[str, tuple[str, ...]] = {
-    "grasp": (
-        r"never (?:closed|closes|grasped|grasps|gripped)", r"(?:did not|didn't|does not|doesn't) (?:close|grasp|grip)\b",
-        r"without (?:closing|grasping|gripping)", r"\bno grasp\b", r"came away empty", r"empty[- ]handed",
-        r"(?:stayed|remained) open",
-    ),
-    "slip": (
-        r"\bslip", r"slid (?:out|from|off)", r"\bdropped\b", r"\bfell\b", r"lost (?:its |the )?(?:grip|hold)",
-        r"\blet go\b", r"released .{0,40}too (?:early|soon)",
-    ),
-    "translation_x": (
-        r"(?:along|in|on) (?:the )?x(?:[- ]?axis| direction)?\b", r"\bx[- ]offset", r"offset in x\b",
-        r"\b(?:mm|cm|m) (?:forward|backward)s?\b", r"too far (?:forward|backward|back)s?\b",
-    ),
-    "translation_y": (
-        r"(?:along|in|on) (?:the )?y(?:[- ]?axis| direction)?\b", r"\by[- ]offset", r"offset in y\b",
-        r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
-    ),
-    "translation_z": (
-        r"(?:along|in|on) (?:the )?z(?:[- ]?axis| direction)?\b", r"\bz[- ]offset", r"offset in z\b",
-        r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
-    ),
-    "rotation_x": (
-        r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?\d", r"(?:about|around) (?:the )?x(?:[- ]?axis)?\b",
-    ),
-    "rotation_y": (r"\bpitch(?:ed)?\b", r"(?:about|around) (?:the )?y(?:[- ]?axis)?\b"),
-    "rotation_z": (
-        r"\byaw(?:ed)?\b", r"(?:about|around) (?:the )?(?:z(?:[- ]?axis)?|vertical axis)\b",
-    ),
-    "no_rotation": (
-        r"(?:did not|didn't|does not|doesn't|never) (?:rotate|turn|re-?orient)", r"instead of (?:rotating|turning)",
-        r"without (?:rotating|turning|re-?orienting)", r"\bno rotation\b",
-        r"kept (?:its|the) (?:previous |old |earlier |same |last |prior )?(?:orientation|rotation)",
-        r"(?:orientation|rotation) (?:was )?(?:unchanged|not changed|not updated)",
-    ),
-    "wrong_sequence": (
-        r"wrong (?:order|sequence)", r"out of (?:order|sequence)", r"\bswapped\b", r"before it had (?:done|finished)",
-        r"in (?:the )?(?:reverse|incorrect) order",
-    ),
-    "wrong_object": (
-        r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
-        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
-    ),
-}
-_COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_TRAILER = b"IEND\xaeB`\x82"
 
@@ -127,29 +79,6 @@ class CheckReport:
         }
 
 
-# Sub-task texts are quoted or follow these verbs in answers ("failed to pick up the cube"); they
-# can contain words of a failure phrase ("let go of the cube"), so they are masked before looking
-# for a type other than the episode's.
-_SUBTASK_CLAUSE = re.compile(
-    r'"[^"]*"|\b(?:failed to|fails to|could not|couldn\'t|managed to|tried to|was unable to|able to)\s[^,.;:!?"]*?'
-    r"(?=\s+because\b|\s+so\b|\s+and\b|\s+but\b|[,.;:!?\"]|$)"
-)
-
-
-def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
-    """The failure types an answer text clearly names (see :data:`TYPE_PATTERNS`).
-
-    Args:
-        text: An answer text.
-        mask_subtasks: Ignore quoted text and the clause after "failed to" / "could not" /
-            "managed to" (where answers quote sub-task texts).
-    """
-    lowered = text.lower()
-    if mask_subtasks:
-        lowered = _SUBTASK_CLAUSE.sub(" ", lowered)
-    return {t for t, rx in _COMPILED.items() if rx.search(lowered)}
-
-
 def type_mismatch(explanation: str, episode_type: str, subtask_texts: Sequence[str] = ()) -> str | None:
     """The message of an ``explanation_type_mismatch`` finding, or None when consistent.
 
@@ -163,18 +92,12 @@ def type_mismatch(explanation: str, episode_type: str, subtask_texts: Sequence[s
             lowered = lowered.replace(text.lower(), " ")
         explanation = lowered
     named = named_failure_types(explanation, mask_subtasks=True)
-    if not named or episode_type in named:
+    if not named or episode_type in named or episode_type == UNKNOWN:  # imported data may not know its type
         return None
     names = ", ".join(sorted(named))
     if episode_type == "none":
         return f"explanation names failure type {names} but the episode is nominal"
     return f"explanation names failure type {names} but the episode's failure type is {episode_type}"
-
-
-def answer_word(text: str) -> str:
-    """The leading yes/no word of an answer ("No, the ..." -> "no"; "Yes." -> "yes"), else ""."""
-    match = re.match(r"\s*(yes|no)\b", text, flags=re.IGNORECASE)
-    return match.group(1).lower() if match else ""
 
 
 def image_problem(path: Path, mode: str = "quick") -> tuple[str, str] | None:

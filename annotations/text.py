@@ -12,7 +12,7 @@ import re
 import unicodedata
 
 from failgen_core.vocabulary import FAILURE_MODES as _GENERATOR_MODES
-from failgen_core.vocabulary import NOMINAL
+from failgen_core.vocabulary import NOMINAL, UNKNOWN
 
 MAX_EXPLANATION_CHARS = 2000  # longest explanation accepted (after sanitising)
 MAX_NOTE_CHARS = 2000  # longest note accepted on an annotation event
@@ -22,8 +22,9 @@ LABELS = ("yes", "no")
 STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
 ACTIONS = ("edit", "accept", "reject", "undo", "import")
 
-# The 11 failure types of DESIGN.md section 2 in their 7 AHA modes, plus "none" (nominal).
-FAILURE_MODES: dict[str, str] = {NOMINAL: NOMINAL, **_GENERATOR_MODES}
+# The 11 failure types of DESIGN.md section 2 in their 7 AHA modes, plus "none" (nominal) and
+# "unknown" (imported answers that name no known type).
+FAILURE_MODES: dict[str, str] = {NOMINAL: NOMINAL, **_GENERATOR_MODES, UNKNOWN: UNKNOWN}
 FAILURE_TYPES = tuple(FAILURE_MODES)
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
