@@ -33,6 +33,11 @@ class EpisodeDetail:
     shard_path: Path | None  # the shard folder the episode came from
     problems: list[str] = field(default_factory=list)  # refused paths, unreadable files
 
+    @property
+    def has_trajectory(self) -> bool:
+        """Whether a 3D replay was recorded: False for imported episodes (grids and QA only)."""
+        return self.steps.num_rows > 0
+
 
 def read_episode_rows(path: Path, record_type: type, episode_id: str, sort_keys: list[str]) -> pa.Table:
     """Rows of one episode from a shard Parquet file, sorted by ``sort_keys``."""

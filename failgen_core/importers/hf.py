@@ -31,7 +31,7 @@ from failgen_core.importers.model import (
     SourceItem,
     classify_answer,
 )
-from failgen_core.importers.writer import assign_missing_ids, file_sha256, safe_name, write_dataset
+from failgen_core.importers.writer import assign_missing_ids, check_out, file_sha256, safe_name, write_dataset
 from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
 
 QUESTION_COLUMNS = ("question", "text", "prompt", "query")
@@ -236,6 +236,7 @@ def import_hf(folder: Path, *, out: Path, name: str | None = None, link_images: 
     folder = Path(folder).absolute()
     if not folder.is_dir():
         raise DatasetImportError(f"{folder} is not a folder")
+    check_out(Path(out))
     files = data_files(folder)
     if not files:
         raise DatasetImportError(f"{folder}: no .parquet or .arrow data files")

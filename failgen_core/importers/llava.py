@@ -21,18 +21,22 @@ from typing import Any
 
 from failgen_core.importers.model import DatasetImportError, ImportIssue, ImportReport, SourceInfo, SourceItem
 from failgen_core.importers.model import classify_answer as _classify
-from failgen_core.importers.writer import assign_missing_ids, file_sha256, safe_name, write_dataset
+from failgen_core.importers.writer import assign_missing_ids, check_out, file_sha256, safe_name, write_dataset
 
 HUMAN_ROLES = ("human", "user")
 GPT_ROLES = ("gpt", "assistant", "model")
 IMAGE_TOKEN = "<image>"
-_IMAGE_TOKEN_RE = re.compile(r"[ \t]*<image>[ \t]*\n?|\n?[ \t]*<image>[ \t]*")
+_TOKEN_LINE_START = re.compile(r"^[ \t]*<image>[ \t]*\n?", re.MULTILINE)
+_TOKEN_LINE_END = re.compile(r"\n?[ \t]*<image>[ \t]*$", re.MULTILINE)
+_TOKEN_INLINE = re.compile(r"[ \t]*<image>[ \t]*")
 _MAX_ID_CHARS = 200
 
 
 def strip_image_token(text: str) -> str:
     """The human turn without its ``<image>`` token(s) and the line break beside them, trimmed."""
-    return _IMAGE_TOKEN_RE.sub("", text, count=0).strip()
+    text = _TOKEN_LINE_START.sub("", text)
+    text = _TOKEN_LINE_END.sub("", text)
+    return _TOKEN_INLINE.sub(" ", text).strip()
 
 
 def compile_episode_pattern(pattern: str | None) -> re.Pattern[str] | None:
@@ -273,6 +277,7 @@ def import_llava(json_path: Path, *, out: Path, images: Path | None = None, name
     images_dir = Path(images).absolute() if images is not None else json_path.parent
     if not images_dir.is_dir():
         raise DatasetImportError(f"images folder {images_dir} does not exist")
+    check_out(Path(out))
     rx = compile_episode_pattern(episode_pattern)
     task = safe_name(name or json_path.stem)
     items: list[SourceItem] = []

@@ -108,13 +108,23 @@ class _Placed:
     image: PlacedImage  # at its staging path
 
 
-def _prepare_out(out: Path) -> Path:
-    """Refuse an output in the way; return the temporary folder to write into (beside ``out``)."""
+def check_out(out: Path) -> None:
+    """Refuse an output folder in the way (a file, a folder that is not empty, a missing parent).
+
+    Raises:
+        DatasetImportError: naming the folder and what to do.
+    """
+    out = Path(out).absolute()
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         kind = "a file" if not out.is_dir() else "a folder that is not empty"
         raise DatasetImportError(f"output {out} is {kind}; choose a new or empty folder")
     if not out.parent.is_dir():
         raise DatasetImportError(f"folder {out.parent} does not exist (output {out})")
+
+
+def _prepare_out(out: Path) -> Path:
+    """Refuse an output in the way; return the temporary folder to write into (beside ``out``)."""
+    check_out(out)
     tmp = out.with_name(f".{out.name}.import-tmp-{os.getpid()}")
     if tmp.exists():
         shutil.rmtree(tmp)
