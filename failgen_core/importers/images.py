@@ -102,7 +102,7 @@ def _save_scaled(img: object, max_side: int, target: Path, fmt: str) -> None:
 
     assert isinstance(img, Image.Image)
     scaled = img.copy()
-    scaled.thumbnail((max_side, max_side), Image.Resampling.LANCZOS)
+    scaled.thumbnail((max_side, max_side), Image.Resampling.BICUBIC, reducing_gap=3.0)
     if fmt == "JPEG" and scaled.mode not in ("RGB", "L"):
         scaled = scaled.convert("RGB")
     target.parent.mkdir(parents=True, exist_ok=True)
