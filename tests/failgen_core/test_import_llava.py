@@ -189,3 +189,20 @@ def test_json_lines_items_carry_their_line(tmp_path: Path) -> None:
     assert report.imported == 3
     (issue,) = report.issues
     assert issue.index == 2 and issue.where.endswith("data.jsonl:3") and issue.kind == "bad_item"
+
+
+def test_check_and_import_share_one_vocabulary_and_imports_go_one_way() -> None:
+    import ast
+
+    import annotations.checks as checks
+    import failgen_core.vocabulary as vocabulary
+
+    assert checks.TYPE_PATTERNS is vocabulary.TYPE_PATTERNS
+    assert checks.named_failure_types is vocabulary.named_failure_types and checks.answer_word is vocabulary.answer_word
+    folder = Path(vocabulary.__file__).parent
+    for path in [folder / "vocabulary.py", *sorted((folder / "importers").glob("*.py"))]:
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            for name in names:
+                assert name.split(".")[0] not in ("store", "annotations", "evaluation", "explorer"), (path, name)
