@@ -206,3 +206,26 @@ def test_check_and_import_share_one_vocabulary_and_imports_go_one_way() -> None:
                 [node.module or ""] if isinstance(node, ast.ImportFrom) else []
             for name in names:
                 assert name.split(".")[0] not in ("store", "annotations", "evaluation", "explorer"), (path, name)
+
+
+def test_image_modes_and_shared_images(tmp_path: Path) -> None:
+    src = LlavaSource(tmp_path / "src")
+    src.images.mkdir(parents=True)
+    Image.new("P", (64, 32), 3).save(src.images / "palette.png")
+    Image.new("RGBA", (64, 32), (1, 2, 3, 100)).save(src.images / "alpha.png")
+    Image.new("I;16", (64, 32), 4000).save(src.images / "deep.png")
+    Image.new("CMYK", (64, 32), (0, 50, 90, 10)).save(src.images / "print.jpg")
+    Image.new("L", (300, 5000), 128).save(src.images / "tall.jpg")
+    for i, name in enumerate(["palette.png", "alpha.png", "deep.png", "print.jpg", "tall.jpg", "alpha.png"]):
+        src.add(f"m{i}", name, turns("q?", "Yes."))
+    src.write()
+    report = import_llava(src.json_path, images=src.images, out=tmp_path / "root")
+    assert report.imported == 6 and report.issues == ()
+    qa = _qa(tmp_path / "root")
+    episodes = _episodes(tmp_path / "root")
+    for row in qa.values():
+        meta = json.loads(episodes[row["episode_id"]]["params"])["items"][0]
+        with Image.open(tmp_path / "root" / meta["thumb"]) as thumb:
+            assert max(thumb.size) <= THUMB_MAX_SIDE
+        assert (tmp_path / "root" / row["grid_path"]).read_bytes() == (src.images / meta["image"]).read_bytes()
+    assert qa["m1"]["grid_path"] != qa["m5"]["grid_path"]  # one source image, two QA pairs, two grids
