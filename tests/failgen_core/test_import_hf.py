@@ -100,3 +100,20 @@ def test_generic_folder_and_bad_rows(tmp_path: Path) -> None:
     assert {r["task"] for r in qa.values()} == {"real_robot"}
     with pytest.raises(DatasetImportError, match="no .parquet or .arrow"):
         import_hf(tmp_path / "root" / "grids", out=tmp_path / "x")
+
+
+def test_save_to_disk_folder(tmp_path: Path) -> None:
+    datasets = pytest.importorskip("datasets")
+    features = datasets.Features({"image": datasets.Image(), "question": datasets.Value("string"),
+                                  "answer": datasets.Value("string")})
+    ds = datasets.Dataset.from_dict({
+        "image": [{"bytes": image_bytes((64, 32), (i * 40, 9, 9), "PNG"), "path": None} for i in range(3)],
+        "question": ["Did it grasp?", "Did it lift?", "Did it place?"],
+        "answer": ["Yes.", "No, the block fell off.", "No, the gripper went for the wrong object."],
+    }, features=features)
+    ds.save_to_disk(str(tmp_path / "saved"))
+    report = import_hf(tmp_path / "saved", out=tmp_path / "root")
+    assert report.imported == 3 and report.issues == ()
+    (shard,) = (tmp_path / "root" / "shards").iterdir()
+    types = sorted(r["failure_type"] for r in pq.read_table(shard / "qa.parquet").to_pylist())
+    assert types == ["none", "slip", "wrong_object"]
