@@ -14,8 +14,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
+import shutil
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -58,14 +61,18 @@ def _split_of(path: Path, folder: Path) -> str:
     return path.stem
 
 
-def _read_table(path: Path) -> pa.Table:
+def _batches(path: Path) -> tuple[pa.Schema, Iterator[pa.RecordBatch]]:
+    """The schema and record batches of a data file (read batch by batch: image columns can be large)."""
     if path.suffix == ".parquet":
-        return pq.read_table(path)
-    with pa.memory_map(str(path)) as source:
-        try:
-            return pa.ipc.open_stream(source).read_all()
-        except pa.ArrowInvalid:
-            return pa.ipc.open_file(source).read_all()
+        pf = pq.ParquetFile(path)
+        return pf.schema_arrow, pf.iter_batches(batch_size=256)
+    source = pa.memory_map(str(path))
+    try:
+        reader: Any = pa.ipc.open_stream(source)
+        return reader.schema, iter(reader)
+    except pa.ArrowInvalid:
+        file_reader = pa.ipc.open_file(source)
+        return file_reader.schema, (file_reader.get_batch(i) for i in range(file_reader.num_record_batches))
 
 
 def _folder_digest(files: list[Path], folder: Path) -> tuple[str, int]:
@@ -94,16 +101,23 @@ def _rows(files: list[Path], folder: Path) -> Iterator[tuple[int, str, str, dict
     index = 0
     for path in files:
         try:
-            table = _read_table(path)
+            schema, batches = _batches(path)
         except Exception as exc:  # pyarrow raises several types for damaged files
             raise DatasetImportError(f"{path}: unreadable ({exc})") from None
-        if _image_column(table.schema) is None:
+        column = _image_column(schema)
+        if column is None:
             raise DatasetImportError(f"{path}: no image column (an Image feature, bytes, or 'image' paths); "
-                                     f"columns: {', '.join(table.schema.names)}")
+                                     f"columns: {', '.join(schema.names)}")
         split = _split_of(path, folder)
-        for row_no, row in enumerate(table.to_pylist()):
-            yield index, f"{path} row {row_no}", split, {"__image_column__": _image_column(table.schema), **row}
-            index += 1
+        row_no = 0
+        try:
+            for batch in batches:
+                for row in batch.to_pylist():
+                    yield index, f"{path} row {row_no}", split, {"__image_column__": column, **row}
+                    index += 1
+                    row_no += 1
+        except (pa.ArrowException, OSError) as exc:
+            raise DatasetImportError(f"{path}: unreadable after row {row_no} ({exc})") from None
 
 
 def _image_source(value: Any, folder: Path) -> tuple[bytes | Path | None, str, str | None]:
@@ -222,7 +236,7 @@ def import_hf(folder: Path, *, out: Path, name: str | None = None, link_images: 
         folder: the datasets folder (``data/<split>-00000-of-00001.parquet``, or Arrow files).
         out: the dataset folder to create (must not exist, or be empty).
         name: dataset name, the task of rows without a ``task`` column (default: the folder's name).
-        link_images: hard-link image files named by path (bytes are always written).
+        link_images: hard-link image files (those named by path, and the spooled copies of image bytes).
         workers: threads decoding images.
         progress: show a progress bar on stderr.
 
@@ -245,20 +259,44 @@ def import_hf(folder: Path, *, out: Path, name: str | None = None, link_images: 
     issues: list[ImportIssue] = []
     seen: dict[str, int] = {}
     total = 0
-    for index, where, split, row in _rows(files, folder):
-        total += 1
-        item, found = parse_row(index, where, split, row, folder=folder, task=task)
-        issues += found
-        if item is None:
-            continue
-        if item.original_id is not None:
-            if item.original_id in seen:
-                issues.append(ImportIssue(index, item.original_id, "duplicate_id",
-                                          f"id {item.original_id!r} was already used by item {seen[item.original_id]}",
-                                          where))
+    # Image bytes go to a spool folder beside the output as they are read (one file per distinct
+    # image), so memory stays flat however large the folder; the spool is removed at the end.
+    spool = Path(out).absolute().with_name(f".{Path(out).name}.spool-{os.getpid()}")
+    shutil.rmtree(spool, ignore_errors=True)
+    spool.mkdir()
+    try:
+        for index, where, split, row in _rows(files, folder):
+            total += 1
+            item, found = parse_row(index, where, split, row, folder=folder, task=task)
+            issues += found
+            if item is None:
                 continue
-            seen[item.original_id] = index
-        items.append(item)
+            if isinstance(item.image, bytes):
+                item = replace(item, image=_spool(spool, item.image))
+            if item.original_id is not None:
+                if item.original_id in seen:
+                    issues.append(ImportIssue(index, item.original_id, "duplicate_id",
+                                              f"id {item.original_id!r} was already used by item "
+                                              f"{seen[item.original_id]}", where))
+                    continue
+                seen[item.original_id] = index
+            items.append(item)
+        return _write(folder, files, out, items, issues, seen, total, task=task, name=name,
+                      link_images=link_images, workers=workers, progress=progress)
+    finally:
+        shutil.rmtree(spool, ignore_errors=True)
+
+
+def _spool(spool: Path, data: bytes) -> Path:
+    path = spool / hashlib.sha256(data).hexdigest()
+    if not path.exists():
+        path.write_bytes(data)
+    return path
+
+
+def _write(folder: Path, files: list[Path], out: Path, items: list[SourceItem], issues: list[ImportIssue],
+           seen: dict[str, int], total: int, *, task: str, name: str | None, link_images: bool, workers: int,
+           progress: bool) -> ImportReport:
     sha, size = _folder_digest(files, folder)
     extra: dict[str, Any] = {"data_files": [p.relative_to(folder).as_posix() for p in files]}
     manifest = folder / "manifest.json"

@@ -98,6 +98,7 @@ def test_generic_folder_and_bad_rows(tmp_path: Path) -> None:
     assert qa["r0"]["grid_path"].endswith(".jpg") and qa["r1"]["label"] == "yes"  # the label column decides
     assert (tmp_path / "root" / qa["r0"]["grid_path"]).read_bytes() == good_jpeg
     assert {r["task"] for r in qa.values()} == {"real_robot"}
+    assert not list(tmp_path.glob(".root.*"))  # no spool or temp folder left beside the output
     with pytest.raises(DatasetImportError, match="no .parquet or .arrow"):
         import_hf(tmp_path / "root" / "grids", out=tmp_path / "x")
 
