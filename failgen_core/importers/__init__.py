@@ -17,7 +17,14 @@ Public API::
 from __future__ import annotations
 
 from failgen_core.importers.hf import import_hf
-from failgen_core.importers.images import THUMB_MAX_SIDE, VIEW_MAX_SIDE, thumbnail_path, view_path
+from failgen_core.importers.images import (
+    THUMB_MAX_SIDE,
+    VIEW_MAX_SIDE,
+    gallery_image,
+    legible_image,
+    thumbnail_path,
+    view_path,
+)
 from failgen_core.importers.llava import import_llava, strip_image_token
 from failgen_core.importers.model import (
     ISSUE_KINDS,
@@ -39,8 +46,10 @@ __all__ = [
     "SourceInfo",
     "SourceItem",
     "classify_answer",
+    "gallery_image",
     "import_hf",
     "import_llava",
+    "legible_image",
     "strip_image_token",
     "thumbnail_path",
     "view_path",

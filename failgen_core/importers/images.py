@@ -62,6 +62,21 @@ def view_path(grid_path: str) -> str:
     return str(p.parent / "views" / p.name)
 
 
+def gallery_image(root: Path, grid_path: str) -> Path:
+    """The file to show in a gallery for a grid: its thumbnail when one was written, else the grid.
+
+    Works for every dataset: generated grids have no thumbnail and are small already.
+    """
+    thumb = Path(root) / thumbnail_path(grid_path)
+    return thumb if thumb.is_file() else Path(root) / grid_path
+
+
+def legible_image(root: Path, grid_path: str) -> Path:
+    """The file to show a grid in full: its downscaled view when the grid is very large, else the grid."""
+    view = Path(root) / view_path(grid_path)
+    return view if view.is_file() else Path(root) / grid_path
+
+
 @contextmanager
 def pixel_limit(max_pixels: int = MAX_PIXELS) -> Iterator[None]:
     """Raise Pillow's decompression-bomb limit to ``max_pixels`` for the duration (wide grids are legitimate)."""

@@ -11,7 +11,14 @@ import pyarrow.parquet as pq
 import pytest
 from PIL import Image
 
-from failgen_core.importers import DatasetImportError, classify_answer, import_llava, strip_image_token
+from failgen_core.importers import (
+    DatasetImportError,
+    classify_answer,
+    gallery_image,
+    import_llava,
+    legible_image,
+    strip_image_token,
+)
 from failgen_core.importers.images import THUMB_MAX_SIDE, VIEW_MAX_SIDE
 from tests.failgen_core.import_factory import LlavaSource, good_source, image_bytes, turns
 
@@ -71,6 +78,11 @@ def test_import_good_items(tmp_path: Path) -> None:
         with Image.open(root / meta["view"]) as view:
             assert max(view.size) <= max(VIEW_MAX_SIDE, max(meta["width"], meta["height"]))
     wide = json.loads(episodes[qa["7"]["episode_id"]]["params"])["items"][0]
+    assert gallery_image(root, wide["grid"]) == root / wide["thumb"]
+    assert legible_image(root, wide["grid"]) == root / wide["view"]
+    small = qa["a1"]["grid_path"]
+    assert legible_image(root, small) == root / small  # small grids are their own view
+    assert gallery_image(root, "grids/t/e/0.png") == root / "grids/t/e/0.png"  # no thumbnail: the grid
     assert (wide["width"], wide["height"]) == (12_000, 120)
     assert wide["view"] != wide["grid"]
     with Image.open(root / wide["view"]) as view:
