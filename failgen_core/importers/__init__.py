@@ -34,6 +34,7 @@ from failgen_core.importers.model import (
     SourceInfo,
     SourceItem,
     classify_answer,
+    is_imported,
 )
 
 __all__ = [
@@ -49,6 +50,7 @@ __all__ = [
     "gallery_image",
     "import_hf",
     "import_llava",
+    "is_imported",
     "legible_image",
     "strip_image_token",
     "thumbnail_path",

@@ -8,6 +8,7 @@ items into an ordinary dataset folder (DESIGN.md section 3).
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -168,3 +169,16 @@ def classify_answer(answer: str) -> tuple[str, str, set[str]]:
 def failure_mode_of(failure_type: str) -> str:
     """The AHA mode of a failure type; ``none`` and ``unknown`` are their own mode."""
     return FAILURE_MODES.get(failure_type, failure_type if failure_type in (NOMINAL, UNKNOWN) else UNKNOWN)
+
+
+def is_imported(episode: dict[str, Any]) -> bool:
+    """Whether an episode row (``episodes.parquet`` / the store's ``episode`` table) was imported.
+
+    Imported episodes have no trajectory, keyframes or objects: a viewer shows their grids and QA
+    and says that no 3D replay was recorded.
+    """
+    try:
+        spec = json.loads(episode.get("failure_spec") or "null")
+    except ValueError:
+        return False
+    return isinstance(spec, dict) and spec.get("source") == "import"

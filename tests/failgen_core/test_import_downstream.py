@@ -12,7 +12,7 @@ from annotations.checks import run_checks
 from annotations.exports import ExportOptions, export
 from annotations.splits import create_split
 from explorer.cli import main
-from failgen_core.importers import import_llava
+from failgen_core.importers import import_llava, is_imported
 from store import QAFilter, Store
 from tests.failgen_core.import_factory import LlavaSource, good_source, turns
 
@@ -67,7 +67,9 @@ def test_store_detail_without_trajectory(imported: tuple[LlavaSource, Path]) -> 
         assert detail is not None and not detail.has_trajectory
         assert detail.steps.num_rows == 0 and detail.objects.num_rows == 0 and detail.keyframes == []
         assert detail.problems == [] and detail.qa[0]["grid_file"].is_file()
-        assert json.loads(detail.episode["failure_spec"])["source"] == "import"
+        assert json.loads(detail.episode["failure_spec"])["source"] == "import" and is_imported(detail.episode)
+        assert not is_imported({"failure_spec": json.dumps({"type": "slip", "keyframe": 1})})
+        assert not is_imported({"failure_spec": "null"})
         info = json.loads(st.sql("SELECT dataset_json FROM dataset").rows[0][0])
         assert info["source"] == "import" and info["has_trajectory"] is False
         assert st.facets(QAFilter())  # facets run over imported rows
