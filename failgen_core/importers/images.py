@@ -34,7 +34,15 @@ _PIXEL_LIMIT_LOCK = threading.Lock()
 
 
 class ImageProblem(ValueError):
-    """An image that cannot be imported (missing, unreadable, not an image); the message says why."""
+    """An image that cannot be imported; the message says why.
+
+    Attributes:
+        kind: ``missing_image`` (no such file) or ``unreadable_image`` (unreadable, not an image, corrupt).
+    """
+
+    def __init__(self, message: str, *, kind: str = "unreadable_image") -> None:
+        super().__init__(message)
+        self.kind = kind
 
 
 @dataclass(frozen=True)
@@ -105,7 +113,7 @@ def probe(data: bytes | Path) -> str:
         with Image.open(io.BytesIO(data) if isinstance(data, bytes) else data) as img:
             return str(img.format)
     except FileNotFoundError:
-        raise ImageProblem("image not found") from None
+        raise ImageProblem("image not found", kind="missing_image") from None
     except UnidentifiedImageError:
         raise ImageProblem("not an image file Pillow can read") from None
     except OSError as exc:
@@ -162,7 +170,7 @@ def place_image(source: bytes | Path, root: Path, grid_path: str, *, link: bool 
                 view = view_path(grid_path)
                 _save_scaled(img, VIEW_MAX_SIDE, root / view, "JPEG" if fmt == "JPEG" else "PNG")
     except FileNotFoundError:
-        raise ImageProblem("image not found") from None
+        raise ImageProblem("image not found", kind="missing_image") from None
     except PermissionError as exc:
         raise ImageProblem(f"image cannot be read: {exc.strerror}") from None
     except UnidentifiedImageError:

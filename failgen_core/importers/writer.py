@@ -171,8 +171,7 @@ def _stage_images(items: Sequence[SourceItem], tmp: Path, *, link: bool, workers
         origin = first_of[_source_key(item.image)]
         result = done[origin]
         if isinstance(result, ImageProblem):
-            kind = "missing_image" if "not found" in str(result) else "unreadable_image"
-            issues.append(ImportIssue(item.index, item.original_id, kind, f"image {item.image_name!r}: {result}",
+            issues.append(ImportIssue(item.index, item.original_id, result.kind, f"image {item.image_name!r}: {result}",
                                       item.where))
             continue
         if origin != item.index:  # a second item on the same source image: link the first one's files
