@@ -110,3 +110,23 @@ def test_llava_round_trip_and_a_correction_reach_the_export(imported: tuple[Llav
     assert rows["a2"]["conversations"][1] == {"from": "gpt", "value": "Yes, the cube stayed in the gripper."}
     assert rows["a2"]["conversations"][0] == originals["a2"]["conversations"][0]
     assert rows["two"]["conversations"] == originals["two"]["conversations"][:2]  # the QA pair of a multi-turn item
+
+
+def test_task_group_feeds_held_out_splits(tmp_path: Path) -> None:
+    src = LlavaSource(tmp_path / "src")
+    for task in ("pick", "stack"):
+        for ep in range(3):
+            for k in range(2):
+                src.add(f"{task}-{ep}-{k}", src.image(f"{task}/ep{ep}_{k}.png"), turns(f"{task} {k}?", "Yes."))
+    src.write()
+    root = tmp_path / "root"
+    report = import_llava(src.json_path, images=src.images, out=root,
+                          episode_pattern=r"(?P<task>\w+)/(?P<episode>ep\d+)_(?P<subtask>\d+)\.png")
+    assert (report.imported, report.episodes, report.issues) == (12, 6, ())
+    with Store.open(root / "store.duckdb", root=root) as st:
+        st.ingest()
+        info = create_split(st, "held", heldout_tasks=["stack"], val_percent=50)
+        totals = info.totals()
+        assert totals["test"] == {"episodes": 3, "qa_pairs": 6}
+        assert totals["train"]["qa_pairs"] + totals["val"]["qa_pairs"] == 6
+        assert totals["train"]["qa_pairs"] % 2 == 0  # an episode's sub-tasks stay together
