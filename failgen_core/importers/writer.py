@@ -159,6 +159,8 @@ def _stage_images(items: Sequence[SourceItem], tmp: Path, *, link: bool, workers
             return index, stage(index)
         except ImageProblem as exc:
             return index, exc
+        except Exception as exc:  # noqa: BLE001 - Pillow raises many types on odd files: one bad image is data
+            return index, ImageProblem(f"image cannot be decoded: {type(exc).__name__}: {exc}")
 
     with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
         for index, result in pool.map(run, unique):
