@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pyarrow as pa
@@ -103,16 +107,36 @@ def test_generic_folder_and_bad_rows(tmp_path: Path) -> None:
         import_hf(tmp_path / "root" / "grids", out=tmp_path / "x")
 
 
+_SAVE_TO_DISK = """
+import io, sys
+import datasets
+from PIL import Image
+
+def png(i):
+    buf = io.BytesIO()
+    Image.new("RGB", (64, 32), (i * 40, 9, 9)).save(buf, format="PNG")
+    return buf.getvalue()
+
+features = datasets.Features({"image": datasets.Image(), "question": datasets.Value("string"),
+                              "answer": datasets.Value("string")})
+ds = datasets.Dataset.from_dict({
+    "image": [{"bytes": png(i), "path": None} for i in range(3)],
+    "question": ["Did it grasp?", "Did it lift?", "Did it place?"],
+    "answer": ["Yes.", "No, the block fell off.", "No, the gripper went for the wrong object."],
+}, features=features)
+ds.save_to_disk(sys.argv[1])
+"""
+
+
 def test_save_to_disk_folder(tmp_path: Path) -> None:
-    datasets = pytest.importorskip("datasets")
-    features = datasets.Features({"image": datasets.Image(), "question": datasets.Value("string"),
-                                  "answer": datasets.Value("string")})
-    ds = datasets.Dataset.from_dict({
-        "image": [{"bytes": image_bytes((64, 32), (i * 40, 9, 9), "PNG"), "path": None} for i in range(3)],
-        "question": ["Did it grasp?", "Did it lift?", "Did it place?"],
-        "answer": ["Yes.", "No, the block fell off.", "No, the gripper went for the wrong object."],
-    }, features=features)
-    ds.save_to_disk(str(tmp_path / "saved"))
+    if importlib.util.find_spec("datasets") is None:
+        pytest.skip("datasets is not installed")
+    # In a child process: importing datasets here would fix its cache folder for the whole session.
+    env = {**os.environ, "HF_HOME": str(tmp_path / "hf_home"), "HF_DATASETS_OFFLINE": "1"}
+    proc = subprocess.run([sys.executable, "-c", _SAVE_TO_DISK, str(tmp_path / "saved")], env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert list((tmp_path / "saved").glob("*.arrow"))
     report = import_hf(tmp_path / "saved", out=tmp_path / "root")
     assert report.imported == 3 and report.issues == ()
     (shard,) = (tmp_path / "root" / "shards").iterdir()
