@@ -1,8 +1,8 @@
 """Query building for the QA browser: filters, keyset pages, facets, stats.
 
-Every query here reads the *effective* values of a QA pair: a QA with a ``current_label`` row of
-status ``corrected`` shows the corrected label / failure type / explanation, any other QA shows
-the generator's. A QA without a ``current_label`` row is ``unreviewed``.
+Every query here reads the *effective* values of a QA pair, as defined once in
+:mod:`store.effective`: a QA with a ``current_label`` row shows that row's label / failure type /
+explanation (rejected ones included), any other QA shows the generator's and is ``unreviewed``.
 
 Pages are keyset-paged on ``qa_id`` (``qa_id > after ORDER BY qa_id``); the ``qa`` table is kept
 physically clustered by ``qa_id`` (see :func:`store.ingest.recluster_qa`), so that a page only
@@ -18,26 +18,25 @@ from typing import Any
 
 import duckdb
 
+from store.effective import REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.errors import FilterError
 from store.schema import qa_key_sql
 
-REVIEW_STATUSES = ("unreviewed", "accepted", "corrected", "rejected")
-
-EFF_LABEL = "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.label, q.label) ELSE q.label END"
-EFF_FAILURE_TYPE = (
-    "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.failure_type, q.failure_type) ELSE q.failure_type END"
-)
-EFF_EXPLANATION = (
-    "CASE WHEN cl.status = 'corrected' THEN coalesce(cl.explanation, q.explanation) ELSE q.explanation END"
-)
-REVIEW_STATUS = "coalesce(cl.status, 'unreviewed')"
+_EFF = effective_sql("q", "cl")
+EFF_LABEL = _EFF.label
+EFF_FAILURE_TYPE = _EFF.failure_type
+EFF_FAILURE_MODE = _EFF.failure_mode
+EFF_EXPLANATION = _EFF.explanation
+REVIEW_STATUS = _EFF.review_status
+EFFECTIVE_JOIN = _EFF.join  # "LEFT JOIN current_label cl ON cl.qa_id = q.qa_id"
 
 # The columns of a QA row as returned by pages, qa() and episode_detail().
 ROW_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {EFF_LABEL} AS label, {EFF_FAILURE_TYPE} AS failure_type, {EFF_EXPLANATION} AS explanation,
-  q.terse_explanation, q.failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
+  q.terse_explanation, {EFF_FAILURE_MODE} AS failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
   q.label AS original_label, q.failure_type AS original_failure_type,
-  q.explanation AS original_explanation,
-  {REVIEW_STATUS} AS review_status, cl.revision AS label_revision, cl.updated_by, cl.updated_at"""
+  q.explanation AS original_explanation, q.failure_mode AS original_failure_mode,
+  {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision, cl.updated_by, cl.updated_at"""
 
 Choice = str | tuple[str, ...] | None
 
@@ -51,7 +50,7 @@ class QAFilter:
 
     task: Choice = None  # task name(s), one or several
     failure_type: Choice = None  # effective failure type(s) ("none" for nominal), one or several
-    failure_mode: Choice = None  # the generator's failure mode(s), one or several
+    failure_mode: Choice = None  # effective failure mode(s) (of the effective type), one or several
     keyframe: int | None = None  # the episode's failure keyframe
     subtask: int | None = None  # sub-task index k
     label: Choice = None  # effective label(s): "yes" / "no"
@@ -71,13 +70,13 @@ class QAFilter:
             if isinstance(value, Sequence) and not isinstance(value, str):
                 object.__setattr__(self, f.name, tuple(value))
         if self.correct is not None and self.prediction_run is None:
-            raise ValueError("QAFilter.correct needs prediction_run")
+            raise FilterError("QAFilter.correct needs prediction_run")
         if (self.split_part is not None or self.split_version is not None) and self.split is None:
-            raise ValueError("QAFilter.split_part / split_version need split")
+            raise FilterError("QAFilter.split_part / split_version need split")
         statuses = (self.review_status,) if isinstance(self.review_status, str) else self.review_status or ()
         unknown = [s for s in statuses if s not in REVIEW_STATUSES]
         if unknown:
-            raise ValueError(f"unknown review status {unknown}; expected one of {list(REVIEW_STATUSES)}")
+            raise FilterError(f"unknown review status {unknown}; expected one of {list(REVIEW_STATUSES)}")
 
     def replace(self, **changes: Any) -> QAFilter:
         """A copy with some fields changed."""
@@ -92,12 +91,12 @@ class Page:
     next_after: str | None  # pass as ``after_qa_id`` for the next page; None on the last page
 
 
-# The value expressions of a QA pair: the effective ones (current label when corrected) or the
+# The value expressions of a QA pair: the effective ones (store.effective) or the
 # generator's (what a QA without a current_label row shows, used by the facet decomposition).
-EFFECTIVE = {"label": EFF_LABEL, "failure_type": EFF_FAILURE_TYPE, "explanation": EFF_EXPLANATION,
-             "review_status": REVIEW_STATUS}
-GENERATOR = {"label": "q.label", "failure_type": "q.failure_type", "explanation": "q.explanation",
-             "review_status": "'unreviewed'"}
+EFFECTIVE = {"label": EFF_LABEL, "failure_type": EFF_FAILURE_TYPE, "failure_mode": EFF_FAILURE_MODE,
+             "explanation": EFF_EXPLANATION, "review_status": REVIEW_STATUS}
+GENERATOR = {"label": "q.label", "failure_type": "q.failure_type", "failure_mode": "q.failure_mode",
+             "explanation": "q.explanation", "review_status": f"'{UNREVIEWED}'"}
 
 
 @dataclass
@@ -129,7 +128,7 @@ class SqlParts:
     @property
     def from_sql(self) -> str:
         """``FROM qa q LEFT JOIN current_label cl ...`` with the filter's joins."""
-        return " ".join(["FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id", *self.joins])
+        return " ".join(["FROM qa q", _EFF.join, *self.joins])
 
     @property
     def filter_from_sql(self) -> str:
@@ -170,10 +169,11 @@ def escape_like(text: str) -> str:
 
 def latest_split_version(cur: duckdb.DuckDBPyConnection, name: str) -> int | None:
     """The latest version of split ``name`` (from ``split`` or ``split_assignment``), None if unknown."""
-    row = cur.execute("SELECT max(version) FROM split WHERE name = ?", [name]).fetchone()
-    if row is None or row[0] is None:  # assignments written without their split row
-        row = cur.execute("SELECT max(version) FROM split_assignment WHERE name = ?", [name]).fetchone()
-    return None if row is None or row[0] is None else int(row[0])
+    # fetchall, not fetchone: an unfinished result would block the cursor's next statement.
+    row = cur.execute("SELECT max(version) FROM split WHERE name = ?", [name]).fetchall()[0]
+    if row[0] is None:  # assignments written without their split row
+        row = cur.execute("SELECT max(version) FROM split_assignment WHERE name = ?", [name]).fetchall()[0]
+    return None if row[0] is None else int(row[0])
 
 
 def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, values: dict[str, str] = EFFECTIVE) -> SqlParts:
@@ -199,7 +199,7 @@ def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, values: dict[
         parts.prediction_run = flt.prediction_run
     _choice(parts, "q.task", flt.task)
     _choice(parts, values["failure_type"], flt.failure_type)
-    _choice(parts, "q.failure_mode", flt.failure_mode)
+    _choice(parts, values["failure_mode"], flt.failure_mode)
     if flt.keyframe is not None:
         _condition(parts, "q.failure_keyframe = ?", flt.keyframe)
     if flt.subtask is not None:
@@ -236,7 +236,7 @@ def fetch_dicts(cur: duckdb.DuckDBPyConnection, sql: str, params: Sequence[Any] 
 # splits, predictions) only sees the window's rows. Ids are hex hashes, so a window's share of
 # the key space is its share of the rows; correctness does not depend on that (windows tile the
 # key range after the cursor in string order), only speed does.
-FIRST_WINDOW_ROWS = 20_000
+FIRST_WINDOW_ROWS = 4_096
 WINDOW_GROWTH = 8
 _KEY_CHARS = 12
 _KEY_SPACE = 16**_KEY_CHARS
@@ -272,20 +272,35 @@ def _windows(after_qa_id: str | None, total_rows: int) -> list[tuple[str | None,
         lower, span = upper, span * WINDOW_GROWTH
 
 
-def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int) -> Page:
-    """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id."""
+def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int,
+         total_rows: int | None = None) -> Page:
+    """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id.
+
+    One statement per key window (a first page usually needs one): the window's matching ids,
+    then their full rows joined back by qa_id (the join's key range prunes qa's row groups).
+
+    Args:
+        cur: a store cursor.
+        flt: the filter.
+        after_qa_id: the previous page's ``next_after`` (None for the first page).
+        limit: rows per page.
+        total_rows: the number of rows of ``qa`` (sizes the windows; counted when None).
+    """
     if limit < 1:
-        raise ValueError(f"limit must be >= 1, got {limit}")
+        raise FilterError(f"limit must be >= 1, got {limit}")
     parts = build_filter(cur, flt)
     # The joined split part and prediction come along with the ids: no second look-up.
     extra = [
-        *(["sa.part"] if parts.split is not None else []),
-        *(["p.text", "p.label", "p.correct"] if parts.prediction_run is not None else []),
+        *([("sa.part", "_split_part")] if parts.split is not None else []),
+        *([("p.text", "_p_text"), ("p.label", "_p_label"), ("p.correct", "_p_correct")]
+          if parts.prediction_run is not None else []),
     ]
-    select = ", ".join(["q.qa_id", *extra])
-    total = cur.execute("SELECT count(*) FROM qa").fetchone()
-    found: list[tuple[Any, ...]] = []
-    for i, (lower, upper) in enumerate(_windows(after_qa_id, int(total[0]) if total else 0)):
+    hit_cols = ", ".join(["q.qa_id AS _hit", *(f"{expr} AS {alias}" for expr, alias in extra)])
+    out_cols = ", ".join([ROW_COLUMNS, *(f"h.{alias}" for _, alias in extra)])
+    if total_rows is None:
+        total_rows = int(cur.execute("SELECT count(*) FROM qa").fetchall()[0][0])
+    found: list[dict[str, Any]] = []
+    for i, (lower, upper) in enumerate(_windows(after_qa_id, total_rows)):
         where, params = [f"({c})" for c in parts.where], list(parts.params)
         if lower is not None:
             # The first window starts after the cursor; the next ones at the previous upper bound.
@@ -295,34 +310,23 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
             where.append("q.qa_id < ?")
             params.append(upper)
         sql = (
-            f"SELECT {select} {parts.filter_from_sql} WHERE {' AND '.join(where) or 'true'} "
-            "ORDER BY q.qa_id LIMIT ?"
+            f"WITH h AS MATERIALIZED (SELECT {hit_cols} {parts.filter_from_sql} "
+            f"WHERE {' AND '.join(where) or 'true'} ORDER BY q.qa_id LIMIT ?) "
+            f"SELECT {out_cols} FROM h JOIN qa q ON q.qa_id = h._hit {EFFECTIVE_JOIN} ORDER BY q.qa_id"
         )
-        found += cur.execute(sql, [*params, limit + 1 - len(found)]).fetchall()
+        found += fetch_dicts(cur, sql, [*params, limit + 1 - len(found)])
         if len(found) > limit:
             break
     more = len(found) > limit
-    found = found[:limit]
-    if not found:
-        return Page(rows=[], next_after=None)
-    ids = [r[0] for r in found]
-    rows = fetch_dicts(
-        cur,
-        f"SELECT {ROW_COLUMNS} FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id "
-        "WHERE q.qa_id >= ? AND q.qa_id <= ? AND list_contains(?, q.qa_id) ORDER BY q.qa_id",
-        [ids[0], ids[-1], ids],
-    )
-    joined = {r[0]: list(r[1:]) for r in found}
+    rows = found[:limit]
     for row in rows:
-        values = joined[row["qa_id"]]
         if parts.split is not None:
             name, version = parts.split
-            row.update(split=name, split_version=version, split_part=values.pop(0))
+            row.update(split=name, split_version=version, split_part=row.pop("_split_part"))
         if parts.prediction_run is not None:
-            text, label, correct = values
-            row.update(prediction_run=parts.prediction_run, prediction_text=text, prediction_label=label,
-                       prediction_correct=correct)
-    return Page(rows=rows, next_after=ids[-1] if more else None)
+            row.update(prediction_run=parts.prediction_run, prediction_text=row.pop("_p_text"),
+                       prediction_label=row.pop("_p_label"), prediction_correct=row.pop("_p_correct"))
+    return Page(rows=rows, next_after=rows[-1]["qa_id"] if more else None)
 
 
 FACET_DIMENSIONS = ("task", "failure_type", "failure_mode", "keyframe", "label", "review_status")
@@ -332,7 +336,7 @@ def _facet_columns(values: dict[str, str], parts: SqlParts) -> str:
     cols = {
         "task": "q.task",
         "failure_type": values["failure_type"],
-        "failure_mode": "q.failure_mode",
+        "failure_mode": values["failure_mode"],
         "keyframe": "q.failure_keyframe",
         "label": values["label"],
         "review_status": values["review_status"],
@@ -370,7 +374,8 @@ WITH reviewed AS MATERIALIZED (
   SELECT {gen.condition} AS m_gen, {eff.condition} AS m_eff,
     {_facet_columns(GENERATOR, gen)},
     {", ".join(f"{expr} AS e_{name}" for name, expr in
-               (("failure_type", EFF_FAILURE_TYPE), ("label", EFF_LABEL), ("review_status", REVIEW_STATUS)))}
+               (("failure_type", EFF_FAILURE_TYPE), ("failure_mode", EFF_FAILURE_MODE), ("label", EFF_LABEL),
+                ("review_status", REVIEW_STATUS)))}
   FROM current_label cl JOIN qa q ON q.qa_key = {qa_key_sql("cl.qa_id")} {gen.joins_sql}
 ),
 weighted AS (
@@ -378,7 +383,7 @@ weighted AS (
   UNION ALL
   SELECT -1, {", ".join(dims)} FROM reviewed WHERE m_gen
   UNION ALL
-  SELECT 1, task, e_failure_type, failure_mode, keyframe, e_label, e_review_status, split_part, correct
+  SELECT 1, task, e_failure_type, e_failure_mode, keyframe, e_label, e_review_status, split_part, correct
   FROM reviewed WHERE m_eff
 )
 SELECT {", ".join(f"GROUPING({d}) = 0" for d in grouped)}, {", ".join(grouped)}, sum(w)::BIGINT AS n
@@ -432,10 +437,7 @@ def stats(cur: duckdb.DuckDBPyConnection) -> dict[str, Any]:
         by_split.setdefault(name, {})[part] = int(n)
     for name, part, n in cur.execute(split_sql + "SELECT name, part, count(*) FROM sa GROUP BY ALL").fetchall():
         episodes_by_split.setdefault(name, {})[part] = int(n)
-    status_sql = (
-        "SELECT coalesce(cl.status, 'unreviewed'), count(*) FROM qa q "
-        "LEFT JOIN current_label cl ON cl.qa_id = q.qa_id GROUP BY ALL"
-    )
+    status_sql = f"SELECT {REVIEW_STATUS}, count(*) FROM qa q {_EFF.join} GROUP BY ALL"
     return {
         "episodes": int(one[0]),
         "qa": int(one[1]),

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN, answer_word, named_failure_types
 
 IMPORTER_VERSION = "1"
@@ -37,7 +38,7 @@ ISSUE_KINDS: dict[str, tuple[str, str]] = {
 }
 
 
-class DatasetImportError(ValueError):
+class DatasetImportError(FailAtlasError, ValueError):
     """An import that cannot run at all (unreadable source, bad options, output folder in the way)."""
 
 

@@ -130,3 +130,16 @@ def test_task_group_feeds_held_out_splits(tmp_path: Path) -> None:
         assert totals["test"] == {"episodes": 3, "qa_pairs": 6}
         assert totals["train"]["qa_pairs"] + totals["val"]["qa_pairs"] == 6
         assert totals["train"]["qa_pairs"] % 2 == 0  # an episode's sub-tasks stay together
+
+
+def test_a_correction_to_unknown_has_the_unknown_mode(imported: tuple[LlavaSource, Path], tmp_path: Path) -> None:
+    import pyarrow.parquet as pq
+
+    _, root = imported
+    with Store.open(root / "store.duckdb", root=root) as st:
+        create_split(st, "all", val_percent=0)
+        C.edit(st, "a2", author="curator", base_revision=0, failure_type="unknown")
+        export(st, ExportOptions(format="parquet", split="all"), tmp_path / "pq")
+    rows = {r["qa_id"]: r for r in pq.read_table(tmp_path / "pq" / "train.parquet").to_pylist()}
+    assert (rows["a2"]["failure_type"], rows["a2"]["failure_mode"], rows["a2"]["status"]) == ("unknown", "unknown", "corrected")
+    assert (rows["b1"]["failure_type"], rows["b1"]["failure_mode"]) == ("grasp", "no_grasp")
