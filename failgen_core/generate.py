@@ -30,6 +30,7 @@ import pyarrow.parquet as pq
 
 from failgen_core import ids
 from failgen_core.errors import GenerationError, InputFileError
+from failgen_core.executors import Executor, LocalExecutor
 from failgen_core.failures.config import (
     FailureConfig,
     dump_config,
@@ -38,7 +39,6 @@ from failgen_core.failures.config import (
     sample_params,
 )
 from failgen_core.failures.types import FAILURE_MODES, FAILURE_TYPES, make_injection
-from failgen_core.parallel import map_unordered
 from failgen_core.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
@@ -564,11 +564,13 @@ def check_options(options: GenerationOptions) -> list[str]:
 
 
 def run_generation(
-    options: GenerationOptions, *, progress: Callable[[ShardSummary | None, RunSummary], None] | None = None
+    options: GenerationOptions, *, progress: Callable[[ShardSummary | None, RunSummary], None] | None = None,
+    executor: Executor | None = None,
 ) -> RunSummary:
     """Generate this process's share of the plan into ``options.root``.
 
     Every input is checked first (:func:`check_options`); a refused run leaves no new folder behind.
+    ``executor`` maps the shard jobs (default: the local process pool with ``options.workers``).
 
     Raises:
         FailAtlasError: an input cannot be used (see :func:`check_options`), or the dataset
@@ -595,7 +597,8 @@ def run_generation(
             run.shards_skipped += 1
         else:
             todo.append(job)
-    for job, result, error in map_unordered(generate_shard, todo, workers=options.workers):
+    executor = executor or LocalExecutor(workers=options.workers)
+    for job, result, error in executor.map(generate_shard, todo):
         if error is not None or result is None:
             run.shards_failed += 1
             run.failed_shards.append(f"{job.shard_id}: {error.exception if error else 'no result'}")
@@ -610,5 +613,8 @@ def run_generation(
         run.seconds = time.perf_counter() - t0
         if progress is not None:
             progress(result, run)
+    for job in todo:  # what a worker killed mid-shard left (its retry wrote the shard under another name)
+        for tmp in (options.root / "shards").glob(f".tmp-{job.shard_id}-*"):
+            shutil.rmtree(tmp, ignore_errors=True)
     run.seconds = time.perf_counter() - t0
     return run
