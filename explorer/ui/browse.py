@@ -1,0 +1,219 @@
+"""The browse panel: filters with counts, the paged results, "next unreviewed", a thumbnail gallery."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from explorer.ui import images
+from explorer.ui.state import ALL, ClientState
+from explorer.ui.text import escape_markdown, short_id
+from explorer.ui.widgets import CountedDropdown
+from store.queries import REVIEW_STATUSES
+
+if TYPE_CHECKING:
+    from explorer.ui.app import ExplorerContext
+
+
+def row_label(index: int, row: dict[str, Any]) -> str:
+    """The results-list label of one QA row, e.g. ``3. pick_and_lift k1 no grasp · 1a2b3c4d``."""
+    ftype = row.get("failure_type") or "none"
+    status = row.get("review_status") or "unreviewed"
+    mark = "" if status == "unreviewed" else f" [{status}]"
+    return f"{index}. {row['task']} k{row['subtask']} {row['label']} {ftype}{mark} · {short_id(row['qa_id'])}"
+
+
+class BrowsePanel:
+    """Filters, results and gallery of one tab. Call :meth:`refresh` after the filter changed."""
+
+    def __init__(self, gui: Any, ctx: ExplorerContext, state: ClientState, *,
+                 on_select: Callable[[str], None], notify: Callable[[str, str], None]) -> None:
+        self.gui, self.ctx, self.state, self._on_select, self._notify = gui, ctx, state, on_select, notify
+        self._quiet = False
+        self.last_query_s = 0.0
+        known = ctx.known()
+        self.annotator = gui.add_text("Annotator", state.annotator, hint="your name, recorded with every save")
+        self.annotator.on_update(self._annotator_changed)
+        with gui.add_folder("Filters"):
+            self.task = CountedDropdown(gui, "Task", on_change=lambda v: self._set("task", v))
+            self.failure_type = CountedDropdown(gui, "Failure type", on_change=lambda v: self._set("failure_type", v))
+            self.split = CountedDropdown(gui, "Split part", on_change=lambda v: self._set("split", v))
+            self.review = CountedDropdown(gui, "Review status", on_change=lambda v: self._set("review_status", v))
+            self.finding = CountedDropdown(gui, "Check finding", on_change=lambda v: self._set("finding_rule", v))
+            self.run = CountedDropdown(gui, "Prediction run", on_change=self._run_changed)
+            self.correct = CountedDropdown(gui, "Prediction", on_change=lambda v: self._set("correct", v),
+                                           all_label="any")
+            self.text = gui.add_text("Explanation contains", "", hint="case-insensitive substring; press Apply")
+            self.apply = gui.add_button("Apply text filter")
+            self.apply.on_click(self._apply_text)
+            self.clear = gui.add_button("Clear filters", color="gray")
+            self.clear.on_click(self._clear)
+        self.summary = gui.add_markdown("")
+        self.results = gui.add_dropdown("Result", ("(no results)",), hint="pairs on this page")
+        self.results.on_update(self._result_chosen)
+        buttons = gui.add_button_group("Page", ("Previous", "Next"))
+        buttons.on_click(self._page_clicked)
+        self.page_buttons = buttons
+        self.next_unreviewed = gui.add_button("Next unreviewed", color="green")
+        self.next_unreviewed.on_click(lambda _e: self.go_next_unreviewed())
+        self.gallery = gui.add_image(images.placeholder("loading"), label="Page gallery (row numbers)", format="jpeg",
+                                     jpeg_quality=85)
+        self._known = known
+        self.refresh()
+
+    # ------------------------------------------------------------------ events
+    def _annotator_changed(self, _event: Any) -> None:
+        with self.state.lock:
+            self.state.annotator = self.annotator.value.strip() or self.ctx.user
+
+    def _set(self, name: str, value: str) -> None:
+        with self.state.lock:
+            setattr(self.state.choice, name, value)
+            self.state.reset_pages()
+        self.refresh()
+
+    def _run_changed(self, value: str) -> None:
+        with self.state.lock:
+            self.state.choice.prediction_run = value
+            if value == ALL:
+                self.state.choice.correct = ALL
+            self.state.reset_pages()
+        self.refresh()
+
+    def _apply_text(self, _event: Any) -> None:
+        self._set("text", self.text.value)
+
+    def _clear(self, _event: Any) -> None:
+        with self.state.lock:
+            self.state.choice = type(self.state.choice)()
+            self.state.reset_pages()
+        self.text.value = ""
+        self.refresh()
+
+    def _page_clicked(self, event: Any) -> None:
+        self.page(+1 if event.target.value == "Next" else -1)
+
+    def _result_chosen(self, _event: Any) -> None:
+        if self._quiet:
+            return
+        label = self.results.value
+        for i, row in enumerate(self.state.page_rows):
+            if row_label(self._row_number(i), row) == label:
+                self._on_select(row["qa_id"])
+                return
+
+    # ------------------------------------------------------------------ actions
+    def set_filter(self, **choice: str) -> None:
+        """Change filter fields (as the dropdowns would) and refresh; for tests and scripts."""
+        with self.state.lock:
+            for name, value in choice.items():
+                setattr(self.state.choice, name, value)
+            self.state.reset_pages()
+        self.refresh()
+
+    def page(self, step: int) -> None:
+        """Go one page forward (+1) or back (-1)."""
+        with self.state.lock:
+            if step > 0 and self.state.next_after is not None:
+                self.state.page_starts.append(self.state.next_after)
+            elif step < 0 and len(self.state.page_starts) > 1:
+                self.state.page_starts.pop()
+            else:
+                return
+        self.refresh(facets=False)
+
+    def go_next_unreviewed(self) -> str | None:
+        """Select the next unreviewed pair under the filter (after the selected one, wrapping)."""
+        with self.state.lock:
+            flt, after = self.state.qa_filter(), self.state.qa_id
+        if self.state.choice.review_status not in (ALL, "unreviewed"):
+            self._notify("Next unreviewed", "the review-status filter excludes unreviewed pairs")
+            return None
+        row = self.ctx.store.next_unreviewed(flt, after=after)
+        if row is None:
+            self._notify("Next unreviewed", "no unreviewed pair matches the filter")
+            return None
+        self._on_select(row["qa_id"])
+        return row["qa_id"]
+
+    def _row_number(self, i: int) -> int:
+        return self.state.page_index * self.state.page_size + i + 1
+
+    def refresh(self, *, facets: bool = True) -> None:
+        """Query the store for the current filter and page; update counts, results and gallery."""
+        start = time.perf_counter()
+        with self.state.lock:
+            flt = self.state.qa_filter()
+            after, size = self.state.page_starts[-1], self.state.page_size
+        store = self.ctx.store
+        page = store.page(flt, after_qa_id=after, limit=size)
+        counts = store.facets(flt) if facets else None
+        with self.state.lock:
+            self.state.page_rows = page.rows
+            self.state.next_after = page.next_after
+            if counts is not None:
+                self.state.total = counts["total"]
+        self.last_query_s = time.perf_counter() - start
+        if counts is not None:
+            self._update_counts(counts)
+        self._update_results()
+
+    def _update_counts(self, counts: dict[str, Any]) -> None:
+        known, choice = self.ctx.known(), self.state.choice
+        total = counts["total"]
+        self.task.set_options(known.tasks, counts["task"], total=total)
+        self.failure_type.set_options(known.failure_types, counts["failure_type"], total=total)
+        split_counts = {f"{name}:{part}": n for name, parts in counts.get("split", {}).items() for part, n in parts.items()}
+        split_values = [f"{name}:{part}" for name, parts in known.split_parts for part in parts]
+        self.split.set_options(split_values, {**known.split_counts, **split_counts}, total=total)
+        self.review.set_options(REVIEW_STATUSES, counts["review_status"], total=total)
+        self.finding.set_options(known.finding_rules, known.finding_counts, total=total)
+        self.run.set_options([r for r, _ in known.runs], known.run_counts, total=total, names=dict(known.runs))
+        correct = counts.get("correct", {})
+        self.correct.set_options(("correct", "incorrect"), correct, total=total if choice.prediction_run != ALL else None)
+        self.correct.handle.disabled = choice.prediction_run == ALL
+        for dropdown, value in ((self.task, choice.task), (self.failure_type, choice.failure_type),
+                                (self.split, choice.split), (self.review, choice.review_status),
+                                (self.finding, choice.finding_rule), (self.run, choice.prediction_run),
+                                (self.correct, choice.correct)):
+            dropdown.set_value(value)
+
+    def _update_results(self) -> None:
+        state = self.state
+        rows = state.page_rows
+        first = state.page_index * state.page_size + 1
+        last = first + len(rows) - 1
+        text = state.choice.text.strip()
+        extra = f" · explanation contains “{escape_markdown(text)}”" if text else ""
+        if rows:
+            self.summary.content = f"**{state.total}** QA pairs match{extra} · showing {first}-{last}"
+        else:
+            self.summary.content = f"**0** QA pairs match{extra}"
+        labels = tuple(row_label(self._row_number(i), r) for i, r in enumerate(rows)) or ("(no results)",)
+        self._quiet = True
+        try:
+            self.results.options = labels
+            selected = next((lab for lab, r in zip(labels, rows, strict=False) if r["qa_id"] == state.qa_id), None)
+            self.results.value = selected or labels[0]
+        finally:
+            self._quiet = False
+        grids = [(str(self._row_number(i)), self._grid_path(r)) for i, r in enumerate(rows[:12])]
+        self.gallery.image = images.gallery(grids, columns=3, cell_width=180)
+
+    def _grid_path(self, row: dict[str, Any]) -> Any:
+        try:
+            return self.ctx.store.resolve_path(row["grid_path"])
+        except ValueError:
+            return None
+
+    def mark_selected(self, qa_id: str) -> None:
+        """Show ``qa_id`` as chosen in the results list when it is on this page."""
+        for i, r in enumerate(self.state.page_rows):
+            if r["qa_id"] == qa_id:
+                self._quiet = True
+                try:
+                    self.results.value = row_label(self._row_number(i), r)
+                finally:
+                    self._quiet = False
+                return

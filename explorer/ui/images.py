@@ -1,0 +1,128 @@
+"""Images for the UI: cached PNG reads, a page's thumbnail gallery, a bar chart drawn with Pillow."""
+
+from __future__ import annotations
+
+import functools
+import threading
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+PLACEHOLDER_RGB = (235, 235, 235)
+_CACHE_LOCK = threading.Lock()
+
+
+def placeholder(text: str = "no image", size: tuple[int, int] = (320, 120)) -> np.ndarray:
+    """A light grey image with ``text`` in it (for a missing or unreadable file)."""
+    img = Image.new("RGB", size, PLACEHOLDER_RGB)
+    ImageDraw.Draw(img).text((10, size[1] // 2 - 6), text, fill=(90, 90, 90), font=_font(14))
+    return np.asarray(img)
+
+
+@functools.lru_cache(maxsize=8)
+def _font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
+    try:
+        return ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1 has no sized default font
+        return ImageFont.load_default()
+
+
+@functools.lru_cache(maxsize=256)
+def _read(path: str, mtime_ns: int) -> np.ndarray:
+    with Image.open(path) as img:
+        return np.asarray(img.convert("RGB"))
+
+
+def read_rgb(path: Path | str | None) -> np.ndarray | None:
+    """The image at ``path`` as an (h, w, 3) uint8 array, or None when missing/unreadable (cached)."""
+    if path is None:
+        return None
+    p = Path(path)
+    try:
+        mtime = p.stat().st_mtime_ns
+        with _CACHE_LOCK:
+            return _read(str(p), mtime)
+    except (OSError, ValueError):
+        return None
+
+
+def thumbnail(rgb: np.ndarray, width: int) -> np.ndarray:
+    """``rgb`` scaled to ``width`` pixels wide (aspect kept)."""
+    h, w = rgb.shape[:2]
+    height = max(1, round(h * width / w))
+    return np.asarray(Image.fromarray(rgb).resize((width, height), Image.Resampling.BILINEAR))
+
+
+def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_width: int = 200) -> np.ndarray:
+    """A contact sheet of grid thumbnails, each captioned (e.g. with its row number in the results).
+
+    Args:
+        items: (caption, image path) per thumbnail, in display order.
+        columns: thumbnails per row.
+        cell_width: pixel width of one thumbnail.
+    """
+    if not items:
+        return placeholder("no results")
+    thumbs = []
+    for caption, path in items:
+        rgb = read_rgb(path)
+        thumbs.append((caption, thumbnail(rgb, cell_width) if rgb is not None else placeholder("missing", (cell_width, cell_width // 2))))
+    cell_h = max(t.shape[0] for _, t in thumbs) + 22
+    rows = (len(thumbs) + columns - 1) // columns
+    sheet = Image.new("RGB", (columns * (cell_width + 6) + 6, rows * (cell_h + 6) + 6), (255, 255, 255))
+    draw = ImageDraw.Draw(sheet)
+    font = _font(14)
+    for i, (caption, t) in enumerate(thumbs):
+        x = 6 + (i % columns) * (cell_width + 6)
+        y = 6 + (i // columns) * (cell_h + 6)
+        draw.text((x, y + 2), caption, fill=(20, 20, 20), font=font)
+        sheet.paste(Image.fromarray(t), (x, y + 20))
+    return np.asarray(sheet)
+
+
+def bar_chart(
+    groups: Sequence[str], series: dict[str, Sequence[float | None]], *, title: str = "", width: int = 640,
+    bar_height: int = 14, value_range: tuple[float, float] = (0.0, 1.0),
+) -> np.ndarray:
+    """A horizontal grouped bar chart (one group per row, one bar per series) as an RGB array.
+
+    Args:
+        groups: row labels (e.g. failure types).
+        series: name -> one value per group (None for a missing value).
+        title: text above the chart.
+        width: image width in pixels.
+        bar_height: pixel height of one bar.
+        value_range: the values mapped to the bar area's left and right edges.
+    """
+    palette = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189)]
+    names = list(series)
+    label_w, right_pad, top = 170, 60, 40 + 18 * ((len(names) + 2) // 3)
+    group_h = bar_height * max(1, len(names)) + 8
+    height = top + group_h * max(1, len(groups)) + 10
+    img = Image.new("RGB", (width, height), (255, 255, 255))
+    draw = ImageDraw.Draw(img)
+    font = _font(13)
+    draw.text((8, 6), title, fill=(0, 0, 0), font=_font(15))
+    for i, name in enumerate(names):
+        x, y = 8 + (i % 3) * 200, 26 + 18 * (i // 3)
+        draw.rectangle((x, y + 2, x + 12, y + 14), fill=palette[i % len(palette)])
+        draw.text((x + 18, y), name, fill=(0, 0, 0), font=font)
+    lo, hi = value_range
+    span = (hi - lo) or 1.0
+    area = width - label_w - right_pad
+    for g, group in enumerate(groups):
+        y0 = top + g * group_h
+        draw.text((8, y0 + group_h // 2 - 8), group[:24], fill=(0, 0, 0), font=font)
+        for s, name in enumerate(names):
+            value = series[name][g]
+            y = y0 + s * bar_height
+            if value is None:
+                draw.text((label_w, y), "n/a", fill=(120, 120, 120), font=font)
+                continue
+            frac = min(1.0, max(0.0, (float(value) - lo) / span))
+            draw.rectangle((label_w, y + 1, label_w + int(area * frac), y + bar_height - 2),
+                           fill=palette[s % len(palette)])
+            draw.text((label_w + int(area * frac) + 4, y - 1), f"{value:.2f}", fill=(0, 0, 0), font=font)
+    return np.asarray(img)

@@ -1,0 +1,239 @@
+"""The pair panel: the selected sub-task's grid, question, ground truth, generator parameters,
+each prediction run's answer with its scores, and the editor (label, failure type, explanation;
+Save, Accept, Reject, Undo; the pair's history).
+
+Every save carries the revision the pair had when it was shown; a stale save is refused by
+:mod:`annotations.corrections` with who and when, shown here, and the user's text stays in the
+editor (nothing is overwritten on either side). Every text from the data or a user is escaped
+before it reaches a markdown element (:func:`explorer.ui.text.escape_markdown`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from annotations import corrections
+from annotations.corrections import AnnotationError, ConflictError, LabelState
+from annotations.text import FAILURE_TYPES, TextError
+from explorer.ui import images
+from explorer.ui.text import escape_markdown, format_value, md_table, pretty_params, short_id, when
+
+if TYPE_CHECKING:
+    from explorer.ui.app import ExplorerContext
+    from explorer.ui.state import ClientState
+
+SCORE_SKIP = {"run_id", "qa_id", "text", "label", "run_name", "model", "run_created_at", "settings"}
+
+
+class PairPanel:
+    """Shows one QA pair and edits its label. Call :meth:`show` with a qa_id."""
+
+    def __init__(self, gui: Any, ctx: ExplorerContext, state: ClientState, *,
+                 notify: Callable[[str, str], None], on_saved: Callable[[str], None]) -> None:
+        self.gui, self.ctx, self.state = gui, ctx, state
+        self._notify, self._on_saved = notify, on_saved
+        self.label_state: LabelState | None = None  # as last read: its revision is the save's base
+        self.row: dict[str, Any] | None = None
+        self.conflict: ConflictError | None = None
+        self.title = gui.add_markdown("Select a QA pair in **Browse**.")
+        self.grid = gui.add_image(images.placeholder("no pair selected", (640, 200)), label="Grid", format="png")
+        self.enlarge = gui.add_button("Enlarge grid", icon=None)
+        self.enlarge.on_click(self._enlarge)
+        self.question = gui.add_markdown("")
+        self.truth = gui.add_markdown("")
+        with gui.add_folder("Generator parameters", expand_by_default=False):
+            self.params = gui.add_markdown("")
+        with gui.add_folder("Predictions"):
+            self.predictions = gui.add_markdown("No predictions yet.")
+        with gui.add_folder("Correct the label"):
+            self.status = gui.add_markdown("")
+            self.conflict_md = gui.add_markdown("", visible=False)
+            self.label = gui.add_dropdown("Label", ("yes", "no"), initial_value="yes")
+            self.failure_type = gui.add_dropdown("Failure type", FAILURE_TYPES, initial_value=FAILURE_TYPES[0])
+            self.explanation = gui.add_text("Explanation", "", multiline=True)
+            self.note = gui.add_text("Note", "", hint="optional, kept with the event")
+            self.save = gui.add_button("Save", color="blue")
+            self.review = gui.add_button_group("Review", ("Accept", "Reject", "Undo"))
+            self.reload = gui.add_button("Reload pair", color="gray", visible=False)
+        with gui.add_folder("History", expand_by_default=False):
+            self.history = gui.add_markdown("No changes yet.")
+        self.save.on_click(lambda _e: self.do_save())
+        self.review.on_click(lambda e: self.do_review(e.target.value.lower()))
+        self.reload.on_click(lambda _e: self.show(self.state.qa_id) if self.state.qa_id else None)
+        self._set_editor_enabled(False)
+
+    # ------------------------------------------------------------------ display
+    def _set_editor_enabled(self, enabled: bool) -> None:
+        for h in (self.label, self.failure_type, self.explanation, self.note, self.save, self.review, self.enlarge):
+            h.disabled = not enabled
+
+    def show(self, qa_id: str) -> None:
+        """Show pair ``qa_id``: its grid, texts, predictions, editor values and history."""
+        store = self.ctx.store
+        row = store.qa(qa_id)
+        if row is None:
+            self._notify("Unknown pair", f"QA pair {qa_id} is not in the store")
+            return
+        state = corrections.get_label(store, qa_id)
+        episode = store.episode(row["episode_id"]) or {}
+        self.row, self.label_state, self.conflict = row, state, None
+        self.title.content = (
+            f"### {escape_markdown(row['task'])} · sub-task {row['subtask']} · "
+            f"`{escape_markdown(short_id(qa_id, 12))}`"
+        )
+        grid = images.read_rgb(self._grid_file(row))
+        self.grid.image = grid if grid is not None else images.placeholder("grid image missing", (640, 200))
+        self.question.content = "**Question**  \n" + escape_markdown(row["question"].removeprefix("<image>\n"))
+        self.truth.content = self._truth_md(row)
+        self.params.content = self._params_md(row, episode)
+        self.predictions.content = self._predictions_md(qa_id)
+        self._fill_editor(state)
+        self._show_history(qa_id)
+        self.conflict_md.visible = False
+        self.reload.visible = False
+        self._set_editor_enabled(True)
+
+    def _grid_file(self, row: dict[str, Any]) -> Any:
+        try:
+            return self.ctx.store.resolve_path(row["grid_path"])
+        except ValueError:
+            return None
+
+    @staticmethod
+    def _truth_md(row: dict[str, Any]) -> str:
+        lines = [
+            f"**Ground truth** (effective, {escape_markdown(row.get('review_status') or 'unreviewed')}): "
+            f"**{escape_markdown(row['label'])}** · {escape_markdown(row['failure_type'])}",
+            escape_markdown(row["explanation"]),
+        ]
+        if (row["label"], row["failure_type"], row["explanation"]) != (
+                row["original_label"], row["original_failure_type"], row["original_explanation"]):
+            lines += ["", f"*Generated:* **{escape_markdown(row['original_label'])}** · "
+                          f"{escape_markdown(row['original_failure_type'])} — "
+                          f"{escape_markdown(row['original_explanation'])}"]
+        return "  \n".join(lines)
+
+    @staticmethod
+    def _params_md(row: dict[str, Any], episode: dict[str, Any]) -> str:
+        params = pretty_params(episode.get("params"))
+        spec = pretty_params(episode.get("failure_spec"))
+        rows = [
+            ["episode", episode.get("episode_id", row["episode_id"])],
+            ["seed", row.get("seed")],
+            ["failure type", episode.get("failure_type", row.get("original_failure_type"))],
+            ["mode", episode.get("failure_mode", row.get("failure_mode"))],
+            ["injected at keyframe", episode.get("failure_keyframe")],
+            ["failed sub-task (measured)", episode.get("failed_subtask")],
+            ["nominal episode", episode.get("source_episode_id") or "-"],
+            ["success", episode.get("success")],
+            *[[f"param {k}", format_value(v)] for k, v in params.items()],
+            *[[f"spec {k}", format_value(v)] for k, v in spec.items() if k not in ("type", "keyframe")],
+            ["camera rows", row.get("camera_order")],
+        ]
+        return md_table(["field", "value"], rows)
+
+    def _predictions_md(self, qa_id: str) -> str:
+        preds = self.ctx.store.predictions(qa_id)
+        if not preds:
+            return "No predictions yet."
+        table = []
+        score_names: list[str] = []
+        for p in preds:
+            for k, v in p.items():
+                if k not in SCORE_SKIP and k not in score_names and (isinstance(v, int | float | bool) or v is None):
+                    score_names.append(k)
+        for p in preds:
+            table.append([p.get("run_name") or p.get("run_id"), p.get("model") or "", p.get("text") or "",
+                          p.get("label") or "", *[format_value(p.get(k)) if p.get(k) is not None else "" for k in score_names]])
+        return md_table(["run", "model", "answer", "label", *score_names], table)
+
+    def _fill_editor(self, state: LabelState) -> None:
+        self.label.value = state.label if state.label in ("yes", "no") else "yes"
+        self.failure_type.value = state.failure_type if state.failure_type in FAILURE_TYPES else FAILURE_TYPES[0]
+        self.explanation.value = state.explanation
+        self.note.value = ""
+        by = f" by {escape_markdown(state.updated_by)} at {when(state.updated_at)}" if state.updated_by else ""
+        self.status.content = f"Status **{state.status}** · revision {state.revision}{by}"
+
+    def _show_history(self, qa_id: str) -> None:
+        events = corrections.history(self.ctx.store, qa_id)
+        if not events:
+            self.history.content = "No changes yet."
+            return
+        rows = [[e.event_id, when(e.created_at), e.author, e.action, e.new_status,
+                 f"{e.old_label} → {e.new_label}" if e.old_label != e.new_label else e.new_label,
+                 e.new_explanation if e.old_explanation != e.new_explanation else "(unchanged)", e.note or ""]
+                for e in reversed(events)]
+        self.history.content = md_table(["#", "when", "who", "action", "status", "label", "explanation", "note"], rows)
+
+    def _enlarge(self, _event: Any) -> None:
+        if self.row is None:
+            return
+        grid = images.read_rgb(self._grid_file(self.row))
+        if grid is None:
+            return
+        with self.gui.add_modal(f"Grid · {self.row['task']} · sub-task {self.row['subtask']}") as modal:
+            self.gui.add_image(grid, format="png")
+            self.gui.add_markdown(escape_markdown(self.row["question"].removeprefix("<image>\n")))
+            self.gui.add_button("Close").on_click(lambda _e: modal.close())
+
+    # ------------------------------------------------------------------ writing
+    def _author(self) -> str:
+        with self.state.lock:
+            return self.state.annotator or self.ctx.user
+
+    def do_save(self) -> LabelState | None:
+        """Save the editor's label, failure type and explanation (based on the revision shown)."""
+        if self.label_state is None:
+            return None
+        base = self.label_state
+        label, ftype, text = self.label.value, self.failure_type.value, self.explanation.value
+        return self._write(lambda: corrections.edit(
+            self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision,
+            label=label if label != base.label else None,
+            failure_type=ftype if ftype != base.failure_type else None,
+            explanation=text if text != base.explanation else None,
+            note=self.note.value or None,
+        ), "Saved")
+
+    def do_review(self, action: str) -> LabelState | None:
+        """Accept, reject or undo the pair (based on the revision shown)."""
+        if self.label_state is None:
+            return None
+        fn = {"accept": corrections.accept, "reject": corrections.reject, "undo": corrections.undo}[action]
+        base = self.label_state
+        return self._write(lambda: fn(self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision,
+                                      note=self.note.value or None), action.capitalize() + "ed" if action != "undo" else "Undone")
+
+    def _write(self, op: Callable[[], LabelState], done: str) -> LabelState | None:
+        try:
+            new_state = op()
+        except ConflictError as exc:
+            self.conflict = exc
+            self.conflict_md.content = (
+                f"**Conflict — not saved.** This pair was changed by **{escape_markdown(exc.updated_by or 'someone')}** "
+                f"at {when(exc.updated_at)} (revision {exc.revision}; you edited revision {exc.base_revision}). "
+                "Your text is still in the editor; press *Reload pair* to see their version, then apply yours again."
+            )
+            self.conflict_md.visible = True
+            self.reload.visible = True
+            self._notify("Conflict", f"changed by {exc.updated_by or 'someone'} at {when(exc.updated_at)}")
+            return None
+        except (TextError, AnnotationError) as exc:
+            self._notify("Not saved", str(exc))
+            return None
+        qa_id = new_state.qa_id
+        self.label_state = new_state
+        self.conflict = None
+        self.conflict_md.visible = False
+        self.reload.visible = False
+        row = self.ctx.store.qa(qa_id)
+        if row is not None:
+            self.row = row
+            self.truth.content = self._truth_md(row)
+        self._fill_editor(new_state)
+        self._show_history(qa_id)
+        self._notify(done, f"revision {new_state.revision}, status {new_state.status}")
+        self._on_saved(qa_id)
+        return new_state
