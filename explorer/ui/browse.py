@@ -52,9 +52,10 @@ class BrowsePanel:
         self.summary = gui.add_markdown("")
         self.results = gui.add_dropdown("Result", ("(no results)",), hint="pairs on this page")
         self.results.on_update(self._result_chosen)
-        buttons = gui.add_button_group("Page", ("Previous", "Next"))
-        buttons.on_click(self._page_clicked)
-        self.page_buttons = buttons
+        self.prev_page = gui.add_button("Previous page", color="gray")
+        self.prev_page.on_click(lambda _e: self.page(-1))
+        self.next_page = gui.add_button("Next page", color="gray")
+        self.next_page.on_click(lambda _e: self.page(+1))
         self.next_unreviewed = gui.add_button("Next unreviewed", color="green")
         self.next_unreviewed.on_click(lambda _e: self.go_next_unreviewed())
         self.gallery = gui.add_image(images.placeholder("loading"), label="Page gallery (row numbers)", format="jpeg",
@@ -90,9 +91,6 @@ class BrowsePanel:
             self.state.reset_pages()
         self.text.value = ""
         self.refresh()
-
-    def _page_clicked(self, event: Any) -> None:
-        self.page(+1 if event.target.value == "Next" else -1)
 
     def _result_chosen(self, _event: Any) -> None:
         if self._quiet:
@@ -190,6 +188,8 @@ class BrowsePanel:
             self.summary.content = f"**{state.total}** QA pairs match{extra} · showing {first}-{last}"
         else:
             self.summary.content = f"**0** QA pairs match{extra}"
+        self.prev_page.disabled = state.page_index == 0
+        self.next_page.disabled = state.next_after is None
         labels = tuple(row_label(self._row_number(i), r) for i, r in enumerate(rows)) or ("(no results)",)
         self._quiet = True
         try:

@@ -54,18 +54,23 @@ class PairPanel:
             self.explanation = gui.add_text("Explanation", "", multiline=True)
             self.note = gui.add_text("Note", "", hint="optional, kept with the event")
             self.save = gui.add_button("Save", color="blue")
-            self.review = gui.add_button_group("Review", ("Accept", "Reject", "Undo"))
+            self.accept = gui.add_button("Accept", color="green")
+            self.reject = gui.add_button("Reject", color="red")
+            self.undo = gui.add_button("Undo", color="gray")
             self.reload = gui.add_button("Reload pair", color="gray", visible=False)
         with gui.add_folder("History", expand_by_default=False):
             self.history = gui.add_markdown("No changes yet.")
         self.save.on_click(lambda _e: self.do_save())
-        self.review.on_click(lambda e: self.do_review(e.target.value.lower()))
+        self.accept.on_click(lambda _e: self.do_review("accept"))
+        self.reject.on_click(lambda _e: self.do_review("reject"))
+        self.undo.on_click(lambda _e: self.do_review("undo"))
         self.reload.on_click(lambda _e: self.show(self.state.qa_id) if self.state.qa_id else None)
         self._set_editor_enabled(False)
 
     # ------------------------------------------------------------------ display
     def _set_editor_enabled(self, enabled: bool) -> None:
-        for h in (self.label, self.failure_type, self.explanation, self.note, self.save, self.review, self.enlarge):
+        for h in (self.label, self.failure_type, self.explanation, self.note, self.save, self.accept, self.reject, self.undo,
+                  self.enlarge):
             h.disabled = not enabled
 
     def show(self, qa_id: str) -> None:

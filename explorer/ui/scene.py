@@ -1,0 +1,207 @@
+"""The 3D replay of one episode in one tab's scene: robot, table, bodies, paths, keyframes, cameras.
+
+Drawn from a :class:`failgen_core.replay.EpisodeReplay`. The robot is built once per tab (it is
+the expensive part); switching episodes replaces the nodes under ``/episode``. Moving to a step
+updates the robot's joints, every body's links and the camera frustums in one ``atomic`` batch.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+import numpy as np
+
+from failgen_core import replay as rp
+from explorer.ui import images
+from explorer.ui.robot import MeshKind, RobotDrawer
+
+# Sub-task colours (RGB 0..255) for the end-effector path and the keyframe markers.
+SUBTASK_COLORS = np.array([
+    (31, 119, 180), (44, 160, 44), (255, 127, 14), (148, 103, 189), (140, 86, 75), (23, 190, 207),
+    (188, 189, 34), (227, 119, 194),
+], dtype=np.uint8)
+PERTURBED = (220, 30, 30)
+NOMINAL_TARGET = (30, 170, 60)
+GHOST = (150, 150, 150)
+DIVERGENCE = (255, 200, 0)
+
+
+def subtask_color(k: int) -> tuple[int, int, int]:
+    """The colour of sub-task ``k``."""
+    c = SUBTASK_COLORS[k % len(SUBTASK_COLORS)]
+    return int(c[0]), int(c[1]), int(c[2])
+
+
+def wxyz(quat_xyzw: Any) -> np.ndarray:
+    """viser's (w, x, y, z) of a quaternion (x, y, z, w)."""
+    x, y, z, w = (float(v) for v in quat_xyzw)
+    return np.array([w, x, y, z])
+
+
+def matrix_wxyz(m: np.ndarray) -> np.ndarray:
+    """(w, x, y, z) of the rotation of a 4x4 or 3x3 matrix."""
+    return wxyz(rp.matrix_to_quat(np.asarray(m)[:3, :3]))
+
+
+def _primitive_mesh(visual: rp.Visual) -> Any:
+    import trimesh
+
+    if visual.shape == "box" and visual.size is not None:
+        mesh = trimesh.creation.box(extents=visual.size)
+    elif visual.shape == "cylinder":
+        mesh = trimesh.creation.cylinder(radius=visual.radius or 0.01, height=visual.length or 0.01, sections=24)
+    else:
+        mesh = trimesh.creation.icosphere(subdivisions=2, radius=visual.radius or 0.01)
+    mesh.apply_transform(np.array(visual.link_from_visual, dtype=float))
+    return mesh
+
+
+def path_segments(points: np.ndarray, subtasks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Line segments (N-1, 2, 3) of a path and their colours (N-1, 2, 3) by sub-task."""
+    if len(points) < 2:
+        return np.zeros((0, 2, 3)), np.zeros((0, 2, 3), np.uint8)
+    segs = np.stack([points[:-1], points[1:]], axis=1)
+    cols = SUBTASK_COLORS[np.maximum(subtasks[:-1], 0) % len(SUBTASK_COLORS)]
+    return segs, np.stack([cols, cols], axis=1)
+
+
+class EpisodeScene:
+    """One tab's 3D scene. Thread-safe: the timeline thread and GUI callbacks may call it at once."""
+
+    def __init__(self, client: Any, *, robot_kind: MeshKind = "visual") -> None:
+        self.client = client
+        self.scene = client.scene
+        self._lock = threading.RLock()
+        self.episode: rp.EpisodeReplay | None = None
+        self.nominal: rp.EpisodeReplay | None = None
+        self.row = 0
+        self.frame = -1
+        self.divergence_step: int | None = None
+        self._links: list[tuple[rp.BodyTrack, dict[str, Any]]] = []
+        self._frustums: dict[str, Any] = {}
+        self._ee_marker: Any = None
+        self.scene.set_up_direction("+z")
+        self.scene.add_grid("/ground", width=3.0, height=3.0, cell_size=0.1, section_size=0.5, position=(0.3, 0, -0.051))
+        self.robot = RobotDrawer(client, kind=robot_kind)
+        self.client.camera.position = (1.75, -1.15, 1.05)
+        self.client.camera.look_at = (0.45, 0.0, 0.1)
+        self.client.camera.up_direction = (0.0, 0.0, 1.0)
+
+    # ------------------------------------------------------------------ episode
+    def show(self, episode: rp.EpisodeReplay, *, nominal: rp.EpisodeReplay | None = None, row: int = 0) -> None:
+        """Replace the drawn episode (bodies, paths, keyframes, cameras) and go to ``row``."""
+        with self._lock, self.client.atomic():
+            self.scene.add_frame("/episode", show_axes=False)  # replaces the previous episode's nodes
+            self.episode, self.nominal, self.frame = episode, nominal, -1
+            self._links = []
+            self._frustums = {}
+            for body in (episode.table, *episode.bodies):
+                self._add_body(body)
+            self._add_paths(episode, nominal)
+            self._add_keyframes(episode)
+            self._add_cameras(episode)
+            self._ee_marker = self.scene.add_icosphere("/episode/ee", radius=0.012, color=(250, 250, 250))
+            self.set_row(row)
+
+    def _add_body(self, body: rp.BodyTrack) -> None:
+        nodes: dict[str, Any] = {}
+        for link in body.links:
+            frame = self.scene.add_frame(f"/episode/bodies/{body.name}/{link.name}", show_axes=False)
+            for j, visual in enumerate(link.visuals):
+                mesh = _primitive_mesh(visual)
+                rgba = visual.rgba
+                self.scene.add_mesh_simple(
+                    f"/episode/bodies/{body.name}/{link.name}/v{j}", mesh.vertices, mesh.faces,
+                    color=tuple(int(255 * c) for c in rgba[:3]), opacity=None if rgba[3] >= 0.99 else float(rgba[3]))
+            nodes[link.name] = frame
+        self._links.append((body, nodes))
+
+    def _add_paths(self, episode: rp.EpisodeReplay, nominal: rp.EpisodeReplay | None) -> None:
+        n = episode.num_steps
+        if n >= 2:
+            sub = np.array([episode.subtask_of_row(i) for i in range(n)]) if len(episode.keyframes) else np.zeros(n, int)
+            segs, cols = path_segments(episode.ee_pos, sub)
+            self.scene.add_line_segments("/episode/ee_path", segs, cols, thickness=3.0, thickness_units="screen")
+        self.divergence_step = None
+        if nominal is not None and nominal.num_steps >= 2:
+            pts = nominal.ee_pos
+            segs = np.stack([pts[:-1], pts[1:]], axis=1)
+            self.scene.add_line_segments("/episode/nominal_path", segs, GHOST, thickness=2.0, thickness_units="screen")
+            self.divergence_step = rp.divergence_step(episode, nominal)
+            if self.divergence_step is not None:
+                where = episode.ee_pos[episode.row_of_step(self.divergence_step)]
+                self.scene.add_icosphere("/episode/divergence", radius=0.014, color=DIVERGENCE, position=where)
+                self.scene.add_label("/episode/divergence/label", f"diverges at step {self.divergence_step}",
+                                     position=(0, 0, 0.03), font_screen_scale=0.8)
+
+    def _add_keyframes(self, episode: rp.EpisodeReplay) -> None:
+        for kf in episode.keyframes:
+            color = PERTURBED if kf.perturbed else subtask_color(kf.k)
+            base = f"/episode/keyframes/k{kf.k}"
+            self.scene.add_frame(base, show_axes=False, position=kf.target_pos, wxyz=wxyz(kf.target_quat))
+            self.scene.add_icosphere(f"{base}/target", radius=0.011 if kf.perturbed else 0.008, color=color)
+            self.scene.add_frame(f"{base}/axes", axes_length=0.04, axes_radius=0.0025, origin_radius=0.0)
+            label = kf.label or f"k{kf.k}"
+            self.scene.add_label(f"/episode/keyframe_labels/k{kf.k}", label,
+                                 position=np.asarray(kf.target_pos) + (0.0, 0.0, 0.035),
+                                 font_screen_scale=0.9 if kf.perturbed else 0.7)
+            if kf.perturbed and not np.allclose(kf.target_pos, kf.nominal_pos, atol=1e-4) or (
+                    kf.perturbed and not np.allclose(kf.target_quat, kf.nominal_quat, atol=1e-4)):
+                nb = f"/episode/keyframes/k{kf.k}_nominal"
+                self.scene.add_frame(nb, show_axes=False, position=kf.nominal_pos, wxyz=wxyz(kf.nominal_quat))
+                self.scene.add_icosphere(f"{nb}/target", radius=0.009, color=NOMINAL_TARGET, opacity=0.8)
+                self.scene.add_frame(f"{nb}/axes", axes_length=0.03, axes_radius=0.0015, origin_radius=0.0)
+                self.scene.add_line_segments(f"/episode/keyframes/k{kf.k}_offset",
+                                             np.array([[kf.nominal_pos, kf.target_pos]]), NOMINAL_TARGET,
+                                             thickness=2.0, thickness_units="screen")
+                self.scene.add_label(f"/episode/keyframe_labels/k{kf.k}_nominal", f"k{kf.k} nominal",
+                                     position=np.asarray(kf.nominal_pos) - (0.0, 0.0, 0.03), font_screen_scale=0.6)
+
+    def _add_cameras(self, episode: rp.EpisodeReplay) -> None:
+        for name, cam in episode.cameras.items():
+            fov = 2.0 * float(np.arctan2(cam.height / 2.0, cam.fy))
+            handle = self.scene.add_camera_frustum(
+                f"/episode/cameras/{name}", fov=fov, aspect=cam.width / cam.height, scale=0.08,
+                thickness=0.002, color=(60, 60, 60))
+            self.scene.add_label(f"/episode/cameras/{name}/label", name, position=(0, 0, 0), font_screen_scale=0.7)
+            self._frustums[name] = handle
+
+    # ------------------------------------------------------------------ time
+    def set_row(self, row: int) -> None:
+        """Pose everything as recorded at step row ``row`` (clamped)."""
+        with self._lock:
+            ep = self.episode
+            if ep is None or ep.num_steps == 0:
+                return
+            row = int(min(max(row, 0), ep.num_steps - 1))
+            self.row = row
+            with self.client.atomic():
+                self.robot.set_q(ep.q[row])
+                for body, nodes in self._links:
+                    if not len(body.positions):
+                        continue
+                    i = min(row, len(body.positions) - 1)
+                    for link_name, pose in body.link_poses(i).items():
+                        node = nodes.get(link_name)
+                        if node is not None:
+                            node.position = pose[:3, 3]
+                            node.wxyz = matrix_wxyz(pose)
+                if self._ee_marker is not None:
+                    self._ee_marker.position = ep.ee_pos[row]
+                frame = ep.frame_of_row(row) if ep.frame_steps else 0
+                if frame != self.frame:
+                    self._set_frame(frame)
+
+    def _set_frame(self, frame: int) -> None:
+        ep = self.episode
+        assert ep is not None
+        self.frame = frame
+        for name, handle in self._frustums.items():
+            cam = ep.cameras[name]
+            f = min(frame, len(cam.world_from_camera) - 1)
+            pose = cam.at_frame(f)
+            handle.position = pose[:3, 3]
+            handle.wxyz = matrix_wxyz(pose)
+            rgb = images.read_rgb(ep.images.get((name, frame)))
+            handle.image = rgb
