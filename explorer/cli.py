@@ -11,7 +11,7 @@ import importlib
 import sys
 
 # Modules of explorer.commands, in the order their verbs appear in --help.
-COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation")
+COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation", "serve")
 
 
 def build_parser() -> argparse.ArgumentParser:

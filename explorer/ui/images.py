@@ -55,6 +55,15 @@ def thumbnail(rgb: np.ndarray, width: int) -> np.ndarray:
     return np.asarray(Image.fromarray(rgb).resize((width, height), Image.Resampling.BILINEAR))
 
 
+def fit_width(rgb: np.ndarray, width: int) -> np.ndarray:
+    """``rgb`` enlarged to ``width`` pixels wide when it is narrower (never shrunk): a grid shown in
+    the pair panel fills it, so its frame numbers stay legible."""
+    h, w = rgb.shape[:2]
+    if w >= width:
+        return rgb
+    return np.asarray(Image.fromarray(rgb).resize((width, max(1, round(h * width / w))), Image.Resampling.LANCZOS))
+
+
 def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_width: int = 200) -> np.ndarray:
     """A contact sheet of grid thumbnails, each captioned (e.g. with its row number in the results).
 

@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from explorer.ui.app import ExplorerContext
     from explorer.ui.state import ClientState
 
+GRID_WIDTH_PX = 720  # the pair panel's width less its margins
 SCORE_SKIP = {"run_id", "qa_id", "text", "label", "run_name", "model", "run_created_at", "settings"}
 
 
@@ -88,7 +89,8 @@ class PairPanel:
             f"`{escape_markdown(short_id(qa_id, 12))}`"
         )
         grid = images.read_rgb(self._grid_file(row))
-        self.grid.image = grid if grid is not None else images.placeholder("grid image missing", (640, 200))
+        self.grid.image = (images.fit_width(grid, GRID_WIDTH_PX) if grid is not None
+                           else images.placeholder("grid image missing", (640, 200)))
         self.question.content = "**Question**  \n" + escape_markdown(row["question"].removeprefix("<image>\n"))
         self.truth.content = self._truth_md(row)
         self.params.content = self._params_md(row, episode)
@@ -179,7 +181,7 @@ class PairPanel:
         if grid is None:
             return
         with self.gui.add_modal(f"Grid · {self.row['task']} · sub-task {self.row['subtask']}") as modal:
-            self.gui.add_image(grid, format="png")
+            self.gui.add_image(images.fit_width(grid, 2 * GRID_WIDTH_PX), format="png")
             self.gui.add_markdown(escape_markdown(self.row["question"].removeprefix("<image>\n")))
             self.gui.add_button("Close").on_click(lambda _e: modal.close())
 

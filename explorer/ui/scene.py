@@ -133,7 +133,7 @@ class EpisodeScene:
                 where = episode.ee_pos[episode.row_of_step(self.divergence_step)]
                 self.scene.add_icosphere("/episode/divergence", radius=0.014, color=DIVERGENCE, position=where)
                 self.scene.add_label("/episode/divergence/label", f"diverges at step {self.divergence_step}",
-                                     position=(0, 0, 0.03), font_screen_scale=0.8)
+                                     position=(0, 0, -0.04), font_screen_scale=0.8)
 
     def _add_keyframes(self, episode: rp.EpisodeReplay) -> None:
         for kf in episode.keyframes:
