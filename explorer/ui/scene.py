@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from failgen_core import replay as rp
 from explorer.ui import images
 from explorer.ui.robot import MeshKind, RobotDrawer
+from failgen_core import replay as rp
 
 # Sub-task colours (RGB 0..255) for the end-effector path and the keyframe markers.
 SUBTASK_COLORS = np.array([

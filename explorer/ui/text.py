@@ -9,33 +9,43 @@ characters themselves.
 from __future__ import annotations
 
 import json
+import re
 from datetime import datetime
 from typing import Any
 
-# Characters with a meaning in CommonMark / GFM (emphasis, code, links, lists, tables, headings).
-_MD_SPECIAL = set("\\`*_{}[]()#+-.!|~>:")
+# Characters with a meaning anywhere in CommonMark / GFM (emphasis, code, links, tables, headings).
+_MD_SPECIAL = set("\\`*_{}[]()#|~!")
 _HTML = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;"}
+_LIST_START = re.compile(r"^(\s*)([-+=]+|\d+[.)])(?=\s|$)")
+
+
+def _escape_line(line: str) -> str:
+    out: list[str] = []
+    for ch in line:
+        if ch in _HTML:
+            out.append(_HTML[ch])
+        elif ch in _MD_SPECIAL:
+            out.append("\\" + ch)
+        elif ch == "\r":
+            continue
+        else:
+            out.append(ch)
+    text = "".join(out)
+    # a line starting like a list item ("- x", "+ x", "1. x") or a setext underline stays text
+    m = _LIST_START.match(text)
+    if m:
+        marker = m.group(2)
+        text = m.group(1) + marker[:-1] + "\\" + marker[-1] + text[m.end():]
+    return text
 
 
 def escape_markdown(text: object) -> str:
     """``text`` as markdown source that displays exactly these characters.
 
-    HTML-significant characters become entities; markdown punctuation is backslash-escaped;
-    newlines become hard line breaks (two spaces + newline) so a multi-line text keeps its lines.
+    HTML-significant characters become entities; markdown punctuation is backslash-escaped (list
+    markers only at a line start); newlines become hard line breaks so a multi-line text keeps its lines.
     """
-    out: list[str] = []
-    for ch in str(text):
-        if ch in _HTML:
-            out.append(_HTML[ch])
-        elif ch in _MD_SPECIAL:
-            out.append("\\" + ch)
-        elif ch == "\n":
-            out.append("  \n")
-        elif ch == "\r":
-            continue
-        else:
-            out.append(ch)
-    return "".join(out)
+    return "  \n".join(_escape_line(line) for line in str(text).split("\n"))
 
 
 def escape_cell(text: object) -> str:

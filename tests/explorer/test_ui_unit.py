@@ -1,0 +1,191 @@
+"""The explorer's UI objects driven against a real viser server on a free port (no browser).
+
+Handles are set as the browser would set them (``handle.value = ...``, button clicks through the
+panels' methods); callbacks then run in the calling thread.
+"""
+
+from __future__ import annotations
+
+from datetime import datetime
+
+import pytest
+
+from explorer.ui import images
+from explorer.ui.app import ExplorerContext, ServerTarget
+from explorer.ui.robot import load_panda, mesh_count
+from explorer.ui.session import ClientSession
+from explorer.ui.text import escape_markdown
+
+
+def _session(store, server, user: str = "alice") -> ClientSession:
+    ctx = ExplorerContext(store, user=user, robot_kind="collision")
+    return ClientSession(ctx, ServerTarget(server))
+
+
+def _failure_qa(store, failure_type: str) -> dict:
+    rows = store.page(store_filter(failure_type=failure_type), limit=10).rows
+    assert rows, f"no {failure_type} pair in the test dataset"
+    return rows[0]
+
+
+def store_filter(**kw):
+    from store.queries import QAFilter
+
+    return QAFilter(**kw)
+
+
+def test_panda_meshes_resolve() -> None:
+    assert mesh_count(load_panda("collision"), "collision") == 11
+    assert mesh_count(load_panda("visual"), "visual") == 41  # 0 when package:// is not resolved
+
+
+def test_filter_counts_and_pages(store, server) -> None:
+    s = _session(store, server)
+    total = store.facets()["total"]
+    assert s.state.total == total
+    assert s.browse.task.handle.options[0] == f"all ({total})"
+    assert f"{total}" in s.browse.summary.content
+    n_grasp = store.facets(store_filter(failure_type="grasp"))["total"]
+    label = next(o for o in s.browse.failure_type.handle.options if o.startswith("grasp ("))
+    assert label == f"grasp ({n_grasp})"
+    s.browse.failure_type.handle.value = label  # as the browser sets it
+    assert s.state.choice.failure_type == "grasp"
+    assert s.state.total == n_grasp and all(r["failure_type"] == "grasp" for r in s.state.page_rows)
+    assert s.browse.failure_type.handle.value == label
+    s.browse.set_filter(failure_type="all")
+    s.state.page_size = 2
+    s.browse.refresh()
+    first = [r["qa_id"] for r in s.state.page_rows]
+    s.browse.page(+1)
+    second = [r["qa_id"] for r in s.state.page_rows]
+    assert len(first) == 2 and second and not set(first) & set(second) and second[0] > first[-1]
+    s.browse.page(-1)
+    assert [r["qa_id"] for r in s.state.page_rows] == first
+
+
+def test_text_filter_is_literal(store, server) -> None:
+    s = _session(store, server)
+    s.browse.text.value = "100%_<b>"
+    s.browse._apply_text(None)
+    assert s.state.total == 0 and "&lt;b&gt;" in s.browse.summary.content and "<b>" not in s.browse.summary.content
+    s.browse.text.value = "gripper"
+    s.browse._apply_text(None)
+    assert s.state.total == store.facets(store_filter(text="gripper"))["total"] > 0
+
+
+def test_select_draws_episode_with_nominal_and_keyframes(store, server) -> None:
+    s = _session(store, server)
+    qa = _failure_qa(store, "translation_x")
+    s.browse.results.value  # noqa: B018 - the results list exists
+    s.select(qa["qa_id"])
+    ep = s.scene.episode
+    assert ep.episode_id == qa["episode_id"] and ep.num_steps > 10
+    assert {b.kind for b in ep.bodies} and set(ep.cameras) == {"front", "overhead", "wrist"}
+    perturbed = [k for k in ep.keyframes if k.perturbed]
+    assert perturbed and perturbed[0].label.startswith(f"k{perturbed[0].k} translation_x ") and "cm" in perturbed[0].label
+    assert s.scene.nominal is not None and s.scene.nominal.failure_type == "none"
+    assert s.scene.divergence_step is not None
+    assert s.pair.grid.image.shape[1] >= 720  # the grid fills the pair panel
+    assert "translation\\_x" in s.pair.truth.content
+    assert s.last_switch_s < 5.0
+
+
+def test_timeline_subtask_jump_and_nominal_toggle(store, server) -> None:
+    s = _session(store, server)
+    qa = _failure_qa(store, "translation_x")
+    s.select(qa["qa_id"])
+    ep = s.scene.episode
+    k = len(ep.keyframes) - 1
+    s.timeline.subtask.value = s.timeline.subtask.options[k]
+    assert s.scene.row == ep.row_of_step(ep.keyframes[k].step_index)
+    s.timeline.slider.value = 5
+    assert s.scene.row == 5 and "step" in s.timeline.step_md.content
+    s.toggle_nominal()
+    assert s.scene.episode.episode_id == ep.source_episode_id and s.state.showing_nominal
+    assert s.timeline.toggle.label == "Show failure episode"
+    s.toggle_nominal()
+    assert s.scene.episode.episode_id == ep.episode_id and not s.state.showing_nominal
+
+
+def test_save_conflict_undo_and_escaping(store, server) -> None:
+    import viser
+
+    server_b = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)  # a second tab: its own scene
+    try:
+        _conflict_undo_escaping(store, server, server_b)
+    finally:
+        server_b.stop()
+
+
+def _conflict_undo_escaping(store, server, server_b) -> None:
+    alice, bob = _session(store, server, "alice"), _session(store, server_b, "bob")
+    qa = _failure_qa(store, "grasp")
+    alice.select(qa["qa_id"])
+    bob.select(qa["qa_id"])
+    markup = "No, <b>bold</b> **strong** [link](http://x) <script>alert(1)</script>"
+    alice.pair.explanation.value = markup
+    state = alice.pair.do_save()
+    assert state is not None and state.revision > 0 and state.updated_by == "alice"
+    assert store.qa(qa["qa_id"])["explanation"] == markup
+    truth = alice.pair.truth.content
+    assert "<b>" not in truth and "<script>" not in truth and "&lt;b&gt;" in truth and "\\*\\*strong\\*\\*" in truth
+    assert "alice" in alice.pair.history.content
+    # bob still edits the revision he was shown: refused, with who and when; his text is kept
+    bob.pair.explanation.value = "No, bob's version."
+    assert bob.pair.do_save() is None
+    assert bob.pair.conflict is not None and bob.pair.conflict.updated_by == "alice"
+    assert bob.pair.conflict_md.visible and "alice" in bob.pair.conflict_md.content
+    assert bob.pair.explanation.value == "No, bob's version."
+    assert store.qa(qa["qa_id"])["explanation"] == markup  # nothing overwritten
+    assert ("Conflict", ) == bob.client.notifications[-1][:1]
+    # undo restores the generator's text; the review status follows
+    undone = alice.pair.do_review("undo")
+    assert undone is not None and store.qa(qa["qa_id"])["explanation"] == qa["explanation"]
+    accepted = alice.pair.do_review("accept")
+    assert accepted.status == "accepted" and alice.browse.review.handle.options[0].startswith("all (")
+    assert any(o.startswith("accepted (1)") for o in alice.browse.review.handle.options)
+
+
+def test_next_unreviewed_skips_reviewed(store, server) -> None:
+    s = _session(store, server)
+    first = s.browse.go_next_unreviewed()
+    assert first is not None and s.state.qa_id == first
+    s.pair.do_review("accept")
+    nxt = s.browse.go_next_unreviewed()
+    assert nxt is not None and nxt != first
+    assert store.qa(nxt)["review_status"] == "unreviewed"
+
+
+def test_predictions_and_metrics(store, server) -> None:
+    qa = _failure_qa(store, "grasp")
+    with store.transaction() as cur:
+        cur.execute("INSERT INTO prediction_run VALUES ('run1', 'baseline', 'tiny-model', ?, '{}')", [datetime(2026, 1, 1)])
+        cur.execute("INSERT INTO prediction VALUES ('run1', ?, 'Yes, <i>fine</i>.', 'yes', false)", [qa["qa_id"]])
+    s = _session(store, server)
+    assert s.metrics.overall.content.startswith("No evaluation yet")
+    s.select(qa["qa_id"])
+    assert "baseline" in s.pair.predictions.content and "&lt;i&gt;" in s.pair.predictions.content
+    s.browse.set_filter(prediction_run="run1", correct="incorrect")
+    assert s.state.total == 1 and s.state.page_rows[0]["qa_id"] == qa["qa_id"]
+    with store.transaction() as cur:
+        for scope, value, acc in (("failure_type", "grasp", 0.25), ("failure_type", "slip", 0.75),
+                                  ("task", "pick_and_lift", 0.5), ("all", "all", 0.5)):
+            cur.execute("INSERT INTO metric VALUES ('run1', 'binary_accuracy', ?, ?, ?, '{}')", [scope, value, acc])
+    s.metrics.refresh()
+    assert "binary\\_accuracy **0.500**" in s.metrics.overall.content
+    assert "| grasp | 0.250 |" in s.metrics.tables["failure_type"].content
+    assert s.metrics.chart.visible and s.metrics.chart.image.shape[0] > 50
+
+
+@pytest.mark.parametrize("text", ["<img src=x onerror=alert(1)>", "# title", "`code` | pipe", "a\nb"])
+def test_escape_markdown_shows_text(text: str) -> None:
+    out = escape_markdown(text)
+    assert "<" not in out and "`" not in out.replace("\\`", "")
+    assert not out.startswith("#")
+
+
+def test_gallery_and_chart_images(tmp_path) -> None:
+    sheet = images.gallery([("1", None), ("2", None)], columns=2, cell_width=100)
+    assert sheet.shape[1] == 2 * 106 + 6
+    chart = images.bar_chart(["a", "b"], {"acc": [0.5, None]}, title="t")
+    assert chart.shape[2] == 3
