@@ -140,10 +140,26 @@ class PairPanel:
         ]
         return md_table(["field", "value"], rows)
 
+    def _item_scores(self, qa_id: str) -> dict[str, dict[str, float]]:
+        """Per-item scores by run (the evaluation's ``prediction_score`` table, when the store has it)."""
+        try:
+            rows = self.ctx.store.sql("SELECT run_id, metric, value FROM prediction_score WHERE qa_id = ? "
+                                      "ORDER BY metric", [qa_id]).rows
+        except Exception:  # an older store without per-item scores
+            return {}
+        out: dict[str, dict[str, float]] = {}
+        for run_id, metric, value in rows:
+            out.setdefault(run_id, {})[metric] = value
+        return out
+
     def _predictions_md(self, qa_id: str) -> str:
         preds = self.ctx.store.predictions(qa_id)
         if not preds:
             return "No predictions yet."
+        scores = self._item_scores(qa_id)
+        for p in preds:
+            for metric, value in scores.get(p.get("run_id"), {}).items():
+                p.setdefault(metric, value)
         table = []
         score_names: list[str] = []
         for p in preds:

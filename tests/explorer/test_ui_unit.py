@@ -159,8 +159,10 @@ def test_next_unreviewed_skips_reviewed(store, server) -> None:
 def test_predictions_and_metrics(store, server) -> None:
     qa = _failure_qa(store, "grasp")
     with store.transaction() as cur:
-        cur.execute("INSERT INTO prediction_run VALUES ('run1', 'baseline', 'tiny-model', ?, '{}')", [datetime(2026, 1, 1)])
-        cur.execute("INSERT INTO prediction VALUES ('run1', ?, 'Yes, <i>fine</i>.', 'yes', false)", [qa["qa_id"]])
+        cur.execute("INSERT INTO prediction_run (run_id, name, model, created_at, settings) "
+                    "VALUES ('run1', 'baseline', 'tiny-model', ?, '{}')", [datetime(2026, 1, 1)])
+        cur.execute("INSERT INTO prediction (run_id, qa_id, text, label, correct) "
+                    "VALUES ('run1', ?, 'Yes, <i>fine</i>.', 'yes', false)", [qa["qa_id"]])
     s = _session(store, server)
     assert s.metrics.overall.content.startswith("No evaluation yet")
     s.select(qa["qa_id"])
@@ -170,7 +172,8 @@ def test_predictions_and_metrics(store, server) -> None:
     with store.transaction() as cur:
         for scope, value, acc in (("failure_type", "grasp", 0.25), ("failure_type", "slip", 0.75),
                                   ("task", "pick_and_lift", 0.5), ("all", "all", 0.5)):
-            cur.execute("INSERT INTO metric VALUES ('run1', 'binary_accuracy', ?, ?, ?, '{}')", [scope, value, acc])
+            cur.execute("INSERT INTO metric (run_id, metric, scope_kind, scope_value, value, settings) "
+                        "VALUES ('run1', 'binary_accuracy', ?, ?, ?, '{}')", [scope, value, acc])
     s.metrics.refresh()
     assert "binary\\_accuracy **0.500**" in s.metrics.overall.content
     assert "| grasp | 0.250 |" in s.metrics.tables["failure_type"].content
