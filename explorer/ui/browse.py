@@ -201,12 +201,13 @@ class BrowsePanel:
             self.summary.content = f"**0** QA pairs match{extra}"
         self.prev_page.disabled = state.page_index == 0
         self.next_page.disabled = state.next_after is None
-        labels = tuple(row_label(self._row_number(i), r) for i, r in enumerate(rows)) or ("(no results)",)
+        labels = tuple(row_label(self._row_number(i), r) for i, r in enumerate(rows))
+        choose = f"(choose one of {len(rows)} pairs)" if rows else "(no results)"
         self._quiet = True
         try:
-            self.results.options = labels
-            selected = next((lab for lab, r in zip(labels, rows, strict=False) if r["qa_id"] == state.qa_id), None)
-            self.results.value = selected or labels[0]
+            self.results.options = (choose, *labels)
+            selected = next((lab for lab, r in zip(labels, rows, strict=True) if r["qa_id"] == state.qa_id), None)
+            self.results.value = selected or choose
         finally:
             self._quiet = False
         grids = [(str(self._row_number(i)), self._grid_path(r)) for i, r in enumerate(rows[:12])]

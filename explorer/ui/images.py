@@ -64,6 +64,15 @@ def fit_width(rgb: np.ndarray, width: int) -> np.ndarray:
     return np.asarray(Image.fromarray(rgb).resize((width, max(1, round(h * width / w))), Image.Resampling.LANCZOS))
 
 
+def framed(rgb: np.ndarray, *, border: int = 2, color: tuple[int, int, int] = (150, 150, 150)) -> np.ndarray:
+    """``rgb`` inside a thin frame (a grid's white, not-yet-observed columns stay visible)."""
+    h, w = rgb.shape[:2]
+    out = np.empty((h + 2 * border, w + 2 * border, 3), dtype=np.uint8)
+    out[:] = color
+    out[border:border + h, border:border + w] = rgb[..., :3]
+    return out
+
+
 def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_width: int = 200) -> np.ndarray:
     """A contact sheet of grid thumbnails, each captioned (e.g. with its row number in the results).
 

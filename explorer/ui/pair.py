@@ -89,7 +89,7 @@ class PairPanel:
             f"`{escape_markdown(short_id(qa_id, 12))}`"
         )
         grid = images.read_rgb(self._grid_file(row))
-        self.grid.image = (images.fit_width(grid, GRID_WIDTH_PX) if grid is not None
+        self.grid.image = (images.framed(images.fit_width(grid, GRID_WIDTH_PX)) if grid is not None
                            else images.placeholder("grid image missing", (640, 200)))
         self.question.content = "**Question**  \n" + escape_markdown(row["question"].removeprefix("<image>\n"))
         self.truth.content = self._truth_md(row)

@@ -82,10 +82,12 @@ class EpisodeScene:
         self._frustums: dict[str, Any] = {}
         self._ee_marker: Any = None
         self.scene.set_up_direction("+z")
+        # Shadows cost much in software WebGL (no GPU) and add little to a replay.
+        self.scene.configure_default_lights(cast_shadow=False)
         self.scene.add_grid("/ground", width=3.0, height=3.0, cell_size=0.1, section_size=0.5, position=(0.3, 0, -0.051))
         self.robot = RobotDrawer(client, kind=robot_kind)
-        self.client.camera.position = (1.75, -1.15, 1.05)
-        self.client.camera.look_at = (0.45, 0.0, 0.1)
+        self.client.camera.position = (1.25, -0.85, 0.75)
+        self.client.camera.look_at = (0.5, 0.0, 0.12)
         self.client.camera.up_direction = (0.0, 0.0, 1.0)
 
     # ------------------------------------------------------------------ episode

@@ -1,0 +1,151 @@
+"""End to end in headless Chromium: open the explorer, filter, select, see the scene and the grid,
+edit and save an explanation, reload and see it; a second browser context edits the same pair and
+is shown the conflict. One browser for the whole module; screenshots go under ``tmp_path``
+(and to ``$FAILATLAS_SCREENSHOT_DIR`` when set: that is how docs/screenshots/ are made).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from tests.explorer.browser import CHROMIUM_FLAGS, chromium_path, wait_until
+
+playwright_api = pytest.importorskip("playwright.sync_api")
+pytestmark = pytest.mark.skipif(chromium_path() is None, reason="needs the system chromium (apt install chromium)")
+
+VIEWPORT = {"width": 1920, "height": 1080}
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator:
+    """One headless Chromium for every test of this module."""
+    with playwright_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_FLAGS, headless=True)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def app(store) -> Iterator:
+    from explorer.ui import ExplorerApp
+
+    robot = os.environ.get("FAILATLAS_E2E_ROBOT", "collision")
+    with ExplorerApp(store, host="127.0.0.1", port=0, user="e2e", robot_kind=robot) as running:
+        yield running
+
+
+def _newest_session(app, count: int):
+    sessions = app.wait_for_session(60, count=count)
+    return max(sessions, key=lambda s: s.client.client_id)
+
+
+def _open(browser, app, count: int):
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    # software WebGL: the first input after the scene loads can wait ~20 s while shaders compile
+    page.set_default_timeout(120_000)
+    page.goto(app.url)
+    session = _newest_session(app, count)
+    page.locator("canvas").first.wait_for(state="visible", timeout=60_000)
+    wait_until(lambda: session.state.qa_id is not None, what="the first pair to be shown")
+    return context, page, session
+
+
+def _field(page, label: str, tag: str = "input"):
+    """The input (or textarea) nearest after a label text (Mantine does not link labels)."""
+    return page.locator(f"xpath=(//*[normalize-space(text())='{label}']/following::{tag})[1]")
+
+
+def _fill(page, session_value, label: str, text: str, tag: str = "input") -> None:
+    box = _field(page, label, tag)
+    box.click()
+    box.fill(text)
+    # the browser sends GUI updates through a 50 ms throttle: wait for the server to see the text
+    wait_until(lambda: session_value() == text, what=f"{label!r} to reach the server")
+
+
+def _choose(page, label: str, option: str) -> None:
+    _field(page, label).click()
+    page.get_by_role("option", name=re.compile(option)).first.click()
+
+
+def _click(page, handle) -> None:
+    page.locator(f"[id='{handle._impl.uuid}']").click()
+
+
+def _shot(page, tmp_path: Path, name: str) -> Path:
+    path = tmp_path / f"{name}.png"
+    page.screenshot(path=str(path), timeout=180_000)
+    out = os.environ.get("FAILATLAS_SCREENSHOT_DIR")
+    if out:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        shutil.copy(path, Path(out) / path.name)
+    return path
+
+
+def _filter_and_select(page, session, failure_type: str) -> str:
+    _choose(page, "Failure type", f"^{failure_type} \\(")
+    wait_until(lambda: session.state.choice.failure_type == failure_type and session.state.page_rows and all(
+        r["failure_type"] == failure_type for r in session.state.page_rows), what="the filter to apply")
+    first = session.state.page_rows[0]
+    _choose(page, "Result", re.escape("1. "))
+    wait_until(lambda: session.state.qa_id == first["qa_id"] and session.scene.episode is not None
+               and session.scene.episode.episode_id == first["episode_id"], what="the pair and its episode")
+    return first["qa_id"]
+
+
+def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path) -> None:
+    ctx_a, page, alice = _open(browser, app, 1)
+    _fill(page, lambda: alice.state.annotator, "Annotator", "alice")
+    qa_id = _filter_and_select(page, alice, "translation_x")
+    # the 3D canvas fills the space between the panels; the grid is legible (>= 700 px wide)
+    canvas = page.locator("canvas").first.bounding_box()
+    assert canvas and canvas["width"] > 600 and canvas["height"] > 600
+    wait_until(lambda: any((b := img.bounding_box()) and b["width"] >= 700 for img in page.locator("img").all()),
+               what="the grid image in the pair panel")
+    _shot(page, tmp_path, "explorer_replay")
+    assert os.path.getsize(tmp_path / "explorer_replay.png") > 50_000
+
+    text = "No, the gripper closed <b>beside</b> the **cube** (edited in e2e)."
+    _fill(page, lambda: alice.pair.explanation.value, "Explanation", text, tag="textarea")
+    _click(page, alice.pair.save)
+    wait_until(lambda: store.qa(qa_id)["explanation"] == text, what="the save to reach the store")
+    assert store.qa(qa_id)["updated_by"] == "alice"
+    # the explanation is shown as text: no <b> element, the characters themselves are on the page
+    page.get_by_text("<b>beside</b>", exact=False).first.wait_for(timeout=20_000)
+    assert page.locator("b", has_text="beside").count() == 0
+
+    page.reload()
+    alice2 = _newest_session(app, 1)
+    page.locator("canvas").first.wait_for(state="visible", timeout=60_000)
+    wait_until(lambda: alice2.state.qa_id is not None, what="the reloaded tab")
+    assert alice2.state.annotator == "e2e"  # a reload is a new tab: its own state
+    _fill(page, lambda: alice2.state.annotator, "Annotator", "alice")
+    assert _filter_and_select(page, alice2, "translation_x") == qa_id
+    wait_until(lambda: _field(page, "Explanation", "textarea").input_value() == text, what="the saved text after reload")
+
+    # a second browser context shows the same pair; alice saves again; bob's stale save is refused
+    ctx_b, page_b, bob = _open(browser, app, 2)
+    _fill(page_b, lambda: bob.state.annotator, "Annotator", "bob")
+    assert _filter_and_select(page_b, bob, "translation_x") == qa_id
+    second = text.replace("edited", "edited twice")
+    _fill(page, lambda: alice2.pair.explanation.value, "Explanation", second, tag="textarea")
+    _click(page, alice2.pair.save)
+    wait_until(lambda: store.qa(qa_id)["explanation"] == second, what="alice's second save")
+    mine = "No, bob thinks the grasp slipped."
+    _fill(page_b, lambda: bob.pair.explanation.value, "Explanation", mine, tag="textarea")
+    _click(page_b, bob.pair.save)
+    page_b.get_by_text("Conflict — not saved", exact=False).first.wait_for(timeout=30_000)
+    assert "alice" in bob.pair.conflict_md.content
+    assert store.qa(qa_id)["explanation"] == second  # nothing overwritten
+    assert _field(page_b, "Explanation", "textarea").input_value() == mine  # bob's text kept
+    _shot(page_b, tmp_path, "explorer_conflict")
+    ctx_b.close()
+    ctx_a.close()
