@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 from explorer.ui import images
 from explorer.ui.state import ALL, ClientState
 from explorer.ui.text import escape_markdown, short_id
-from explorer.ui.widgets import CountedDropdown
+from explorer.ui.widgets import CountedDropdown, LatestWorker
 from store.queries import REVIEW_STATUSES
 
 if TYPE_CHECKING:
@@ -67,6 +67,7 @@ class BrowsePanel:
         self.gallery = gui.add_image(images.placeholder("loading"), label="Page gallery (row numbers)", format="jpeg",
                                      jpeg_quality=85)
         self._known = known
+        self.gallery_worker = LatestWorker("failatlas-gallery")
         self.refresh()
 
     # ------------------------------------------------------------------ events
@@ -210,7 +211,11 @@ class BrowsePanel:
             self.results.value = selected or choose
         finally:
             self._quiet = False
-        grids = [(str(self._row_number(i)), self._grid_path(r)) for i, r in enumerate(rows[:12])]
+        numbered = [(str(self._row_number(i)), r) for i, r in enumerate(rows[:12])]
+        self.gallery_worker.submit(lambda: self._draw_gallery(numbered))
+
+    def _draw_gallery(self, numbered: list[tuple[str, dict[str, Any]]]) -> None:
+        grids = [(n, self._grid_path(r)) for n, r in numbered]
         self.gallery.image = images.gallery(grids, columns=3, cell_width=180)
 
     def _grid_path(self, row: dict[str, Any]) -> Any:

@@ -52,17 +52,39 @@ def _vec(values: Any, width: int) -> np.ndarray:
     return np.asarray(flat, dtype=float).reshape(-1, width)
 
 
+def _episode_rows(store: Any, episode_id: str) -> tuple[dict[str, Any], list[dict[str, Any]], Any, dict[str, Path]] | None:
+    """(episode row, keyframe rows, steps table, images) from the store and the shard's steps.parquet."""
+    from failgen_core.records import StepRecord, arrow_schema
+    from store.detail import read_episode_rows
+
+    ep = store.episode(episode_id)
+    if ep is None:
+        return None
+    keyframes = store.sql("SELECT * FROM keyframe WHERE episode_id = ? ORDER BY k", [episode_id]).dicts()
+    shard = store.sql("SELECT path FROM shard WHERE shard_id = ?", [ep["shard_id"]]).rows
+    steps = arrow_schema(StepRecord).empty_table()
+    if shard:
+        path = store.resolve_path(shard[0][0]) / "steps.parquet"
+        if path.exists():
+            steps = read_episode_rows(path, StepRecord, episode_id, ["step"])
+    images: dict[str, Path] = {}
+    folder = Path(store.root) / "images" / ep["task"] / episode_id
+    if folder.is_dir():
+        images = {png.stem: png for png in sorted(folder.glob("*.png"))}
+    return ep, keyframes, steps, images
+
+
 def fallback_episode(store: Any, episode_id: str) -> rp.EpisodeReplay | None:
     """A robot-only replay from the store's rows (no bodies but the table, no cameras); None if unknown."""
-    detail = store.episode_detail(episode_id)
-    if detail is None:
+    found = _episode_rows(store, episode_id)
+    if found is None:
         return None
-    ep, steps = detail.episode, detail.steps
+    ep, keyframe_rows, steps, image_files = found
     n = steps.num_rows
     params = json.loads(ep.get("params") or "{}") if isinstance(ep.get("params"), str) else {}
     failure_type = ep.get("failure_type") or "none"
     keyframes = []
-    for kf in detail.keyframes:
+    for kf in keyframe_rows:
         perturbed = bool(kf["perturbed"])
         keyframes.append(rp.KeyframeMarker(
             k=int(kf["k"]), source_k=int(kf["source_k"]), anchor=kf["anchor"],
@@ -76,7 +98,7 @@ def fallback_episode(store: Any, episode_id: str) -> rp.EpisodeReplay | None:
     step_numbers = steps.column("step").to_numpy().astype(np.int64) if n else np.zeros(0, np.int64)
     frame_steps = (int(step_numbers[0]) if n else 0, *[kf.end_step for kf in keyframes])
     images: dict[tuple[str, int], Path] = {}
-    for stem, path in detail.images.items():
+    for stem, path in image_files.items():
         cam, _, frame = stem.rpartition("_")
         if frame.isdigit():
             images[(cam, int(frame))] = path
@@ -112,7 +134,10 @@ class EpisodeCache:
         row = self.store.episode(episode_id)
         if row is None:
             return None
+        scene_file = Path(self.store.root) / "images" / row["task"] / episode_id / rp.SCENE_FILE
         try:
+            if not scene_file.exists():  # checked first: reading the shard twice costs the most
+                raise rp.ReplayError(f"{scene_file}: no scene record (dataset generated before scene records)")
             return LoadedEpisode(rp.read_episode(self.store.root, episode_id, shard_id=row.get("shard_id")), True)
         except (rp.ReplayError, OSError, KeyError, ValueError) as exc:
             fallback = fallback_episode(self.store, episode_id)

@@ -137,3 +137,4 @@ class ClientSession:
     def close(self) -> None:
         """The tab went away: stop its playback thread."""
         self.timeline.close()
+        self.browse.gallery_worker.close()

@@ -62,9 +62,63 @@ class CountedDropdown:
             labels[v] = f"{name} ({counts.get(v, 0)})"
         self._labels = labels
         self._values = {lab: v for v, lab in labels.items()}
+        options = tuple(labels.values())
+        value = labels.get(current, all_label)
         self._quiet = True
         try:
-            self.handle.options = tuple(labels.values())
-            self.handle.value = labels.get(current, all_label)
+            if tuple(self.handle.options) != options:  # each change is a message to the browser
+                self.handle.options = options
+            if self.handle.value != value:
+                self.handle.value = value
         finally:
             self._quiet = False
+
+
+class LatestWorker:
+    """Runs submitted jobs in one daemon thread, newest first; a job replaced before it started is dropped.
+
+    For slow, cosmetic updates (the page gallery) that must not hold up the answer to a click.
+    """
+
+    def __init__(self, name: str) -> None:
+        import threading
+
+        self._cond = threading.Condition()
+        self._job: Callable[[], None] | None = None
+        self._busy = False
+        self._closed = False
+        self._thread = threading.Thread(target=self._run, name=name, daemon=True)
+        self._thread.start()
+
+    def submit(self, job: Callable[[], None]) -> None:
+        """Run ``job`` soon (replacing a job that has not started)."""
+        with self._cond:
+            self._job = job
+            self._cond.notify_all()
+
+    def wait_idle(self, timeout_s: float = 10.0) -> bool:
+        """Block until no job is pending or running (tests); returns False on timeout."""
+        with self._cond:
+            return self._cond.wait_for(lambda: self._job is None and not self._busy, timeout=timeout_s)
+
+    def close(self) -> None:
+        """Stop the thread after the current job."""
+        with self._cond:
+            self._closed = True
+            self._cond.notify_all()
+
+    def _run(self) -> None:
+        while True:
+            with self._cond:
+                self._cond.wait_for(lambda: self._job is not None or self._closed)
+                if self._closed:
+                    return
+                job, self._job, self._busy = self._job, None, True
+            try:
+                job()
+            except Exception:  # a tab that went away, an unreadable image: the next job may work
+                pass
+            finally:
+                with self._cond:
+                    self._busy = False
+                    self._cond.notify_all()
