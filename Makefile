@@ -14,13 +14,7 @@ $(VENV)/.installed: pyproject.toml
 setup: $(VENV)/.installed
 
 demo: setup
-	$(VENV)/bin/failatlas tasks check --seeds 2 --workers 2
-	$(VENV)/bin/failatlas generate --out $(DEMO_DIR) --tasks pick_and_lift,stack_two_blocks,open_drawer,push_buttons_in_order --seeds 2 --workers 2
-	$(VENV)/bin/failatlas ingest $(DEMO_DIR)
-	$(VENV)/bin/failatlas stats $(DEMO_DIR)
-	$(VENV)/bin/failatlas check $(DEMO_DIR)
-	$(VENV)/bin/failatlas split $(DEMO_DIR) --name demo --heldout-tasks push_buttons_in_order --val-percent 55
-	$(VENV)/bin/failatlas export $(DEMO_DIR) --format llava --split demo --out $(DEMO_DIR)/exports/llava --force
+	$(VENV)/bin/failatlas demo --out $(DEMO_DIR)
 
 lint: setup
 	$(VENV)/bin/ruff check .

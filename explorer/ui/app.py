@@ -6,9 +6,12 @@ known filter values); each tab's filter, selection and annotator live in its ses
 
 from __future__ import annotations
 
+import contextlib
+import io
 import logging
 import threading
 import traceback
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -55,6 +58,16 @@ def read_known_values(store: Any) -> KnownValues:
         runs=tuple((r["run_id"], f"{r.get('name') or r['run_id']} ({r.get('model') or '?'})") for r in runs),
         run_counts={r["run_id"]: int(r.get("predictions") or 0) for r in runs},
     )
+
+
+@contextlib.contextmanager
+def _quiet(enabled: bool) -> Iterator[None]:
+    """Swallow what is printed to stdout inside the block (when ``enabled``)."""
+    if not enabled:
+        yield
+        return
+    with contextlib.redirect_stdout(io.StringIO()):
+        yield
 
 
 class _NoCamera:
@@ -137,7 +150,9 @@ class ExplorerApp:
         self._lock = threading.Lock()
         self._connected = threading.Condition(self._lock)
         self.errors: list[str] = []
-        self.server = viser.ViserServer(host=host, port=port, label="FailAtlas", verbose=verbose)
+        self.verbose = verbose
+        with _quiet(not verbose):  # viser prints its banner whatever ``verbose`` says
+            self.server = viser.ViserServer(host=host, port=port, label="FailAtlas", verbose=verbose)
         self.port = int(self.server.get_port())
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
@@ -182,7 +197,8 @@ class ExplorerApp:
             self.sessions.clear()
         for s in sessions:
             s.close()
-        self.server.stop()
+        with _quiet(not self.verbose):
+            self.server.stop()
 
     def __enter__(self) -> ExplorerApp:
         return self

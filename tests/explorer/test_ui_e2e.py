@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -81,11 +80,21 @@ def _click(page, handle) -> None:
 
 def _shot(page, tmp_path: Path, name: str) -> Path:
     path = tmp_path / f"{name}.png"
+    close = page.locator("[class*='Notification'] button")  # viser's "software WebGL" notice
+    for i in range(close.count()):
+        try:
+            close.nth(i).click(timeout=5_000)
+        except playwright_api.Error:
+            pass
     page.screenshot(path=str(path), timeout=180_000)
     out = os.environ.get("FAILATLAS_SCREENSHOT_DIR")
-    if out:
+    if out:  # the README's screenshots: 1440 px wide, 256 colours
+        from PIL import Image
+
         Path(out).mkdir(parents=True, exist_ok=True)
-        shutil.copy(path, Path(out) / path.name)
+        with Image.open(path) as img:
+            small = img.convert("RGB").resize((1440, round(img.height * 1440 / img.width)), Image.Resampling.LANCZOS)
+            small.quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(Path(out) / path.name, optimize=True)
     return path
 
 

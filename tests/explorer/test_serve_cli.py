@@ -1,0 +1,104 @@
+"""``failatlas serve`` and ``failatlas demo`` as a user runs them (real processes, real HTTP)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _listening_addresses(port: int) -> set[str]:
+    """Local addresses (hex, as /proc/net/tcp writes them) listening on ``port``."""
+    out = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            local, state = line.split()[1], line.split()[3]
+            addr, hex_port = local.rsplit(":", 1)
+            if int(hex_port, 16) == port and state == "0A":  # LISTEN
+                out.add(addr)
+    return out
+
+
+def _ingested(root: Path) -> Path:
+    from store import Store
+
+    with Store.open(root / "store.duckdb", root=root) as st:
+        st.ingest()
+    return root
+
+
+def test_serve_answers_on_loopback_and_stops_on_ctrl_c(dataset_copy: Path) -> None:
+    root = _ingested(dataset_copy)
+    port = _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "explorer", "serve", str(root), "--port", str(port), "--light-robot"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        assert f"http://127.0.0.1:{port}/" in line, line + proc.stderr.read() if proc.poll() is not None else line
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=20) as resp:
+            assert resp.status == 200 and b"<html" in resp.read().lower()
+        if Path("/proc/net/tcp").exists():
+            assert _listening_addresses(port) == {"0100007F"}  # 127.0.0.1 only
+        # the store is owned while serving: a second writer is refused at once, naming the owner
+        other = subprocess.run([sys.executable, "-m", "explorer", "ingest", str(root)], capture_output=True, text=True,
+                               timeout=60)
+        assert other.returncode != 0 and str(proc.pid) in other.stderr
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=30) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+def test_serve_refuses_a_missing_store(tmp_path: Path) -> None:
+    (tmp_path / "ds").mkdir()
+    res = subprocess.run([sys.executable, "-m", "explorer", "serve", str(tmp_path / "ds")], capture_output=True,
+                         text=True, timeout=60)
+    assert res.returncode == 2 and "failatlas ingest" in res.stderr
+
+
+def test_serve_warns_when_not_loopback(dataset_copy: Path) -> None:
+    root = _ingested(dataset_copy)
+    port = _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "explorer", "serve", str(root), "--port", str(port), "--host",
+                             "0.0.0.0", "--light-robot"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert "http://" in proc.stdout.readline()
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=30) == 0
+        assert "no authentication" in proc.stderr.read()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+@pytest.mark.skipif(os.environ.get("FAILATLAS_SKIP_SLOW") == "1", reason="FAILATLAS_SKIP_SLOW=1")
+def test_demo_pipeline_small(tmp_path: Path) -> None:
+    from explorer.demo import run_demo
+    from store import Store
+
+    lines: list[str] = []
+    result = run_demo(tmp_path / "demo", workers=1, tasks=("pick_and_lift",), seeds=1, log=lines.append, epochs=1)
+    assert result.episodes >= 3 and result.qa >= 3 * 3 and set(result.seconds) >= {"generate", "ingest", "check", "split"}
+    assert any(line.startswith("[demo] generate:") for line in lines)
+    assert "demo ready in" in result.summary()
+    with Store.open(tmp_path / "demo" / "store.duckdb", create=False) as st:
+        assert st.splits() and st.info()["qa"] == result.qa
