@@ -82,7 +82,7 @@ def test_body_poses_equal_objects_parquet_and_interpolate_between(dataset: Path)
         rows = shard_rows(dataset, ep["episode_id"], "objects.parquet")
         scene = json.loads(ep["scene"])
         names = {r["object"] for r in rows}
-        assert {b.name for b in replay.bodies} == names == {n for n in scene if n != "press_steps"}
+        assert {b.name for b in replay.bodies} == names == {n for n, v in scene.items() if isinstance(v, dict) and "kind" in v}
         for body in replay.bodies:
             mine = sorted((r for r in rows if r["object"] == body.name), key=lambda r: r["step"])
             for r in mine:
@@ -188,6 +188,14 @@ def test_urdf_paths_and_joint_names_for_the_ui(dataset: Path) -> None:
     text = robot.urdf_path.read_text()
     meshes = re.findall(r'filename="([^"]+)"', text)
     assert len(meshes) >= 20 and all(Path(robot.filename_handler(m)).exists() for m in meshes)
+    # yourdfpy's actuated joints (ViserUrdf's update_cfg order): movable, not mimicking, in file order.
+    import xml.etree.ElementTree as ET
+
+    joints = ET.parse(robot.urdf_path).getroot().findall("joint")
+    actuated = [j.get("name") for j in joints if j.get("type") != "fixed" and j.find("mimic") is None]
+    assert tuple(actuated) == ACTUATED_JOINT_NAMES
+    movable = [j.get("name") for j in joints if j.get("type") != "fixed"]
+    assert tuple(movable) == robot.joint_names
     visual = robot.mesh_files(kind="visual")
     assert {"panda_link1", "panda_hand", "panda_leftfinger"} <= set(visual)
 
@@ -242,3 +250,16 @@ def test_fixture_link_poses_match_pybullet(world, task_name: str) -> None:  # no
             assert abs(body.joint[-1] - world.joint_position(body.name)) < 1e-5
     finally:
         rollout.release()
+
+
+def test_vectorised_poses_equal_per_step_poses(dataset: Path) -> None:
+    ep = next(e for e in episodes(dataset) if e["task"] == "open_drawer")
+    replay = read_episode(dataset, ep["episode_id"])
+    batch = replay.robot.link_poses_batch(replay.q)
+    bodies = {b.name: b.link_poses_all() for b in replay.bodies}
+    for i in (0, replay.num_steps // 2, replay.num_steps - 1):
+        single = replay.robot.link_poses(replay.q[i])
+        assert all(np.allclose(batch[name][i], single[name], atol=1e-9) for name in single)
+        for body in replay.bodies:
+            one = body.link_poses(i)
+            assert all(np.allclose(bodies[body.name][name][i], one[name], atol=1e-9) for name in one)
