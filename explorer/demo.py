@@ -107,14 +107,19 @@ def run_demo(root: Path, *, workers: int = 2, log: Callable[[str], None] = print
 
 
 def _evaluate(st: Any, result: DemoResult, log: Callable[[str], None], *, epochs: int) -> None:
+    """Train the baseline on the train part, predict and score the test part (train when there is none)."""
     try:
         from evaluation.pipeline import train_predict_eval
     except ImportError as exc:
         result.notes.append(f"no evaluation: {exc}")
         log(f"[demo] train/predict/evaluate skipped: the evaluation pipeline is not available ({exc})")
         return
+    test_part = "test" if result.split_counts.get("test") else "train"
+    if test_part != "test":
+        result.notes.append("no held-out task among the demo's tasks: the baseline is scored on its train part")
     out = _timed(result, "train, predict, evaluate", log,
-                 lambda: train_predict_eval(st, split=SPLIT_NAME, epochs=epochs, run_name="demo-baseline", cosine=False))
+                 lambda: train_predict_eval(st, split=SPLIT_NAME, test_part=test_part, epochs=epochs,
+                                            run_name="demo-baseline", cosine=True))
     result.run_name = "demo-baseline"
     rows = getattr(getattr(out, "evaluation", None), "rows", []) or []
     for r in rows:

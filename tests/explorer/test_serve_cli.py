@@ -102,3 +102,6 @@ def test_demo_pipeline_small(tmp_path: Path) -> None:
     assert "demo ready in" in result.summary()
     with Store.open(tmp_path / "demo" / "store.duckdb", create=False) as st:
         assert st.splits() and st.info()["qa"] == result.qa
+        assert result.run_name == "demo-baseline" and "binary" in result.metrics
+        kinds = {r[0] for r in st.sql("SELECT DISTINCT scope_kind FROM metric").rows}
+        assert {"overall", "failure_type", "task"} <= kinds  # what the metrics tab shows
