@@ -73,6 +73,25 @@ def framed(rgb: np.ndarray, *, border: int = 2, color: tuple[int, int, int] = (1
     return out
 
 
+@functools.lru_cache(maxsize=64)
+def _panel_grid(path: str, mtime_ns: int, width: int) -> np.ndarray:
+    rgb = _read(path, mtime_ns)
+    return framed(fit_width(rgb, width))
+
+
+def panel_grid(path: Path | str | None, width: int) -> np.ndarray | None:
+    """A grid enlarged to ``width`` and framed, as the pair panel shows it (cached); None if unreadable."""
+    if path is None:
+        return None
+    p = Path(path)
+    try:
+        mtime = p.stat().st_mtime_ns
+        with _CACHE_LOCK:
+            return _panel_grid(str(p), mtime, width)
+    except (OSError, ValueError):
+        return None
+
+
 def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_width: int = 200) -> np.ndarray:
     """A contact sheet of grid thumbnails, each captioned (e.g. with its row number in the results).
 

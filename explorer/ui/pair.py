@@ -88,9 +88,8 @@ class PairPanel:
             f"### {escape_markdown(row['task'])} · sub-task {row['subtask']} · "
             f"`{escape_markdown(short_id(qa_id, 12))}`"
         )
-        grid = images.read_rgb(self._grid_file(row))
-        self.grid.image = (images.framed(images.fit_width(grid, GRID_WIDTH_PX)) if grid is not None
-                           else images.placeholder("grid image missing", (640, 200)))
+        grid = images.panel_grid(self._grid_file(row), GRID_WIDTH_PX)
+        self.grid.image = grid if grid is not None else images.placeholder("grid image missing", (640, 200))
         self.question.content = "**Question**  \n" + escape_markdown(row["question"].removeprefix("<image>\n"))
         self.truth.content = self._truth_md(row)
         self.params.content = self._params_md(row, episode)

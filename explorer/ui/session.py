@@ -91,7 +91,9 @@ class ClientSession:
             other = self.ctx.episodes.get(other_id)
             nominal = other.replay if other is not None else None
         self.timeline.set_playing(False)
-        self.scene.show(ep, nominal=nominal)
+        start_row = ep.row_of_step(ep.keyframes[subtask].step_index) if (
+            subtask is not None and 0 <= subtask < len(ep.keyframes) and ep.num_steps) else 0
+        self.scene.show(ep, nominal=nominal, row=start_row)  # the timeline seeks the same row: one frame update
         with self.state.lock:
             self.state.episode_id = episode_id
         failure_id = self._failure_episode_id()
