@@ -26,9 +26,13 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import duckdb
 import pyarrow as pa
 
 from annotations._files import PathResolver, parallel_map
+from failgen_core.errors import FailAtlasError
+from store.effective import effective_sql
+from store.protocols import StoreLike
 
 RULES: dict[str, str] = {
     "explanation_type_mismatch": "the explanation names another failure type than the episode's",
@@ -91,6 +95,10 @@ TYPE_PATTERNS: dict[str, tuple[str, ...]] = {
 _COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_TRAILER = b"IEND\xaeB`\x82"
+
+
+class CheckError(FailAtlasError, ValueError):
+    """A check run that cannot start (unknown rule or image mode)."""
 
 
 @dataclass(frozen=True)
@@ -213,16 +221,17 @@ def image_problem(path: Path, mode: str = "quick") -> tuple[str, str] | None:
     return None
 
 
-_BASE = """
+_EFF = effective_sql("q", "c")
+_BASE = f"""
     FROM qa q
     JOIN episode e ON e.episode_id = q.episode_id
-    LEFT JOIN current_label c ON c.qa_id = q.qa_id
-    WHERE coalesce(c.status, 'unreviewed') <> 'rejected'
+    {_EFF.join}
+    WHERE {_EFF.included}
 """
 
 _LABEL_RULES_SQL = f"""
     WITH t AS (
-      SELECT q.qa_id, coalesce(c.label, q.label) AS label, q.subtask, e.failed_subtask, e.failure_type AS ep_type
+      SELECT q.qa_id, {_EFF.label} AS label, q.subtask, e.failed_subtask, e.failure_type AS ep_type
       {_BASE}
     )
     SELECT 'yes_after_failure', qa_id,
@@ -238,7 +247,7 @@ _LABEL_RULES_SQL = f"""
 """
 
 
-def _label_findings(cur: Any) -> list[Finding]:
+def _label_findings(cur: duckdb.DuckDBPyConnection) -> list[Finding]:
     rows = cur.execute(_LABEL_RULES_SQL).fetchall()
     return [Finding(r, q, m) for r, q, m in rows]
 
@@ -258,10 +267,10 @@ def dataset_paraphrases(root: Path) -> list[str]:
     return sorted(texts, key=len, reverse=True)
 
 
-def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
+def _text_findings(cur: duckdb.DuckDBPyConnection, paraphrases: Sequence[str] = ()) -> list[Finding]:
     """Explanation and answer-word rules, evaluated once per distinct (text, label, type)."""
     combos = cur.execute(
-        f"""SELECT DISTINCT coalesce(c.explanation, q.explanation), coalesce(c.label, q.label), e.failure_type
+        f"""SELECT DISTINCT {_EFF.explanation}, {_EFF.label}, e.failure_type
             {_BASE}"""
     ).fetchall()
     flagged: dict[str, list[str]] = {"expl": [], "label": [], "type": [], "rule": [], "message": []}
@@ -283,21 +292,21 @@ def _text_findings(cur: Any, paraphrases: Sequence[str] = ()) -> list[Finding]:
     try:
         rows = cur.execute(
             f"""SELECT f.rule, q.qa_id, f.message
-                {_BASE.replace('WHERE', 'JOIN _flagged_text f ON f.expl = coalesce(c.explanation, q.explanation) '
-                               'AND f.label = coalesce(c.label, q.label) AND f.type = e.failure_type WHERE')}"""
+                {_BASE.replace('WHERE', f'JOIN _flagged_text f ON f.expl = {_EFF.explanation} '
+                               f'AND f.label = {_EFF.label} AND f.type = e.failure_type WHERE')}"""
         ).fetchall()
     finally:
         cur.unregister("_flagged_text")
     return [Finding(r, q, m) for r, q, m in rows]
 
 
-def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Finding]:
+def _image_findings(store: StoreLike, cur: duckdb.DuckDBPyConnection, mode: str, workers: int) -> list[Finding]:
     rows = cur.execute(f"SELECT q.qa_id, q.grid_path {_BASE}").fetchall()
     by_path: dict[str, list[str]] = {}
     for qa_id, rel in rows:
         by_path.setdefault(rel or "", []).append(qa_id)
 
-    resolve = PathResolver(store)
+    resolve = PathResolver(store.root)
 
     def check(rel: str) -> tuple[str, str] | None:
         try:
@@ -316,7 +325,7 @@ def _image_findings(store: Any, cur: Any, mode: str, workers: int) -> list[Findi
     return out
 
 
-def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = "quick", workers: int = 8,
+def run_checks(store: StoreLike, *, rules: Iterable[str] | None = None, images: str = "quick", workers: int = 8,
                save: bool = True, now: datetime | None = None) -> CheckReport:
     """Run the consistency rules over every non-rejected QA pair and store the findings.
 
@@ -332,14 +341,14 @@ def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = 
         The run number, the number of pairs checked and the findings (sorted by rule, then QA id).
 
     Raises:
-        ValueError: An unknown rule id or image mode.
+        CheckError: An unknown rule id or image mode.
     """
     selected = set(RULES if rules is None else rules)
     unknown = selected - set(RULES)
     if unknown:
-        raise ValueError(f"unknown rule(s) {', '.join(sorted(unknown))}; known: {', '.join(RULES)}")
+        raise CheckError(f"unknown rule(s) {', '.join(sorted(unknown))}; known: {', '.join(RULES)}")
     if images not in IMAGE_MODES:
-        raise ValueError(f"unknown image check mode {images!r}; expected one of {', '.join(IMAGE_MODES)}")
+        raise CheckError(f"unknown image check mode {images!r}; expected one of {', '.join(IMAGE_MODES)}")
     found: list[Finding] = []
     with store.cursor() as cur:
         checked = int(cur.execute(f"SELECT count(*) {_BASE}").fetchall()[0][0])
@@ -354,7 +363,7 @@ def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = 
     return CheckReport(check_run=run, checked=checked, findings=findings)
 
 
-def save_findings(store: Any, findings: Sequence[Finding], *, now: datetime | None = None) -> int:
+def save_findings(store: StoreLike, findings: Sequence[Finding], *, now: datetime | None = None) -> int:
     """Store findings as a new check run; returns its number (1, 2, ...)."""
     created_at = (now or datetime.now(UTC)).replace(tzinfo=None)
     with store.transaction() as cur:
@@ -380,7 +389,7 @@ def save_findings(store: Any, findings: Sequence[Finding], *, now: datetime | No
     return run
 
 
-def latest_findings(store: Any, *, rule: str | None = None, qa_id: str | None = None) -> list[Finding]:
+def latest_findings(store: StoreLike, *, rule: str | None = None, qa_id: str | None = None) -> list[Finding]:
     """Findings of the latest check run, optionally of one rule or one QA pair."""
     sql = ("SELECT rule, qa_id, message FROM finding WHERE check_run = (SELECT max(check_run) FROM finding) "
            "AND qa_id IS NOT NULL")

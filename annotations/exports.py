@@ -19,8 +19,11 @@ Formats (files under the output folder ``DIR``; ``<part>`` is ``train``, ``val``
 For ``llava``, ``vqa`` and ``parquet`` the grids are hard-linked under ``DIR`` at their dataset
 path (copied when linking fails; ``images="copy"`` always copies; ``images="none"`` writes no
 images and the paths stay relative to the dataset root). Rejected pairs are left out, corrected
-pairs carry their corrected label, failure type and text, and pairs whose grid is missing are left
-out and counted. ``manifest.json`` holds counts per split, task, failure type and status, the
+pairs carry their corrected label, failure type and text. Every grid path must resolve inside the
+dataset root, and every grid an export ships (linked, copied, embedded or as ``image_bytes``) must
+exist and pass the PNG header / trailer check; pairs whose grid fails are left out and counted
+(``left_out.missing_image``, split by reason in ``left_out.image_problems``). The output folder
+must lie outside the dataset root and the store's folder. ``manifest.json`` holds counts per split, task, failure type and status, the
 store revision, the options and a sha256 of every data file. Rows are sorted by qa_id and no file
 holds a wall-clock time, so the same store revision and options give byte-identical files.
 The folder is written under a temporary name and renamed when complete.
@@ -42,8 +45,13 @@ import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from annotations._files import PathResolver, parallel_map
+from annotations.checks import image_problem
 from annotations.splits import PARTS, SplitError, parse_split_ref, resolve_version
-from annotations.text import FAILURE_MODES
+from failgen_core.errors import FailAtlasError
+from store.effective import REJECTED
+from store.items import items_table
+from store.protocols import StoreLike
+from store.queries import QAFilter
 
 FORMATS = ("llava", "vqa", "parquet", "hf")
 IMAGE_MODES = ("link", "copy", "none")
@@ -51,7 +59,7 @@ HF_SPLIT_NAMES = {"train": "train", "val": "validation", "test": "test"}
 MANIFEST_VERSION = 1
 
 
-class ExportError(ValueError):
+class ExportError(FailAtlasError, ValueError):
     """An export that cannot run (bad format or split, output folder in the way)."""
 
 
@@ -74,33 +82,29 @@ class ExportResult:
     manifest: dict[str, Any]
 
 
-_MODE_CASE = "CASE ft " + " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in FAILURE_MODES.items()) + " ELSE NULL END"
+# The export's columns, in file order, from the store's item table (store.items).
+_EXPORT_COLUMNS = {"qa_id": "qa_id", "episode_id": "episode_id", "task": "task", "seed": "seed",
+                   "subtask": "subtask", "question": "question", "answer": "explanation", "label": "label",
+                   "failure_type": "failure_type", "failure_mode": "failure_mode", "status": "review_status",
+                   "image": "grid_path", "split": "part"}
 
-_SELECT_SQL = f"""
-    SELECT qa_id, episode_id, task, seed, subtask, question, answer, label, ft AS failure_type,
-           coalesce({_MODE_CASE}, failure_mode) AS failure_mode, status, image, part AS split
-    FROM (
-      SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask,
-             regexp_replace(q.question, '^\\s*<image>\\s*', '') AS question,
-             coalesce(c.explanation, q.explanation) AS answer,
-             coalesce(c.label, q.label) AS label,
-             coalesce(c.failure_type, q.failure_type) AS ft,
-             q.failure_mode, coalesce(c.status, 'unreviewed') AS status, q.grid_path AS image, a.part
-      FROM qa q
-      JOIN split_assignment a ON a.episode_id = q.episode_id AND a.name = ? AND a.version = ?
-      LEFT JOIN current_label c ON c.qa_id = q.qa_id
-      WHERE coalesce(c.status, 'unreviewed') <> 'rejected' AND (? IS NULL OR a.part = ?)
-    )
-    ORDER BY qa_id
-"""
 
-_REJECTED_SQL = """
-    SELECT a.part, count(*) FROM qa q
-    JOIN split_assignment a ON a.episode_id = q.episode_id AND a.name = ? AND a.version = ?
-    JOIN current_label c ON c.qa_id = q.qa_id
-    WHERE c.status = 'rejected' AND (? IS NULL OR a.part = ?)
-    GROUP BY 1
-"""
+def _select(cur: Any, name: str, version: int, part: str | None) -> tuple[pa.Table, dict[str, int]]:
+    """The exported rows of a split (rejected pairs left out) and the rejected count per part.
+
+    Reads :func:`store.items.items_table`, the same query as ``Store.items``: one definition of the
+    effective values (:mod:`store.effective`).
+    """
+    flt = QAFilter(split=name, split_version=version, split_part=part)
+    table = items_table(cur, flt, include_rejected=True)
+    rejected = pc.equal(table.column("review_status"), REJECTED)
+    counts = pc.value_counts(table.filter(rejected).column("part")).to_pylist()
+    table = table.filter(pc.invert(rejected))
+    question = pc.replace_substring_regex(table.column("question"), pattern=r"^\s*<image>\s*", replacement="",
+                                          max_replacements=1)
+    table = table.set_column(table.schema.get_field_index("question"), "question", question)
+    out = pa.table({new: table.column(old) for new, old in _EXPORT_COLUMNS.items()})
+    return out, {str(d["values"]): int(d["counts"]) for d in counts}
 
 
 def _sha256(path: Path) -> str:
@@ -109,6 +113,16 @@ def _sha256(path: Path) -> str:
         for block in iter(lambda: fh.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
+
+
+def _refuse_out_inside(out_dir: Path, store: StoreLike) -> None:
+    """Refuse an output folder inside the dataset root or the store's folder (links would land there)."""
+    real = Path(os.path.realpath(out_dir))
+    for base, what in ((store.root, "the dataset root"), (store.path.parent, "the store's folder")):
+        folder = Path(os.path.realpath(base))
+        if real == folder or folder in real.parents:
+            raise ExportError(f"output folder {out_dir} is inside {what} {folder}; exports must be written "
+                              "outside the dataset and the store (choose another out_dir)")
 
 
 def _prepare_out(out_dir: Path, force: bool) -> Path:
@@ -121,7 +135,7 @@ def _prepare_out(out_dir: Path, force: bool) -> Path:
                 raise ExportError(f"output folder {out_dir} is not empty and holds no FailAtlas export; "
                                   f"choose an empty or new folder")
             if not force:
-                raise ExportError(f"output folder {out_dir} holds an export; pass --force to replace it")
+                raise ExportError(f"output folder {out_dir} holds an export; use the force option to replace it")
     tmp = out_dir.with_name(f".{out_dir.name}.tmp-{os.getpid()}")
     if tmp.exists():
         shutil.rmtree(tmp)
@@ -129,23 +143,48 @@ def _prepare_out(out_dir: Path, force: bool) -> Path:
     return tmp
 
 
-def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, workers: int = 1) -> set[str]:
-    """Link or copy grids under ``dest`` (``None``: only check they exist); return the missing paths.
+IMAGE_PROBLEMS = ("missing", "unreadable", "escaping")  # why a row's grid was left out
+
+
+def _check_images(store: StoreLike, paths: list[str], *, verify: bool, workers: int = 8) -> dict[str, str]:
+    """The grids that cannot be exported: ``{path: "missing" | "unreadable" | "escaping"}``.
+
+    Every path must resolve inside the dataset root ("escaping" otherwise). With ``verify`` the
+    file must exist and pass the cheap header / trailer check of :func:`annotations.checks.image_problem`;
+    without it only the path and its folder are checked (no file is touched: ``images="none"``).
+    """
+    resolve = PathResolver(store.root)
+
+    def check(rel: str) -> str | None:
+        if not verify:  # the path is passed on, not opened: a cheap check (no stat of the file)
+            return None if resolve.folder_inside(rel) else "escaping"
+        try:
+            path = resolve(rel)
+        except ValueError:  # PathEscapeError
+            return "escaping"
+        problem = image_problem(path, "quick")
+        if problem is None:
+            return None
+        return "missing" if problem[0] == "grid_missing" else "unreadable"
+
+    results = parallel_map(check, paths, workers=workers)
+    return {p: r for p, r in zip(paths, results, strict=True) if r is not None}
+
+
+def _place_images(store: StoreLike, paths: list[str], dest: Path, mode: str, workers: int = 1) -> set[str]:
+    """Link or copy checked grids under ``dest``; return the paths that vanished meanwhile.
 
     Serial by default: threads made hard links slower here (they contend on the folders' inodes).
     """
-    resolve = PathResolver(store)
-    dirs = sorted({os.path.dirname(p) for p in paths}) if dest is not None else []
-    for d in dirs:
-        (dest / d).mkdir(parents=True, exist_ok=True)  # type: ignore[operator]
+    resolve = PathResolver(store.root)
+    for d in sorted({os.path.dirname(p) for p in paths}):
+        (dest / d).mkdir(parents=True, exist_ok=True)
 
     def place(rel: str) -> bool:
         try:
             src = resolve(rel)
         except ValueError:
             return False
-        if dest is None:
-            return src.is_file()
         target = dest / rel
         if mode == "link":
             try:
@@ -165,8 +204,8 @@ def _place_images(store: Any, paths: list[str], dest: Path | None, mode: str, wo
     return {p for p, good in zip(paths, ok, strict=True) if not good}
 
 
-def _read_images(store: Any, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
-    resolve = PathResolver(store)
+def _read_images(store: StoreLike, paths: list[str], workers: int = 8) -> dict[str, bytes | None]:
+    resolve = PathResolver(store.root)
 
     def read(rel: str) -> bytes | None:
         try:
@@ -207,7 +246,7 @@ def _write_vqa(cur: Any, table: pa.Table, questions: Path, answers: Path) -> Non
             fh.write("".join(line + "\n" for line in lines))
 
 
-def _write_parquet(store: Any, table: pa.Table, path: Path, with_bytes: bool) -> None:
+def _write_parquet(store: StoreLike, table: pa.Table, path: Path, with_bytes: bool) -> None:
     if with_bytes:
         paths = table.column("image").to_pylist()
         data = _read_images(store, sorted(set(paths)))
@@ -224,7 +263,7 @@ def _hf_features(schema: pa.Schema) -> dict[str, Any]:
     return features
 
 
-def _write_hf(store: Any, tables: dict[str, pa.Table], out: Path) -> dict[str, str]:
+def _write_hf(store: StoreLike, tables: dict[str, pa.Table], out: Path) -> dict[str, str]:
     (out / "data").mkdir()
     files: dict[str, str] = {}
     features: dict[str, Any] = {}
@@ -280,7 +319,7 @@ def _counts(tables: dict[str, pa.Table]) -> dict[str, Any]:
     }
 
 
-def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = False,
+def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bool = False,
            progress: Callable[[str], None] | None = None) -> ExportResult:
     """Export a split (or one part of it) of the store's curated labels.
 
@@ -307,6 +346,7 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
     except SplitError as exc:
         raise ExportError(str(exc)) from None
     out_dir = Path(out_dir)
+    _refuse_out_inside(out_dir, store)
     with store.cursor() as cur:
         try:
             version = resolve_version(cur, ref.name, ref.version)
@@ -315,27 +355,28 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
         params = json.loads(cur.execute("SELECT params FROM split WHERE name = ? AND version = ?",
                                         [ref.name, version]).fetchall()[0][0])
         say(f"selecting split {ref.name}@{version}{':' + ref.part if ref.part else ''}")
-        rows = cur.sql(_SELECT_SQL, params=[ref.name, version, ref.part, ref.part]).to_arrow_table()
-        rejected = dict(cur.execute(_REJECTED_SQL, [ref.name, version, ref.part, ref.part]).fetchall())
+        rows, rejected = _select(cur, ref.name, version, ref.part)
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
         revision = store.revision()  # under the same store lock as the selection: no write in between
     tmp = _prepare_out(out_dir, force)
     try:
         image_mode = "embedded" if options.format == "hf" else options.images
+        ships = image_mode != "none" or options.with_image_bytes  # the export carries image files or bytes
         paths = sorted(set(rows.column("image").to_pylist()))
-        say(f"{'checking' if image_mode in ('none', 'embedded') else image_mode + 'ing'} {len(paths):,} grid images")
+        say(f"checking {len(paths):,} grid images" + ("" if ships else " (paths only)"))
+        problems = _check_images(store, paths, verify=ships)
         if image_mode in ("link", "copy"):
-            missing = _place_images(store, paths, tmp, image_mode)
-        elif image_mode == "embedded":
-            missing = _place_images(store, paths, None, image_mode)
-        else:
-            missing = set()  # not checked: the paths stay relative to the dataset root
-        if missing:
-            keep = pc.invert(pc.is_in(rows.column("image"), value_set=pa.array(sorted(missing), pa.string())))
+            good = [p for p in paths if p not in problems]
+            say(f"{image_mode}ing {len(good):,} grid images")
+            problems.update(dict.fromkeys(_place_images(store, good, tmp, image_mode), "missing"))
+        if problems:
+            bad = pa.array(sorted(problems), pa.string())
+            keep = pc.invert(pc.is_in(rows.column("image"), value_set=bad))
             dropped = rows.filter(pc.invert(keep))
             rows = rows.filter(keep)
         else:
             dropped = rows.slice(0, 0)
+        dropped_why = [problems[p] for p in dropped.column("image").to_pylist()]
         parts = [ref.part] if ref.part else list(PARTS)
         tables = {p: rows.filter(pc.equal(rows.column("split"), p)) for p in parts}
         files: dict[str, str] = {}
@@ -367,7 +408,9 @@ def export(store: Any, options: ExportOptions, out_dir: Path, *, force: bool = F
             "counts": _counts(tables),
             "left_out": {
                 "rejected": {p: int(rejected.get(p, 0)) for p in parts},
+                # every row whose grid could not be shipped: missing, unreadable or escaping the root
                 "missing_image": dropped.num_rows,
+                "image_problems": {k: dropped_why.count(k) for k in IMAGE_PROBLEMS},
                 "missing_image_examples": sorted(dropped.column("qa_id").to_pylist())[:20],
             },
             "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},
