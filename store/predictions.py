@@ -5,7 +5,7 @@ predicting again under the same name adds to (and replaces per QA pair in) the s
 prediction is idempotent per ``(run_id, qa_id)``. Predictions arrive in bulk, one transaction per
 batch, through an Arrow table (``executemany`` manages ~1k rows/s, an Arrow insert ~300k rows/s).
 
-Tables (see :mod:`store.schema`, migration 4): ``prediction_run`` (run_id, name, model, created_at,
+Tables (see :mod:`store.schema`, migration 5): ``prediction_run`` (run_id, name, model, created_at,
 settings JSON, predictor), ``prediction`` (run_id, qa_id, text, label, correct, failure_type),
 ``prediction_score`` (run_id, qa_id, metric, value) and ``metric`` (run_id, metric, scope_kind,
 scope_value, value, settings JSON, n).
@@ -28,8 +28,9 @@ from typing import Any, Protocol
 import duckdb
 import pyarrow as pa
 
+from store.effective import effective_sql
 from store.errors import StoreError
-from store.queries import EFF_LABEL, fetch_dicts
+from store.queries import fetch_dicts
 
 __all__ = [
     "MetricRow",
@@ -232,7 +233,7 @@ def add_predictions(
                 cur.execute(
                     "INSERT INTO prediction (run_id, qa_id, text, label, correct, failure_type) "
                     f"SELECT ?, b.qa_id, b.text, b.label, CASE WHEN b.label IS NULL OR q.qa_id IS NULL THEN NULL "
-                    f"ELSE b.label = {EFF_LABEL} END, b.failure_type FROM incoming_predictions b "
+                    f"ELSE b.label = {effective_sql('q', 'cl').label} END, b.failure_type FROM incoming_predictions b "
                     "LEFT JOIN qa q ON q.qa_id = b.qa_id LEFT JOIN current_label cl ON cl.qa_id = b.qa_id",
                     [run_id],
                 )
