@@ -114,6 +114,12 @@ def _evaluate(st: Any, result: DemoResult, log: Callable[[str], None], *, epochs
         result.notes.append(f"no evaluation: {exc}")
         log(f"[demo] train/predict/evaluate skipped: the evaluation pipeline is not available ({exc})")
         return
+    import importlib.util
+
+    if importlib.util.find_spec("torch") is None:  # the "models" extra is not installed
+        result.notes.append("no evaluation: torch is not installed (pip install 'failatlas[models]')")
+        log("[demo] train/predict/evaluate skipped: torch is not installed (pip install 'failatlas[models]')")
+        return
     test_part = "test" if result.split_counts.get("test") else "train"
     if test_part != "test":
         result.notes.append("no held-out task among the demo's tasks: the baseline is scored on its train part")
