@@ -93,6 +93,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
         result = run_demo(args.out.resolve(), workers=args.workers, log=lambda line: print(line, flush=True))
     except (DemoError, StoreError) as exc:
         return fail(str(exc))
+    for note in result.notes:
+        print(f"[demo] note: {note}", flush=True)
     print(result.summary(), flush=True)
     if args.no_serve:
         return 0
