@@ -16,6 +16,8 @@ import pytest
 from tests.explorer.browser import CHROMIUM_FLAGS, chromium_path, wait_until
 
 playwright_api = pytest.importorskip("playwright.sync_api")
+if chromium_path() is None and os.environ.get("CI"):
+    raise RuntimeError("CI needs the system chromium for the explorer's browser tests (apt-get install chromium)")
 pytestmark = pytest.mark.skipif(chromium_path() is None, reason="needs the system chromium (apt install chromium)")
 
 VIEWPORT = {"width": 1920, "height": 1080}
