@@ -21,13 +21,12 @@ import numpy as np
 from failgen_core.sim import assets
 from failgen_core.sim.camera import CameraCalibration, Renderer
 from failgen_core.sim.motion import Controller, euler_to_quat
-from failgen_core.sim.world import World, yaw_of
+from failgen_core.sim.world import FINGER_JOINTS, World, yaw_of
 from failgen_core.tasks.predicates import PredicateContext, evaluate
 from failgen_core.tasks.schema import KeyframeSpec, TaskSpec
 
 INITIAL_SETTLE_STEPS = 30
 FINAL_SETTLE_STEPS = 90  # after the last keyframe, before the success check
-OBJECT_STRIDE = 4  # object poses are recorded every OBJECT_STRIDE steps (and at the last step)
 PRESS_FRACTION = 0.6  # a button counts as pressed past this fraction of its travel
 
 
@@ -88,6 +87,8 @@ class Rollout:
     sim_seconds: float
     world: World
     grasped: list[str | None] = field(default_factory=list)  # body attached after each keyframe
+    slip_step: int | None = None  # the step at which a slip injection released the object
+    discard_reason: str | None = None  # set by an injection that could not act meaningfully (e.g. slip with nothing held)
 
     @property
     def num_steps(self) -> int:
@@ -307,7 +308,11 @@ def resolve_target(world: World, spec: KeyframeSpec, anchor: str) -> Target:
 
 
 class _Recorder:
-    """Step hook that records the robot every step and the bodies every OBJECT_STRIDE steps."""
+    """Step hook that records, every step, the robot, every body's pose, what the hand holds and the contacts.
+
+    Contacts are recorded as names: the bodies touching a finger, the bodies touching any other robot
+    link, and the bodies (other than the robot) touching the held body, i.e. what supports it.
+    """
 
     def __init__(self, world: World, buttons: list[str]) -> None:
         self.world = world
@@ -318,12 +323,20 @@ class _Recorder:
         self.rows_grip: list[float] = []
         self.rows_kf: list[int] = []
         self.rows_step: list[int] = []
+        self.rows_held: list[str | None] = []
+        self.rows_finger: list[str] = []
+        self.rows_arm: list[str] = []
+        self.rows_support: list[str] = []
         self.obj_names = list(world.bodies)
         self.obj_rows: list[tuple[int, int, tuple[float, ...], tuple[float, ...], float]] = []
         self.first_press_step: dict[str, int] = {}
+        self.names_by_uid = {b.uid: n for n, b in world.bodies.items()}
+        self.names_by_uid[world.table] = "table"
+        self._uids = [(i, world.bodies[n].uid, world.bodies[n].joint) for i, n in enumerate(self.obj_names)]
+        self._fixed = {i: world.client.getBasePositionAndOrientation(uid)
+                       for i, uid, _ in self._uids if world.bodies[self.obj_names[i]].is_fixture}
 
     def __call__(self, world: World) -> None:
-        c = world.client
         step = world.step_count
         self.rows_step.append(step)
         self.rows_q.append(world.joint_positions())
@@ -331,18 +344,43 @@ class _Recorder:
         self.rows_ee.append(np.concatenate([pos, quat]))
         self.rows_grip.append(world.finger_target_m)
         self.rows_kf.append(self.active_keyframe)
+        self.record_contacts(world)
         for b in self.buttons:
             if b not in self.first_press_step:
                 body = world.bodies[b]
                 if world.joint_position(b) >= PRESS_FRACTION * body.points["travel"]:
                     self.first_press_step[b] = step
-        if step % OBJECT_STRIDE == 0:
-            self.sample_objects(c, step)
+        self.sample_objects(world.client, step)
+
+    def record_contacts(self, world: World) -> None:
+        c = world.client
+        names = self.names_by_uid
+        held = world.attached[0] if world.attached else None
+        finger: set[str] = set()
+        arm: set[str] = set()
+        for p in c.getContactPoints(bodyA=world.robot):
+            other = names.get(p[2])
+            if other is None:
+                continue
+            (finger if p[3] in FINGER_JOINTS else arm).add(other)
+        support: set[str] = set()
+        if held is not None:
+            for p in c.getContactPoints(bodyA=world.bodies[held].uid):
+                other = names.get(p[2])
+                if other is not None:
+                    support.add(other)
+        self.rows_held.append(held)
+        self.rows_finger.append(",".join(sorted(finger)))
+        self.rows_arm.append(",".join(sorted(arm)))
+        self.rows_support.append(",".join(sorted(support)))
 
     def sample_objects(self, c: Any, step: int) -> None:
-        for i, name in enumerate(self.obj_names):
-            pos, quat = c.getBasePositionAndOrientation(self.world.bodies[name].uid)
-            self.obj_rows.append((i, step, pos, quat, self.world.joint_position(name)))
+        rows = self.obj_rows
+        fixed = self._fixed
+        for i, uid, joint in self._uids:
+            pos, quat = fixed[i] if i in fixed else c.getBasePositionAndOrientation(uid)
+            q = float("nan") if joint is None else c.getJointState(uid, joint)[0]
+            rows.append((i, step, pos, quat, q))
 
 
 def run_episode(
@@ -376,6 +414,8 @@ def run_episode(
         start_step = world.step_count + 1
         nominal_anchor = task.keyframes[planned.source_k].anchor
         nominal = resolve_target(world, planned.spec, nominal_anchor)
+        # What sub-task k of the task file asks for now (differs from ``nominal`` after a swap).
+        expected = resolve_target(world, task.keyframes[k], task.keyframes[k].anchor)
         target = resolve_target(world, planned.spec, planned.anchor)
         if injection is not None:
             target = injection.modify_target(k, target, previous)
@@ -395,12 +435,15 @@ def run_episode(
             ctrl.hold(5)
         if injection is not None:
             world.step_hooks.remove(slip_hook)
+        # A close attaches after its last step: the held body "after" that step includes it.
+        rec.rows_held[-1] = world.attached[0] if world.attached else None
         grasped.append(world.attached[0] if world.attached else None)
         keyframes.append({
             "k": k, "source_k": planned.source_k, "anchor": planned.anchor,
             "nominal_pos": tuple(nominal.pos.tolist()), "nominal_quat": tuple(nominal.quat.tolist()),
             "target_pos": tuple(target.pos.tolist()), "target_quat": tuple(target.quat.tolist()),
             "reached_pos": tuple(reached_pos.tolist()), "reached_quat": tuple(reached_quat.tolist()),
+            "expected_pos": tuple(expected.pos.tolist()), "expected_quat": tuple(expected.quat.tolist()),
             "gripper_action": target.gripper, "perturbed": k in perturbed,
             "step_index": start_step, "end_step": world.step_count,
         })
@@ -409,7 +452,6 @@ def run_episode(
     rec.active_keyframe = -1
     for _ in range(FINAL_SETTLE_STEPS):
         world.step()
-    rec.sample_objects(world.client, world.step_count)
     ctx = PredicateContext(world, initial_positions, dict(rec.first_press_step))
     success = evaluate(task.success, ctx)
     # The last frame shows the settled end state.
@@ -427,6 +469,10 @@ def run_episode(
         "ee_quat": ee[:, 3:].copy(),
         "gripper_command": np.array(rec.rows_grip, dtype=np.float32),
         "active_keyframe": np.array(rec.rows_kf, dtype=np.int16),
+        "held": list(rec.rows_held),
+        "finger_contacts": list(rec.rows_finger),
+        "arm_contacts": list(rec.rows_arm),
+        "held_contacts": list(rec.rows_support),
     }
     m = len(rec.obj_rows)
     objects = {
@@ -437,8 +483,10 @@ def run_episode(
         "joint": np.array([r[4] for r in rec.obj_rows], dtype=np.float32),
     }
     scene["press_steps"] = dict(rec.first_press_step)
+    slip_step = getattr(injection, "slip_step", None) if injection is not None else None
     return Rollout(task, seed, bool(success), scene, keyframes, steps, objects, frame_states,
-                   time.perf_counter() - t0, world, grasped)
+                   time.perf_counter() - t0, world, grasped, slip_step=slip_step,
+                   discard_reason=getattr(injection, "discard_reason", None) if injection is not None else None)
 
 
 def scene_json(scene: dict[str, Any]) -> str:

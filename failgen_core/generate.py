@@ -249,6 +249,9 @@ def _steps_table(episode_id: str, steps: dict[str, np.ndarray]) -> pa.Table:
         "step": steps["step"], "t": steps["t"], "q": fixed(steps["q"], 9),
         "ee_pos": fixed(steps["ee_pos"], 3), "ee_quat": fixed(steps["ee_quat"], 4),
         "gripper_command": steps["gripper_command"], "active_keyframe": steps["active_keyframe"],
+        "held": pa.array(steps["held"], pa.string()), "finger_contacts": pa.array(steps["finger_contacts"], pa.string()),
+        "arm_contacts": pa.array(steps["arm_contacts"], pa.string()),
+        "held_contacts": pa.array(steps["held_contacts"], pa.string()),
     })
 
 

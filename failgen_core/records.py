@@ -22,7 +22,7 @@ from typing import Annotated, Any
 
 import pyarrow as pa
 
-GENERATOR_VERSION = "0.1.0"
+GENERATOR_VERSION = "0.2.0"  # 0.2: per-step held body, contacts, poses; measured outcomes
 
 # Marker types for columns whose Arrow type is not implied by the Python annotation.
 Float32 = Annotated[float, "float32"]
@@ -54,6 +54,8 @@ class EpisodeRecord:
     generator_version: str  # failgen_core version
     sim_seconds: float  # wall-clock seconds spent simulating (without rendering)
     render_seconds: float  # wall-clock seconds spent rendering frames and grids
+    slip_step: int | None = None  # simulation step at which a slip released the held object; None otherwise
+    outcome: str = "{}"  # JSON: the measured outcome of every sub-task (failgen_core.outcomes.EpisodeOutcome)
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,8 @@ class KeyframeRecord:
     perturbed: bool  # True when a failure changed this keyframe
     step_index: int  # first simulation step of this keyframe
     end_step: int  # last simulation step of this keyframe (inclusive)
+    expected_pos: Vec3 = (0.0, 0.0, 0.0)  # world target of the task file's keyframe k now (what sub-task k asks for)
+    expected_quat: Quat = (0.0, 0.0, 0.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -88,6 +92,10 @@ class StepRecord:
     ee_quat: Quat
     gripper_command: Float32  # commanded finger opening (m per finger); 0 = closed
     active_keyframe: Int16  # keyframe being executed; -1 while settling
+    held: str | None = None  # body the gripper holds (attached) after this step; None when nothing
+    finger_contacts: str = ""  # comma-separated bodies touching a finger ("table" for the table)
+    arm_contacts: str = ""  # comma-separated bodies touching any other robot link
+    held_contacts: str = ""  # comma-separated bodies (not the robot) touching the held body: its support
 
 
 @dataclass(frozen=True)

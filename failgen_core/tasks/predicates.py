@@ -2,8 +2,14 @@
 
 A predicate expression is a mapping with one key: a registered predicate name with its arguments
 (``{lifted: {object: red_block, height_m: 0.08}}``) or a combinator (``all``, ``any``: a list of
-expressions; ``not``: one expression). Predicates read the world after the rollout plus settling,
-and the latched events of the episode (button presses), through a :class:`PredicateContext`.
+expressions; ``not``: one expression). Predicates read a :class:`SceneState` (the live
+:class:`~failgen_core.sim.world.World` after the rollout plus settling, or a recorded step of an
+episode, see :mod:`failgen_core.outcomes`) and the latched events of the episode (button presses),
+through a :class:`PredicateContext`.
+
+Geometry is measured in the world frame wherever "up" matters: a support that has toppled over
+still has a top face (the highest face under the object), and an object lying on its side rests
+on the table with the extent it now has along world z.
 """
 
 from __future__ import annotations
@@ -12,19 +18,35 @@ import inspect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from failgen_core.sim.world import World
+
+class SceneState(Protocol):
+    """What a predicate reads: body geometry, poses and what the hand holds (World satisfies it)."""
+
+    bodies: dict[str, Any]  # name -> Body (kind, half_extents, points, is_fixture)
+    attached: tuple[str, int] | None  # (held body, constraint id) or None
+
+    def body_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """World position and quaternion (x, y, z, w) of a body's base."""
+        ...
+
+    def link_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """World pose of a fixture's moving link."""
+        ...
+
+    def joint_position(self, name: str) -> float:
+        """Position of a fixture's joint; NaN for a free object."""
+        ...
 
 
 @dataclass
 class PredicateContext:
-    """What predicates may read: the world now, initial poses and latched events."""
+    """What predicates may read: the scene now, initial poses and latched events."""
 
-    world: World
+    world: SceneState
     initial_positions: dict[str, np.ndarray]  # body name -> base position at frame 0
     first_press_step: dict[str, int] = field(default_factory=dict)  # button -> first pressed step
 
@@ -55,16 +77,59 @@ def register(name: str) -> Callable[[PredicateFn], PredicateFn]:
     return wrap
 
 
-def _local(world: World, frame_name: str, point: np.ndarray, *, moving_link: bool) -> np.ndarray:
+def rotation_matrix(quat: np.ndarray | tuple[float, ...]) -> np.ndarray:
+    """3x3 rotation matrix of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = (float(v) for v in quat)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def _local(world: SceneState, frame_name: str, point: np.ndarray, *, moving_link: bool) -> np.ndarray:
     pos, quat = world.link_pose(frame_name) if moving_link else world.body_pose(frame_name)
-    c = world.client
-    inv_pos, inv_quat = c.invertTransform(pos.tolist(), quat.tolist())
-    local, _ = c.multiplyTransforms(inv_pos, inv_quat, point.tolist(), (0, 0, 0, 1))
-    return np.array(local)
+    return rotation_matrix(quat).T @ (np.asarray(point, dtype=float) - np.asarray(pos, dtype=float))
 
 
-def _held(world: World, name: str) -> bool:
+def _held(world: SceneState, name: str) -> bool:
     return world.attached is not None and world.attached[0] == name
+
+
+def vertical_extent(body: Any, quat: np.ndarray | tuple[float, ...]) -> float:
+    """Half the height, along world z, of a free body in orientation ``quat`` (a toppled bar is lower)."""
+    rot = rotation_matrix(quat)
+    hx, hy, hz = body.half_extents
+    if body.kind == "sphere":
+        return float(hx)
+    if body.kind == "cylinder":
+        c = abs(float(rot[2, 2]))
+        return float(hz * c + hx * math.sqrt(max(0.0, 1 - c * c)))
+    return float(abs(rot[2, 0]) * hx + abs(rot[2, 1]) * hy + abs(rot[2, 2]) * hz)
+
+
+def top_under(body: Any, pos: np.ndarray, quat: np.ndarray, xy: np.ndarray, *, margin_m: float = 0.005) -> float | None:
+    """World z of a free body's highest surface on the vertical line through ``xy``; None when the line misses it.
+
+    The body is its oriented box (half extents grown by ``margin_m``), in whatever orientation it
+    lies: the "top" of a block on its side is its side face.
+    """
+    rot = rotation_matrix(quat)
+    origin = rot.T @ (np.array([xy[0], xy[1], 0.0]) - np.asarray(pos, dtype=float))
+    direction = rot.T @ np.array([0.0, 0.0, 1.0])
+    half = np.asarray(body.half_extents, dtype=float) + margin_m
+    t_low, t_high = -math.inf, math.inf
+    for i in range(3):
+        if abs(direction[i]) < 1e-9:
+            if abs(origin[i]) > half[i]:
+                return None
+            continue
+        a = (-half[i] - origin[i]) / direction[i]
+        b = (half[i] - origin[i]) / direction[i]
+        t_low, t_high = max(t_low, min(a, b)), min(t_high, max(a, b))
+    if t_low > t_high:
+        return None
+    return float(t_high - margin_m)
 
 
 @register("lifted")
@@ -76,21 +141,30 @@ def lifted(ctx: PredicateContext, *, object: str, height_m: float = 0.08) -> boo
 
 @register("on_top")
 def on_top(ctx: PredicateContext, *, object: str, support: str, tolerance_m: float = 0.015) -> bool:
-    """The object rests on the support's top face, within its footprint, and is not held."""
+    """The object rests on the support's top face, within its footprint, and is not held.
+
+    Heights are world z: the support's top is its highest surface under the object's centre, in
+    whatever orientation the support lies (a toppled block still supports what rests on it), and the
+    object's bottom is its centre minus its current vertical extent.
+    """
     world = ctx.world
     obj, sup = world.bodies[object], world.bodies[support]
-    local = _local(world, support, world.body_pose(object)[0], moving_link=False)
+    obj_pos, obj_quat = world.body_pose(object)
     if sup.kind == "plate":
-        inside = math.hypot(local[0], local[1]) <= sup.points["radius"]
-        top = sup.points["top_z"]
+        local = _local(world, support, obj_pos, moving_link=False)
+        if math.hypot(local[0], local[1]) > sup.points["radius"]:
+            return False
+        sup_pos, _ = world.body_pose(support)
+        top: float | None = float(sup_pos[2]) + sup.points["top_z"]
     elif sup.is_fixture:
         raise ValueError(f"on_top: support {support!r} of kind {sup.kind} has no top face")
     else:
-        hx, hy, hz = sup.half_extents
-        inside = abs(local[0]) <= hx + 0.005 and abs(local[1]) <= hy + 0.005
-        top = hz
-    bottom = local[2] - obj.half_extents[2]
-    return bool(inside and abs(bottom - top) <= tolerance_m and not _held(world, object))
+        sup_pos, sup_quat = world.body_pose(support)
+        top = top_under(sup, sup_pos, sup_quat, obj_pos)
+    if top is None:
+        return False
+    bottom = float(obj_pos[2]) - vertical_extent(obj, obj_quat)
+    return bool(abs(bottom - top) <= tolerance_m and not _held(world, object))
 
 
 def _interior(world: World, name: str) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -164,9 +238,9 @@ def near(ctx: PredicateContext, *, object: str, target: str, radius_m: float = 0
 
 @register("on_table")
 def on_table(ctx: PredicateContext, *, object: str, tolerance_m: float = 0.01) -> bool:
-    """The object rests on the table (its bottom at table height) and is not held."""
-    pos, _ = ctx.world.body_pose(object)
-    half = ctx.world.bodies[object].half_extents[2]
+    """The object rests on the table (its bottom, in its current orientation, at table height) and is not held."""
+    pos, quat = ctx.world.body_pose(object)
+    half = vertical_extent(ctx.world.bodies[object], quat)
     return bool(abs(pos[2] - half) <= tolerance_m and not _held(ctx.world, object))
 
 

@@ -142,6 +142,10 @@ class KeyframeSpec(_Strict):
     orient: Literal["anchor", "world"] = "anchor"  # whether rpy's yaw follows the anchor's yaw
     gripper: Literal["open", "close", "none"] = "none"
     speed_mps: float | None = Field(default=None, gt=0, le=1.5)  # end-effector speed of this move
+    # The measured outcome's reach tolerance for this keyframe (default 2 cm), with the reason a
+    # nominal demonstration cannot end nearer its target (e.g. a body the hand carries stops it).
+    reach_tolerance_m: float | None = Field(default=None, gt=0, le=0.2)
+    reach_why: str | None = None
     subtask: list[str]  # 1-3 paraphrases of "move to this keyframe and do its action"
 
     @field_validator("offset", "rpy")
@@ -150,6 +154,12 @@ class KeyframeSpec(_Strict):
         if len(v) != 3:
             raise ValueError(f"expected 3 numbers, got {len(v)}")
         return v
+
+    @model_validator(mode="after")
+    def _reach_reason(self) -> KeyframeSpec:
+        if self.reach_tolerance_m is not None and not (self.reach_why or "").strip():
+            raise ValueError("reach_tolerance_m needs reach_why: say why the demonstration cannot end nearer")
+        return self
 
     @field_validator("subtask")
     @classmethod
