@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
 
+from annotations import physics_checks
 from annotations._files import PathResolver, parallel_map
 
 RULES: dict[str, str] = {
@@ -40,6 +41,7 @@ RULES: dict[str, str] = {
     "grid_unreadable": "the grid image cannot be read",
 }
 IMAGE_MODES = ("quick", "full", "skip")
+RULES.update(physics_checks.RULES)  # re-measured from the recorded state (annotations/physics_checks.py)
 
 # Phrases that clearly name a failure type in an answer text (lower-cased). They cover the
 # default templates (failgen_core/qa/default.yaml) and common paraphrases; a test checks that
@@ -109,6 +111,7 @@ class CheckReport:
     check_run: int  # run number stored with the findings
     checked: int  # QA pairs checked (rejected ones are not)
     findings: tuple[Finding, ...]  # sorted by rule then qa_id
+    not_computable: dict[str, str] = field(default_factory=dict)  # physics rule -> on how many episodes and why
 
     def counts(self) -> dict[str, int]:
         """Findings per rule, every rule present."""
@@ -124,6 +127,7 @@ class CheckReport:
             "checked": self.checked,
             "counts": self.counts(),
             "findings": [f.__dict__ for f in self.findings],
+            "not_computable": dict(self.not_computable),
         }
 
 
@@ -349,9 +353,11 @@ def run_checks(store: Any, *, rules: Iterable[str] | None = None, images: str = 
             found += _text_findings(cur, dataset_paraphrases(store.root))
         if selected & {"grid_missing", "grid_unreadable"} and images != "skip":
             found += _image_findings(store, cur, images, workers)
+        physics, not_computable = physics_checks.physics_findings(store, cur, selected)
+        found += physics
     findings = tuple(sorted((f for f in found if f.rule in selected), key=lambda f: (f.rule, f.qa_id, f.message)))
     run = save_findings(store, findings, now=now) if save else 0
-    return CheckReport(check_run=run, checked=checked, findings=findings)
+    return CheckReport(check_run=run, checked=checked, findings=findings, not_computable=not_computable)
 
 
 def save_findings(store: Any, findings: Sequence[Finding], *, now: datetime | None = None) -> int:

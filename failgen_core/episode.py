@@ -450,6 +450,8 @@ def run_episode(
         frame_states.append(world.client.saveState())
         previous = target
     rec.active_keyframe = -1
+    if injection is not None and hasattr(injection, "finish"):
+        injection.finish()
     for _ in range(FINAL_SETTLE_STEPS):
         world.step()
     ctx = PredicateContext(world, initial_positions, dict(rec.first_press_step))

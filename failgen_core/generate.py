@@ -97,6 +97,10 @@ class ShardSummary:
     errored: int = 0
     kept_by_type: dict[str, int] = field(default_factory=dict)
     discarded_by: dict[str, int] = field(default_factory=dict)  # "type:keyframe:reason" -> count
+    # Reasons: not_broken (the task still succeeded), nominal_failed, and the physical-meaning checks of
+    # failgen_core.outcomes.invalid_reason (slip_not_fired, wrong_object_held, unexplained_motion, ...).
+    failed_differs: int = 0  # kept failures whose measured failed sub-task is not the injected keyframe
+    nominal_rule_failures: int = 0  # nominal episodes (kept: their predicate holds) with a failing outcome rule
     seconds: float = 0.0
     sim_seconds: float = 0.0
     render_seconds: float = 0.0
@@ -302,6 +306,7 @@ def _keep_episode(
     writer: _ShardWriter, rollout: Any, *, task: TaskSpec, seed: int, episode_id: str, failure_type: str,
     failure_keyframe: int | None, failed_subtask: int | None, spec: dict[str, Any] | None,
     params: dict[str, Any], source_episode_id: str | None, options: GenerationOptions,
+    outcome: Any = None, measured: dict[str, Any] | None = None,
 ) -> float:
     """Render and record a kept episode; returns the render seconds."""
     from failgen_core.grid import save_episode_grids, save_grid_png
@@ -333,6 +338,7 @@ def _keep_episode(
             subtask_text=texts[k], params=params, object_descriptions=descriptions, subtask_texts=texts,
             subtask=k, failed_subtask=failed_subtask,
             object=descriptions.get(task.keyframes[k].anchor),  # None for world / gripper anchors
+            measured=measured or {},
         )
         explanation, terse = templates.answer_pair(label=label, failure_type=failure_type, context=context)
         question = build_question(task.keyframes[k].subtask, seed=seed, subtask=k,
@@ -357,14 +363,30 @@ def _keep_episode(
         source_episode_id=source_episode_id, success=rollout.success, num_keyframes=k_count,
         num_steps=rollout.num_steps, scene=scene_json(rollout.scene), shard_id=shard_id,
         generator_version=GENERATOR_VERSION, sim_seconds=round(rollout.sim_seconds, 4),
-        render_seconds=round(render_s, 4),
+        render_seconds=round(render_s, 4), slip_step=rollout.slip_step,
+        outcome=_outcome_json(outcome, measured),
     ))
     return render_s
 
 
+def _outcome_json(outcome: Any, measured: dict[str, Any] | None) -> str:
+    """EpisodeRecord.outcome: the measured sub-task outcomes plus the realised perturbation."""
+    if outcome is None:
+        return "{}"
+    data = json.loads(outcome.to_json())
+    data["realised"] = {k: v for k, v in (measured or {}).items() if k != "outcome"}
+    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+
+
 def generate_shard(job: ShardJob) -> ShardSummary:
-    """Run one shard: the nominal episode, then every failure variant; write it atomically."""
+    """Run one shard: the nominal episode, then every failure variant; write it atomically.
+
+    A failure rollout is kept when the task predicate is false, the perturbation was physically
+    meaningful (:func:`failgen_core.outcomes.invalid_reason`) and a sub-task's measured outcome fails;
+    its ``failed_subtask`` is the first measured failure, ``failure_keyframe`` the injected keyframe.
+    """
     from failgen_core.episode import run_episode
+    from failgen_core.outcomes import invalid_reason, measure, realised_perturbation, recording_from_rollout
 
     options = job.options
     root = options.root
@@ -397,9 +419,13 @@ def generate_shard(job: ShardJob) -> ShardSummary:
         discarded["all:-:nominal_failed"] += len(variants)
         summary.errored = len(writer.errors)
     else:
+        nominal_outcome = measure(recording_from_rollout(rollout))
+        if nominal_outcome.failed_subtask is not None:
+            summary.nominal_rule_failures += 1
         summary.render_seconds += _keep_episode(
             writer, rollout, task=task, seed=job.seed, episode_id=nominal_id, failure_type="none",
-            failure_keyframe=None, failed_subtask=None, spec=None, params={}, source_episode_id=None, options=options)
+            failure_keyframe=None, failed_subtask=None, spec=None, params={}, source_episode_id=None, options=options,
+            outcome=nominal_outcome)
         kept["none"] += 1
         for variant in variants:
             spec = variant.key()
@@ -415,11 +441,26 @@ def generate_shard(job: ShardJob) -> ShardSummary:
                 rollout.release()
                 discarded[f"{variant.failure_type}:{variant.keyframe}:not_broken"] += 1
                 continue
+            recording = recording_from_rollout(rollout)
+            reason = rollout.discard_reason or invalid_reason(
+                recording, variant.failure_type, injection.params, variant.keyframe)
+            outcome = measure(recording) if reason is None else None
+            if outcome is not None and outcome.failed_subtask is None:
+                reason = "no_measured_failure"
+            if reason is not None or outcome is None:
+                rollout.release()
+                discarded[f"{variant.failure_type}:{variant.keyframe}:{reason}"] += 1
+                continue
+            measured = realised_perturbation(recording, variant.failure_type, variant.keyframe)
+            measured["outcome"] = outcome.failure_message
+            if outcome.failed_subtask != variant.keyframe:
+                summary.failed_differs += 1
             eid = ids.episode_id(task.name, job.seed, spec, GENERATOR_VERSION)
             summary.render_seconds += _keep_episode(
                 writer, rollout, task=task, seed=job.seed, episode_id=eid, failure_type=variant.failure_type,
-                failure_keyframe=variant.keyframe, failed_subtask=injection.failed_subtask, spec=spec,
-                params=injection.params, source_episode_id=nominal_id, options=options)
+                failure_keyframe=variant.keyframe, failed_subtask=outcome.failed_subtask, spec=spec,
+                params=injection.params, source_episode_id=nominal_id, options=options,
+                outcome=outcome, measured=measured)
             kept[variant.failure_type] += 1
     summary.kept = sum(kept.values())
     summary.discarded = sum(discarded.values())

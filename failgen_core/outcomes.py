@@ -446,7 +446,7 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         name = _describe(task, rule.body or "")
         if rule.kind == "released":
             ok = held is None
-            return CheckResult(f"released:{rule.body}", ok, "" if ok else f"the gripper did not let go of the {name}")
+            return CheckResult(f"released:{rule.body}", ok, "" if ok else f"the gripper still held the {name} after opening")
         if held == rule.body:
             return CheckResult(f"holds:{rule.body}", True, "")
         if held is not None:
@@ -471,8 +471,15 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         ctx = PredicateContext(scene, initial, presses)  # type: ignore[arg-type]
         ok = evaluate(leaf, ctx)
         if not ok and rule.kind == "term":
+            # It may come true on its own shortly after (a pushed lid falls shut), but not by a later touch.
             geometry = scene.bodies
+            term_bodies = set(bodies_in(leaf))
+            touching = bool(term_bodies & (rec.contacts("finger", last, last) | rec.contacts("arm", last, last)))
             for later in range(last + 8, min(last + TERM_SETTLE_STEPS, rec.final_step) + 1, 8):
+                now = bool(term_bodies & (rec.contacts("finger", later - 7, later) | rec.contacts("arm", later - 7, later)))
+                if now and not touching:
+                    break
+                touching = now
                 later_presses = {b: s for b, s in rec.press_steps.items() if s <= later}
                 if evaluate(leaf, PredicateContext(RecordedScene(rec, geometry, later), initial, later_presses)):  # type: ignore[arg-type]
                     ok = True
@@ -542,9 +549,11 @@ def invalid_reason(rec: Recording, failure_type: str, params: dict[str, Any], in
                 return "slip_before_lift"
     if failure_type == "wrong_object" and rec.held is not None:
         alternative = params.get("alternative")
-        for k in params.get("keyframes", []):
-            if k < len(rec.keyframes) and rec.held_at(int(rec.keyframes[k]["step_index"]) - 1) == alternative:
-                return "wrong_object_held"
+        listed = params.get("keyframes") or []
+        first = min(listed) if listed else None  # later keyframes may legitimately carry the alternative
+        if first is not None and first < len(rec.keyframes) and \
+                rec.held_at(int(rec.keyframes[first]["step_index"]) - 1) == alternative:
+            return "wrong_object_held"
     for kf in rec.keyframes:
         if not kf.get("perturbed"):
             continue

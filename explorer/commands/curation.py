@@ -95,6 +95,8 @@ def _check(args: argparse.Namespace) -> int:
         by_rule = ", ".join(f"{r} {n:,}" for r, n in counts.items() if n) or "none"
         print(f"check run {report.check_run}: {report.checked:,} QA pairs checked, "
               f"{len(report.findings):,} findings ({by_rule})", file=sys.stderr)
+        for rule, why in report.not_computable.items():
+            print(f"not computable: {rule}: {why}", file=sys.stderr)
     return 1 if args.strict and report.findings else 0
 
 

@@ -243,10 +243,28 @@ def enumerate_variants(config: FailureConfig, task: TaskSpec, types: set[str] | 
             out.extend(FailureVariant(entry.type, a, entry, pair=(a, b)) for a, b in entry.pairs)
         elif entry.type == "wrong_object":
             listed = entry.keyframes or _anchored_on(task, entry.original or "")
-            out.extend(FailureVariant(entry.type, min(listed), entry, alternative=alt) for alt in entry.alternatives)
+            out.extend(FailureVariant(entry.type, min(listed), entry, alternative=alt)
+                       for alt in usable_alternatives(task, entry, listed))
         else:
             out.extend(FailureVariant(entry.type, k, entry) for k in entry.keyframes)
     return out
+
+
+def usable_alternatives(task: TaskSpec, entry: FailureEntry, listed: list[int]) -> list[str]:
+    """The alternatives of a wrong_object entry that make a meaningful example.
+
+    Never the body the hand holds at one of the re-anchored keyframes (the robot would chase the
+    object it carries); and when the list names look-alike distractors, only those (re-anchoring onto
+    another task object is a different mistake: doing the right step on the wrong part of the task).
+    """
+    from failgen_core.outcomes import holding
+
+    held = holding(task)
+    carried = {held[k - 1] for k in listed if k > 0} | {held[k] for k in listed if task.keyframes[k].gripper != "close"}
+    alternatives = [a for a in entry.alternatives if a not in carried]
+    distractors = {o.name for o in task.objects if o.distractor}
+    preferred = [a for a in alternatives if a in distractors]
+    return preferred or alternatives
 
 
 def variant_rng(task_name: str, seed: int, key: dict[str, Any]) -> np.random.Generator:

@@ -81,28 +81,57 @@ class GraspInjection(BaseInjection):
 
 @dataclass
 class SlipInjection(BaseInjection):
-    """``slip``: ``fail_after`` steps into keyframe k the object is released and the gripper opens."""
+    """``slip``: from ``fail_after`` steps into keyframe k, the first step at which the hand holds an object
+    that touches nothing but the robot (it is off its support), the object is released and the gripper
+    opens. If that never happens during keyframe k, nothing is done and the rollout is a discard
+    (``discard_reason = "slip_not_fired"``): a slip needs something held in the air."""
 
     fired: bool = False
+    slip_step: int | None = None
+    discard_reason: str | None = None
 
     def on_step(self, world: World, k: int, steps_into_keyframe: int) -> None:
         if k != self.keyframe or self.fired or steps_into_keyframe < int(self.params["fail_after"]):
             return
+        if world.attached is None:
+            return
+        held = world.bodies[world.attached[0]].uid
+        if any(p[2] != world.robot for p in world.client.getContactPoints(bodyA=held)):
+            return  # still on its support: a release here drops nothing
         self.fired = True
-        released = world.detach()
-        self.params["object"] = released
+        self.slip_step = world.step_count
+        self.params["object"] = world.detach()
+        self.params["steps_into_keyframe"] = steps_into_keyframe
         world.command(finger_target_m=FINGER_OPEN_M)
+
+    def finish(self) -> None:
+        """Called when the rollout ends: a slip that never fired is a discard."""
+        if not self.fired:
+            self.discard_reason = "slip_not_fired"
+
+
+MIN_TARGET_Z_M = 0.01  # no commanded grasp point lower than this above the table top
 
 
 @dataclass
 class TranslationInjection(BaseInjection):
-    """``translation_<axis>``: keyframe k's world position is offset along one axis."""
+    """``translation_<axis>``: keyframe k's world position is offset along one axis.
+
+    A downward offset that would put the target below ``MIN_TARGET_Z_M`` (into the table) is applied
+    upwards instead, with the same magnitude; ``params["delta_m"]`` records the offset applied.
+    """
 
     def modify_target(self, k: int, target: Target, previous: Target | None) -> Target:
         if k != self.keyframe:
             return target
         pos = target.pos.copy()
-        pos[AXES.index(self.params["axis"])] += float(self.params["delta_m"])
+        axis = AXES.index(self.params["axis"])
+        delta = float(self.params["delta_m"])
+        if axis == 2 and pos[2] + delta < MIN_TARGET_Z_M:
+            delta = abs(delta)
+            self.params["delta_m"] = delta
+            self.params["flipped_from_below_table"] = True
+        pos[axis] += delta
         return dataclasses.replace(target, pos=pos)
 
 

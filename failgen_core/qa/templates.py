@@ -22,6 +22,7 @@ for a positive angle); for yaw this is counter-clockwise seen from above.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import string
 from collections.abc import Mapping, Sequence
@@ -59,25 +60,26 @@ Variant = Literal["terse", "descriptive"]
 VARIANTS: tuple[str, ...] = ("terse", "descriptive")
 
 _COMMON = ("subtask_text", "object")
-_TRANSLATION = (*_COMMON, "axis", "distance", "direction")
-_ROTATION = (*_COMMON, "axis", "angle_name", "angle", "rotation_direction")
+_FAILED = (*_COMMON, "outcome")  # failure answers may also say what the frames show (measured)
+_TRANSLATION = (*_FAILED, "axis", "distance", "direction")
+_ROTATION = (*_FAILED, "axis", "angle_name", "angle", "rotation_direction")
 
 #: Placeholder names each template key may use. Failure types are keyed by name; "success" and
 #: "after_failure" are the two non-failure answers.
 PLACEHOLDERS: Mapping[str, frozenset[str]] = {
     "success": frozenset(_COMMON),
-    "after_failure": frozenset((*_COMMON, "failed_subtask_text")),
-    "grasp": frozenset(_COMMON),
-    "slip": frozenset((*_COMMON, "fail_after", "fail_after_steps")),
+    "after_failure": frozenset((*_FAILED, "failed_subtask_text")),
+    "grasp": frozenset(_FAILED),
+    "slip": frozenset((*_FAILED, "fail_after", "fail_after_steps")),
     "translation_x": frozenset(_TRANSLATION),
     "translation_y": frozenset(_TRANSLATION),
     "translation_z": frozenset(_TRANSLATION),
     "rotation_x": frozenset(_ROTATION),
     "rotation_y": frozenset(_ROTATION),
     "rotation_z": frozenset(_ROTATION),
-    "no_rotation": frozenset((*_COMMON, "previous_keyframe", "previous_subtask")),
-    "wrong_sequence": frozenset((*_COMMON, "first_subtask", "second_subtask")),
-    "wrong_object": frozenset((*_COMMON, "original", "alternative")),
+    "no_rotation": frozenset((*_FAILED, "previous_keyframe", "previous_subtask")),
+    "wrong_sequence": frozenset((*_FAILED, "first_subtask", "second_subtask")),
+    "wrong_object": frozenset((*_FAILED, "original", "alternative")),
 }
 
 # World frame: robot at the origin facing +x (DESIGN.md), so +y is the robot's left.
@@ -116,6 +118,10 @@ class AnswerContext:
     subtask_texts: Sequence[str] = ()  # chosen paraphrase of every sub-task, by index
     subtask: int | None = None  # index of the sub-task answered
     failed_subtask: int | None = None  # first failed sub-task of the episode; None for nominal
+    # What the recorded state shows (failgen_core.outcomes): "outcome" (a clause for the failed
+    # sub-task) and realised quantities (delta_m, delta_rad) that replace the commanded ones in the
+    # descriptive variant; the terse variant keeps the commanded perturbation.
+    measured: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def after_failure(self) -> bool:
@@ -230,6 +236,8 @@ def placeholder_values(key: str, context: AnswerContext) -> dict[str, str]:
         "subtask_text": as_clause(context.subtask_text),
         "object": obj or _FALLBACK_OBJECT,
     }
+    if "outcome" in PLACEHOLDERS[key]:
+        values["outcome"] = str(context.measured.get("outcome") or "the sub-task did not succeed")
     if key == "after_failure":
         if context.failed_subtask is None:
             raise ValueError("after_failure: context.failed_subtask is None")
@@ -433,6 +441,9 @@ class TemplateSet:
                 )
         else:
             raise ValueError(f"label must be 'yes' or 'no', got {label!r}")
+        if variant == "descriptive" and context.measured:
+            realised = {k: v for k, v in context.measured.items() if k in ("delta_m", "delta_rad") and v is not None}
+            context = dataclasses.replace(context, params={**context.params, **realised})
         return self.template(key, variant).format_map(placeholder_values(key, context))
 
     def terse(self, *, label: str, failure_type: str, context: AnswerContext) -> str:

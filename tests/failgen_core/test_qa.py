@@ -364,7 +364,7 @@ def test_unknown_placeholder_names_file_key_and_allowed(tmp_path: Path) -> None:
     assert str(path) in message
     assert "failures.grasp.descriptive" in message
     assert "{colour}" in message
-    assert "object, subtask_text" in message
+    assert "object, outcome, subtask_text" in message
 
 
 def test_placeholder_of_another_type_is_refused(tmp_path: Path) -> None:

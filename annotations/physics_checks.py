@@ -1,0 +1,221 @@
+"""Physics rules of ``failatlas check``: labels and perturbations that the recorded state contradicts.
+
+The rules re-measure every episode from its shard's Parquet files (keyframes, steps, object poses)
+with the same outcome rules the generator uses (:mod:`failgen_core.outcomes`), so a curator sees
+which labels the physics contradicts, also on datasets written by older generators:
+
+* ``physics_label_contradiction``: the current label of a sub-task differs from the label its
+  measured outcome gives (sub-tasks at or after the first measured failure are "no");
+* ``physics_target_below_table``: a commanded keyframe target lies below the table top;
+* ``physics_slip_nothing_held``: a slip released nothing, or released an object still on its support;
+* ``physics_wrong_object_held``: wrong_object re-anchored onto the body already in the hand;
+* ``physics_unexplained_motion``: a perturbed keyframe ended far from both its commanded and its
+  expected pose with nothing touching the robot;
+
+Where a rule cannot be computed on an episode's recording (the held body and contacts were not
+recorded before generator 0.2; a task recipe is missing), it is not a finding: the report's
+``not_computable`` says, per rule, on how many episodes and why.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow.parquet as pq
+
+RULES: dict[str, str] = {
+    "physics_label_contradiction": "the label contradicts the sub-task's outcome measured from the recorded state",
+    "physics_target_below_table": "a commanded keyframe target lies below the table top",
+    "physics_slip_nothing_held": "a slip released nothing, or an object still resting on its support",
+    "physics_wrong_object_held": "wrong_object re-anchored onto the body already in the hand",
+    "physics_unexplained_motion": "a perturbed keyframe ended far from any intended pose with nothing in contact",
+}
+TABLE_TOP_Z_M = 0.0
+_EPISODES_SQL = """
+    SELECT e.episode_id, e.task, e.shard_id, e.failure_type, e.failure_keyframe, e.params
+    FROM episode e ORDER BY e.shard_id, e.episode_id
+"""
+_LABELS_SQL = """
+    SELECT q.qa_id, q.episode_id, q.subtask, coalesce(c.label, q.label) AS label
+    FROM qa q LEFT JOIN current_label c ON c.qa_id = q.qa_id
+    WHERE coalesce(c.status, 'unreviewed') <> 'rejected'
+"""
+
+
+def _task_specs(root: Path) -> dict[str, Any]:
+    """The task recipes copied into the dataset (``tasks/<task>.yaml``), by name."""
+    from failgen_core.tasks.schema import load_task
+
+    out: dict[str, Any] = {}
+    for path in sorted((root / "tasks").glob("*.yaml")):
+        try:
+            out[path.stem] = load_task(path)
+        except Exception:  # noqa: BLE001 - a broken recipe makes its episodes not computable, nothing else
+            continue
+    return out
+
+
+def _column(table: Any, name: str) -> list[Any] | None:
+    return table.column(name).to_pylist() if name in table.column_names else None
+
+
+def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[Any, ...]]) -> dict[str, Any]:
+    """Recordings of the listed episodes of one shard (episode id -> Recording or a reason string)."""
+    from failgen_core.outcomes import Recording
+
+    wanted = {e[0] for e in episodes}
+    try:
+        keyframes = pq.read_table(folder / "keyframes.parquet").to_pylist()
+        steps = pq.read_table(folder / "steps.parquet")
+        objects = pq.read_table(folder / "objects.parquet")
+        scenes = {r["episode_id"]: r for r in pq.read_table(folder / "episodes.parquet").to_pylist()}
+    except Exception as exc:  # noqa: BLE001 - unreadable shard files: every episode is not computable
+        return {eid: f"shard files unreadable ({type(exc).__name__})" for eid in wanted}
+    out: dict[str, Any] = {}
+    step_ids = np.array(steps.column("episode_id").to_pylist())
+    obj_ids = np.array(objects.column("episode_id").to_pylist())
+    held_col = _column(steps, "held")
+    cols = {n: _column(steps, n) for n in ("finger_contacts", "arm_contacts", "held_contacts")}
+    step_arr = steps.column("step").to_numpy()
+    q = np.array(steps.column("q").to_pylist(), dtype=np.float32).reshape(-1, 9) if steps.num_rows else np.zeros((0, 9))
+    o_names = np.array(objects.column("object").to_pylist())
+    o_step = objects.column("step").to_numpy()
+    o_pos = np.array(objects.column("pos").to_pylist(), dtype=np.float32).reshape(-1, 3)
+    o_quat = np.array(objects.column("quat").to_pylist(), dtype=np.float32).reshape(-1, 4)
+    o_joint = objects.column("joint").to_numpy(zero_copy_only=False).astype(np.float32)
+    for eid, task_name, *_ in episodes:
+        task = tasks.get(task_name)
+        if task is None:
+            out[eid] = f"task recipe tasks/{task_name}.yaml missing or invalid"
+            continue
+        sel = np.nonzero(step_ids == eid)[0]
+        osel = np.nonzero(obj_ids == eid)[0]
+        kfs = sorted((r for r in keyframes if r["episode_id"] == eid), key=lambda r: r["k"])
+        if not len(sel) or not kfs:
+            out[eid] = "no steps or keyframes recorded"
+            continue
+        for kf in kfs:
+            if "expected_pos" not in kf:  # older datasets: the nominal target is the expected one unless swapped
+                kf["expected_pos"], kf["expected_quat"] = kf["nominal_pos"], kf["nominal_quat"]
+                kf["expected_unknown"] = kf["source_k"] != kf["k"]
+        objs: dict[str, Any] = {}
+        names = o_names[osel]
+        for name in dict.fromkeys(names.tolist()):
+            m = osel[names == name]
+            objs[name] = (o_step[m], o_pos[m], o_quat[m], o_joint[m])
+        row = scenes.get(eid, {})
+        try:
+            scene = json.loads(row.get("scene") or "{}")
+        except ValueError:
+            scene = {}
+        lo, hi = int(sel[0]), int(sel[-1]) + 1  # an episode's steps are contiguous in its shard
+
+        def cut(col: list[Any] | None) -> list[Any] | None:
+            return None if col is None else col[lo:hi]
+
+        out[eid] = Recording(
+            task=task, keyframes=kfs, step=step_arr[lo:hi], q=q[lo:hi], held=cut(held_col),
+            finger_contacts=cut(cols["finger_contacts"]), arm_contacts=cut(cols["arm_contacts"]),
+            held_contacts=cut(cols["held_contacts"]), objects=objs,
+            press_steps={k: int(v) for k, v in (scene.get("press_steps") or {}).items()},
+            slip_step=row.get("slip_step"),
+        )
+    return out
+
+
+def physics_findings(store: Any, cur: Any, selected: Iterable[str]) -> tuple[list[Any], dict[str, str]]:
+    """Findings of the selected physics rules over every episode of the store's dataset.
+
+    Returns:
+        The findings, and per selected rule that could not be computed on some episodes, a line
+        saying on how many and why.
+    """
+    from annotations.checks import Finding
+    from failgen_core.outcomes import invalid_reason, measure
+    from failgen_core.qa.labels import label_for
+
+    selected = set(selected) & set(RULES)
+    if not selected:
+        return [], {}
+    skipped: dict[str, dict[str, int]] = {}
+
+    def cannot(rule: str, why: str) -> None:
+        if rule in selected:
+            skipped.setdefault(rule, {}).setdefault(why, 0)
+            skipped[rule][why] += 1
+
+    root = Path(store.root)
+    tasks = _task_specs(root)
+    episodes = cur.execute(_EPISODES_SQL).fetchall()
+    qa_by_episode: dict[str, list[tuple[str, int, str]]] = {}
+    for qa_id, eid, subtask, label in cur.execute(_LABELS_SQL).fetchall():
+        qa_by_episode.setdefault(eid, []).append((qa_id, int(subtask), label))
+    by_shard: dict[str, list[tuple[Any, ...]]] = {}
+    for e in episodes:
+        by_shard.setdefault(e[2], []).append(e[:2] + e[3:])
+    out: list[Any] = []
+    for shard_id, eps in by_shard.items():
+        recordings = _shard_recordings(root / "shards" / shard_id, tasks, eps)
+        for eid, _task, failure_type, failure_keyframe, params_text in eps:
+            qas = sorted(qa_by_episode.get(eid, []), key=lambda t: t[1])
+            if not qas:
+                continue
+            rec = recordings.get(eid)
+            first_qa = qas[0][0]
+            if isinstance(rec, str) or rec is None:
+                for rule in RULES:
+                    cannot(rule, str(rec))
+                continue
+            outcome = measure(rec)
+            if outcome.uncomputable:
+                cannot("physics_label_contradiction", "computed without the held-body rules (held body not recorded)")
+            if any(kf.get("expected_unknown") for kf in rec.keyframes):
+                cannot("physics_label_contradiction", "reach of swapped keyframes compared with the swapped target "
+                       "(expected pose not recorded)")
+            if rec.held is None and failure_type == "slip":
+                cannot("physics_slip_nothing_held", "held body not recorded")
+            if rec.held is None and failure_type == "wrong_object":
+                cannot("physics_wrong_object_held", "held body not recorded")
+            if rec.finger_contacts is None and failure_type != "none":
+                cannot("physics_unexplained_motion", "contacts not recorded")
+            if "physics_label_contradiction" in selected:
+                measured = outcome.failed_subtask
+                for qa_id, k, label in qas:
+                    want = label_for(k, measured)
+                    if label != want:
+                        why = (f"measured: sub-task {measured} failed ({outcome.failure_message})" if measured is not None
+                               else "measured: every sub-task succeeded")
+                        out.append(Finding("physics_label_contradiction", qa_id,
+                                           f"label '{label}' on sub-task {k}, but the recorded state says '{want}'; {why}"))
+            if "physics_target_below_table" in selected:
+                for kf in rec.keyframes:
+                    z = float(kf["target_pos"][2])
+                    if z < TABLE_TOP_Z_M:
+                        qa = next((q for q in qas if q[1] == kf["k"]), qas[0])
+                        out.append(Finding("physics_target_below_table", qa[0],
+                                           f"keyframe {kf['k']} commanded {abs(z) * 100:.1f} cm below the table top"))
+            if failure_type in ("slip", "wrong_object") and rec.held is not None:
+                try:
+                    params = json.loads(params_text or "{}")
+                except ValueError:
+                    params = {}
+                reason = invalid_reason(rec, failure_type, params, int(failure_keyframe or 0))
+                rule = {"slip_nothing_held": "physics_slip_nothing_held", "slip_before_lift": "physics_slip_nothing_held",
+                        "wrong_object_held": "physics_wrong_object_held"}.get(reason or "")
+                if rule in selected:
+                    out.append(Finding(rule, first_qa, f"{failure_type}: {reason}"))
+            if "physics_unexplained_motion" in selected and failure_type != "none" and rec.finger_contacts is not None:
+                if invalid_reason(rec, "none", {}, -1) == "unexplained_motion":
+                    out.append(Finding("physics_unexplained_motion", first_qa,
+                                       "a perturbed keyframe ended > 8 cm from its commanded and expected poses, "
+                                       "touching nothing"))
+    lines = {rule: "; ".join(f"{n} episodes: {why}" for why, n in sorted(reasons.items()))
+             for rule, reasons in sorted(skipped.items())}
+    return out, lines
+
+
+__all__ = ["RULES", "physics_findings"]
