@@ -114,7 +114,7 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
             scene = {}
         lo, hi = int(sel[0]), int(sel[-1]) + 1  # an episode's steps are contiguous in its shard
 
-        def cut(col: list[Any] | None) -> list[Any] | None:
+        def cut(col: list[Any] | None, lo: int = lo, hi: int = hi) -> list[Any] | None:
             return None if col is None else col[lo:hi]
 
         out[eid] = Recording(

@@ -390,12 +390,11 @@ def _term_message(task: TaskSpec, leaf: dict[str, Any], scene: RecordedScene, re
     if obj is None:
         return f"{name} did not hold", {}
     pos, _ = scene.body_pose(obj)
-    held = scene.attached is not None and scene.attached[0] == obj
-    if held:
-        return f"the {d(task, obj)} was still in the gripper", {}
     if name == "lifted":
         rise = float(pos[2] - initial[obj][2])
         return f"the {d(task, obj)} was only {_fmt_m(rise)} above where it started", {"rise_m": rise}
+    if scene.attached is not None and scene.attached[0] == obj:
+        return f"the {d(task, obj)} was still in the gripper", {}
     if name in ("on_top", "inside", "near"):
         other = args.get("support") or args.get("container") or args.get("target")
         opos, _ = scene.body_pose(other)
@@ -421,17 +420,18 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         measured = {"distance_m": dist, "angle_rad": angle, "delta_m": delta.tolist()}
         if dist <= rule.tolerance_m and angle <= REACH_TOLERANCE_RAD:
             return CheckResult("reach", True, "", measured)
-        blockers = sorted((rec.contacts("finger", first, last) | rec.contacts("arm", first, last)) - {"table"}) \
-            if dist > rule.tolerance_m else []
-        table = "table" in rec.contacts("finger", first, last) | rec.contacts("arm", first, last)
+        commanded = np.array(kf["target_pos"], float)
+        stopped = float(np.linalg.norm(reached - commanded)) > rule.tolerance_m  # the physics stopped it
+        touched = rec.contacts("finger", first, last) | rec.contacts("arm", first, last)
         if dist > rule.tolerance_m:
-            msg = f"the gripper stopped {_fmt_m(dist)} {_direction_words(delta)} its target"
-            if blockers:
-                msg += ", blocked by the " + " and the ".join(_describe(task, b) for b in blockers)
-            elif table and delta[2] > 0.005:
-                msg += ", blocked by the table"
+            msg = f"the gripper ended {_fmt_m(dist)} {_direction_words(delta)} its target"
+            blockers = sorted(touched - {"table"})
+            if stopped and blockers:
+                msg += ", stopped by the " + " and the ".join(_describe(task, b) for b in blockers)
+            elif stopped and "table" in touched:
+                msg += ", stopped by the table"
             if angle > REACH_TOLERANCE_RAD:
-                msg += f" and turned {math.degrees(angle):.0f} degrees from the right orientation"
+                msg += f", turned {math.degrees(angle):.0f} degrees from the right orientation"
         else:
             msg = f"the gripper was turned {math.degrees(angle):.0f} degrees from the orientation it needed"
         return CheckResult("reach", False, msg, measured)
@@ -461,7 +461,7 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         msg = (f"the fingers touched the {name} but closed without holding it" if touching
                else f"the gripper closed without holding the {name}")
         if task.keyframes[k].gripper == "close" and kf.get("gripper_action") == "none":
-            msg = f"the gripper never closed, so it did not hold the {name}"
+            msg = f"the fingers stayed open and did not hold the {name}"
         return CheckResult(f"holds:{rule.body}", False, msg)
     if rule.kind in ("term", "keeps", "invariant"):
         assert rule.expr is not None
@@ -491,7 +491,7 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
             return CheckResult(label, None, "held body not recorded")
         msg, measured = _term_message(task, leaf, scene, rec, initial)
         if rule.kind == "keeps":
-            msg = "it undid an earlier step: " + msg
+            msg += ", although an earlier sub-task had achieved it"
         return CheckResult(label, False, msg, measured)
     if rule.kind == "undisturbed":
         assert rule.body is not None
@@ -541,11 +541,11 @@ def invalid_reason(rec: Recording, failure_type: str, params: dict[str, Any], in
         if rec.slip_step is None:
             return "slip_not_fired"
         if rec.held is not None:
-            before = rec.slip_step - 1
-            held = rec.held_at(before)
+            # The row of the slip step was recorded just before the release, in the same step.
+            held = rec.held_at(rec.slip_step)
             if held is None:
                 return "slip_nothing_held"
-            if rec.held_contacts is not None and rec.held_contacts[rec.row(before)]:
+            if rec.held_contacts is not None and rec.held_contacts[rec.row(rec.slip_step)]:
                 return "slip_before_lift"
     if failure_type == "wrong_object" and rec.held is not None:
         alternative = params.get("alternative")

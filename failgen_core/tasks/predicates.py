@@ -167,7 +167,7 @@ def on_top(ctx: PredicateContext, *, object: str, support: str, tolerance_m: flo
     return bool(abs(bottom - top) <= tolerance_m and not _held(world, object))
 
 
-def _interior(world: World, name: str) -> tuple[np.ndarray, np.ndarray, bool]:
+def _interior(world: SceneState, name: str) -> tuple[np.ndarray, np.ndarray, bool]:
     """Centre, half extents (local) and whether the frame is the moving link."""
     body = world.bodies[name]
     p = body.points

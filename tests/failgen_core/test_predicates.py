@@ -132,6 +132,20 @@ def test_on_top_of_block(world: World) -> None:
     assert not holds({"on_top": {"object": "top", "support": "base"}}, context(world))
 
 
+def test_on_top_of_a_toppled_support(world: World) -> None:
+    # A 6 x 6 x 3 cm slab knocked onto its side is 6 cm tall; a block resting on it is on top of it,
+    # although its height above the slab's centre is along the slab's own y axis, not its z axis.
+    world.add_primitive("slab", shape="box", size=(0.06, 0.06, 0.03), position=(0.5, 0.0, 0.03), yaw=0.0,
+                        color=(0.2, 0.2, 0.8, 1.0), mass_kg=0.3, friction=1.0, description="slab")
+    teleport(world, "slab", (0.5, 0.0, 0.03), (math.pi / 2, 0.0, 0.0))
+    block(world, "top", (0.5, 0.0, 0.06 + BLOCK_M / 2 + 0.002))
+    settle(world)
+    ctx = context(world)
+    assert holds({"on_top": {"object": "top", "support": "slab"}}, ctx)
+    # The toppled slab itself rests on the table with its new vertical extent.
+    assert holds({"on_table": {"object": "slab"}}, ctx)
+
+
 def test_on_top_of_plate(world: World) -> None:
     plate = fixture(world, "plate", "plate", (0.5, 0.15))
     top_z = plate.points["top_z"]
