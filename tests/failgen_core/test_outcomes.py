@@ -8,12 +8,12 @@ from typing import Any
 import numpy as np
 import pytest
 
+from failgen_core.episode import Target
 from failgen_core.failures.config import enumerate_variants, failure_config_for
 from failgen_core.failures.types import MIN_TARGET_Z_M, make_injection
-from failgen_core.episode import Target
 from failgen_core.outcomes import (
-    Recording,
     RecordedScene,
+    Recording,
     body_geometry,
     expected_effects,
     invalid_reason,
