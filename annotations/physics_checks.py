@@ -184,7 +184,12 @@ def physics_findings(store: Any, cur: Any, selected: Iterable[str]) -> tuple[lis
                 cannot("physics_unexplained_motion", "contacts not recorded")
             if "physics_label_contradiction" in selected:
                 measured = outcome.failed_subtask
+                # A sub-task with an uncomputable rule (and no failing one) has an unknown outcome:
+                # labels from there on are only compared when a known failure came earlier.
+                unknown = next((s.k for s in outcome.subtasks if s.ok and any(c.ok is None for c in s.checks)), None)
                 for qa_id, k, label in qas:
+                    if unknown is not None and k >= unknown and (measured is None or measured > unknown):
+                        continue
                     want = label_for(k, measured)
                     if label != want:
                         why = (f"measured: sub-task {measured} failed ({outcome.failure_message})" if measured is not None
