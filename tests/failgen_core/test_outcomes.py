@@ -217,5 +217,22 @@ def test_wrong_object_alternatives_are_never_carried_and_prefer_lookalikes(task_
             assert variant.alternative in distractors
 
 
-def _unused(*_: Any) -> None:  # keep imports honest for type checkers
-    return None
+def test_every_nominal_demo_passes_its_outcome_rules_and_reaches_its_targets(world: Any) -> None:
+    """Seed 0 of every library task: no measured failure, every keyframe within 1 cm of its target
+    (or of the tolerance its task file gives, with the reason)."""
+    from failgen_core.episode import run_episode
+    from failgen_core.outcomes import recording_from_rollout
+    from failgen_core.tasks.library import task_paths
+
+    for name in sorted(task_paths()):
+        task = get_task(name)
+        rollout = run_episode(world, task, 0)
+        outcome = measure(recording_from_rollout(rollout))
+        assert rollout.success and outcome.failed_subtask is None, (name, outcome.failure_message)
+        for kf in rollout.keyframes:
+            spec = task.keyframes[kf["k"]]
+            tolerance = spec.reach_tolerance_m or 0.01
+            miss = float(np.linalg.norm(np.array(kf["reached_pos"]) - np.array(kf["expected_pos"])))
+            assert miss <= tolerance, (name, kf["k"], miss)
+            assert spec.reach_tolerance_m is None or spec.reach_why
+        rollout.release()

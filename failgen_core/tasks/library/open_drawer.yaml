@@ -24,6 +24,8 @@ keyframes:
     point: handle
     offset: [-0.14, 0, 0.01]
     gripper: open
+    reach_tolerance_m: 0.03
+    reach_why: the drawer's joint friction holds the hand back by up to 1.5 cm while it pulls (measured); free, it converges
     subtask: ["pull the drawer open and let go of the handle", "pull the handle towards the robot and release it"]
   - anchor: gripper
     offset: [0, 0, 0.1]

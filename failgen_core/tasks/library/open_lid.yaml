@@ -10,6 +10,6 @@ keyframes:
   - {anchor: box, point: knob, rpy: [3.14159265, 0, 1.5707963], gripper: close, subtask: ["grasp the lid's handle", "close the gripper on the lid's handle"]}
   - {anchor: box, point: knob, angle: 0.6, rpy: [3.14159265, 0, 1.5707963], subtask: ["start lifting the lid", "swing the lid up part of the way"]}
   - {anchor: box, point: knob, angle: 1.05, rpy: [3.14159265, 0, 1.5707963], gripper: open, subtask: ["swing the lid fully open and let go", "open the lid and release the handle"]}
-  - {anchor: box, point: knob, angle: 1.05, rpy: [3.14159265, 0, 1.5707963], offset: [0.07, 0, 0.04], subtask: ["move the gripper away from the lid", "retreat from the box"]}
+  - {anchor: box, point: knob, angle: 1.05, rpy: [3.14159265, 0, 1.5707963], offset: [0.07, 0, 0.04], reach_tolerance_m: 0.05, reach_why: "the point 7 cm beyond the raised handle lies at the edge of the arm's reach; IK settles 2-4.5 cm short (a nearer retreat drags the lid shut)", subtask: ["move the gripper away from the lid", "retreat from the box"]}
 success:
   joint_above: {fixture: box, value: 0.8}

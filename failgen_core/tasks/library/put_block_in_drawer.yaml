@@ -20,7 +20,7 @@ keyframes:
   - {anchor: red_bar, gripper: close, subtask: ["grasp the red bar", "pick up the red bar"]}
   - {anchor: red_bar, offset: [0, 0, 0.16], subtask: ["lift the red bar", "raise the red bar"]}
   - {anchor: drawer, point: drawer_interior, offset: [-0.01, 0, 0.13], orient: world, subtask: ["carry the bar above the open drawer", "move the red bar over the drawer"]}
-  - {anchor: drawer, point: drawer_interior, offset: [-0.01, 0, 0.03], orient: world, gripper: open, subtask: ["lower the bar into the drawer and release it", "drop the red bar in the drawer"]}
+  - {anchor: drawer, point: drawer_interior, offset: [-0.01, 0, 0.03], orient: world, gripper: open, reach_tolerance_m: 0.08, reach_why: "the bar touches down in the drawer before the grasp point reaches its target (stopped 5-6.5 cm above, measured); the release drops it in", subtask: ["lower the bar into the drawer and release it", "drop the red bar in the drawer"]}
   - {anchor: gripper, offset: [0, 0, 0.1], subtask: ["move the gripper up", "retreat upwards"]}
 success:
   inside: {object: red_bar, container: drawer}
