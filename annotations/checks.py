@@ -30,6 +30,7 @@ import pyarrow as pa
 
 from annotations import physics_checks
 from annotations._files import PathResolver, parallel_map
+from failgen_core.failures.types import check_patterns
 
 RULES: dict[str, str] = {
     "explanation_type_mismatch": "the explanation names another failure type than the episode's",
@@ -43,53 +44,10 @@ RULES: dict[str, str] = {
 IMAGE_MODES = ("quick", "full", "skip")
 RULES.update(physics_checks.RULES)  # re-measured from the recorded state (annotations/physics_checks.py)
 
-# Phrases that clearly name a failure type in an answer text (lower-cased). They cover the
-# default templates (failgen_core/qa/default.yaml) and common paraphrases; a test checks that
-# every default template names its own type and no other.
-TYPE_PATTERNS: dict[str, tuple[str, ...]] = {
-    "grasp": (
-        r"never (?:closed|closes|grasped|grasps|gripped)", r"(?:did not|didn't|does not|doesn't) (?:close|grasp|grip)\b",
-        r"without (?:closing|grasping|gripping)", r"\bno grasp\b", r"came away empty", r"empty[- ]handed",
-        r"(?:stayed|remained) open",
-    ),
-    "slip": (
-        r"\bslip", r"slid (?:out|from|off)", r"\bdropped\b", r"\bfell\b", r"lost (?:its |the )?(?:grip|hold)",
-        r"\blet go\b", r"released .{0,40}too (?:early|soon)",
-    ),
-    "translation_x": (
-        r"(?:along|in|on) (?:the )?x(?:[- ]?axis| direction)?\b", r"\bx[- ]offset", r"offset in x\b",
-        r"\b(?:mm|cm|m) (?:forward|backward)s?\b", r"too far (?:forward|backward|back)s?\b",
-    ),
-    "translation_y": (
-        r"(?:along|in|on) (?:the )?y(?:[- ]?axis| direction)?\b", r"\by[- ]offset", r"offset in y\b",
-        r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
-    ),
-    "translation_z": (
-        r"(?:along|in|on) (?:the )?z(?:[- ]?axis| direction)?\b", r"\bz[- ]offset", r"offset in z\b",
-        r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
-    ),
-    "rotation_x": (
-        r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?\d", r"(?:about|around) (?:the )?x(?:[- ]?axis)?\b",
-    ),
-    "rotation_y": (r"\bpitch(?:ed)?\b", r"(?:about|around) (?:the )?y(?:[- ]?axis)?\b"),
-    "rotation_z": (
-        r"\byaw(?:ed)?\b", r"(?:about|around) (?:the )?(?:z(?:[- ]?axis)?|vertical axis)\b",
-    ),
-    "no_rotation": (
-        r"(?:did not|didn't|does not|doesn't|never) (?:rotate|turn|re-?orient)", r"instead of (?:rotating|turning)",
-        r"without (?:rotating|turning|re-?orienting)", r"\bno rotation\b",
-        r"kept (?:its|the) (?:previous |old |earlier |same |last |prior )?(?:orientation|rotation)",
-        r"(?:orientation|rotation) (?:was )?(?:unchanged|not changed|not updated)",
-    ),
-    "wrong_sequence": (
-        r"wrong (?:order|sequence)", r"out of (?:order|sequence)", r"\bswapped\b", r"before it had (?:done|finished)",
-        r"in (?:the )?(?:reverse|incorrect) order",
-    ),
-    "wrong_object": (
-        r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
-        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
-    ),
-}
+# Phrases that clearly name a failure type in an answer text (lower-cased). Each registered failure
+# type owns its phrases (failgen_core/failures/types.py); a test checks that every default template
+# names its own type and no other.
+TYPE_PATTERNS: dict[str, tuple[str, ...]] = check_patterns()
 _COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_TRAILER = b"IEND\xaeB`\x82"

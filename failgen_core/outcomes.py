@@ -575,17 +575,12 @@ def realised_perturbation(rec: Recording, failure_type: str, injected_k: int) ->
     kf = rec.keyframes[injected_k]
     reached, expected = np.array(kf["reached_pos"], float), np.array(kf["expected_pos"], float)
     out: dict[str, Any] = {"reached_offset_m": [round(float(v), 4) for v in reached - expected]}
-    if failure_type.startswith("translation_"):
-        out["delta_m"] = round(float((reached - expected)["xyz".index(failure_type[-1])]), 4)
-    if failure_type.startswith("rotation_") or failure_type == "no_rotation":
-        from failgen_core.sim.motion import quat_to_euler
+    from failgen_core.failures.types import FAILURE_CLASSES
 
-        rq, eq = np.array(kf["reached_quat"], float), np.array(kf["expected_quat"], float)
-        out["angle_rad"] = round(_quat_angle(rq, eq), 4)
-        if failure_type.startswith("rotation_"):
-            diff = quat_to_euler(rq) - quat_to_euler(eq)
-            axis = "xyz".index(failure_type[-1])
-            out["delta_rad"] = round(float((diff[axis] + math.pi) % (2 * math.pi) - math.pi), 4)
+    rq, eq = np.array(kf["reached_quat"], float), np.array(kf["expected_quat"], float)
+    out["angle_rad"] = round(_quat_angle(rq, eq), 4)
+    if failure_type in FAILURE_CLASSES:
+        out.update(FAILURE_CLASSES[failure_type].describe_outcome(reached - expected, rq, eq))
     return out
 
 

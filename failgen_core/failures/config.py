@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from failgen_core.failures.types import AXES, FAILURE_MODES, FAILURE_TYPES
+from failgen_core.failures.types import AXES, FAILURE_CLASSES, FAILURE_MODES, FAILURE_TYPES
 from failgen_core.tasks.schema import TaskFileError, TaskSpec, format_validation_error, load_yaml_file
 
 LIBRARY_DIR = Path(__file__).with_name("library")
@@ -106,19 +106,9 @@ class FailureVariant:
         return FAILURE_MODES[self.failure_type]
 
     def key(self) -> dict[str, Any]:
-        """The planned spec (JSON-able): what identifies this variant."""
+        """The planned spec (JSON-able): what identifies this variant (its type class adds its fields)."""
         out: dict[str, Any] = {"type": self.failure_type, "keyframe": self.keyframe}
-        if self.pair is not None:
-            out["pair"] = list(self.pair)
-        if self.alternative is not None:
-            out["alternative"] = self.alternative
-            out["original"] = self.entry.original
-        if self.failure_type == "slip":
-            out["fail_after"] = list(self.entry.fail_after)
-        if self.failure_type.startswith("translation"):
-            out["range_m"] = list(self.entry.range_m)
-        if self.failure_type.startswith("rotation"):
-            out["range_rad"] = list(self.entry.range_rad)
+        out.update(FAILURE_CLASSES[self.failure_type].spec_extras(self.entry, self))
         return out
 
 
@@ -276,32 +266,9 @@ def variant_rng(task_name: str, seed: int, key: dict[str, Any]) -> np.random.Gen
 def sample_params(variant: FailureVariant, task: TaskSpec, seed: int) -> dict[str, Any]:
     """The sampled parameters of a variant for ``seed`` (recorded with the episode)."""
     rng = variant_rng(task.name, seed, variant.key())
-    entry = variant.entry
-    t = variant.failure_type
     kf = task.keyframes[variant.keyframe]
     anchor = kf.anchor if kf.anchor not in ("world", "gripper") else None
-    if t == "grasp":
-        return {"object": anchor}
-    if t == "slip":
-        lo, hi = entry.fail_after
-        return {"fail_after": int(rng.integers(lo, hi + 1)), "object": None}
-    if t.startswith("translation"):
-        lo, hi = entry.range_m
-        sign = 1.0 if rng.random() < 0.5 else -1.0
-        return {"axis": t[-1], "delta_m": round(sign * float(rng.uniform(lo, hi)), 5), "object": anchor}
-    if t.startswith("rotation"):
-        lo, hi = entry.range_rad
-        sign = 1.0 if rng.random() < 0.5 else -1.0
-        return {"axis": t[-1], "delta_rad": round(sign * float(rng.uniform(lo, hi)), 5), "object": anchor}
-    if t == "no_rotation":
-        return {"previous_keyframe": variant.keyframe - 1, "object": anchor}
-    if t == "wrong_sequence":
-        assert variant.pair is not None
-        return {"pair": list(variant.pair)}
-    if t == "wrong_object":
-        listed = entry.keyframes or _anchored_on(task, entry.original or "")
-        return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
-    raise ValueError(f"unknown failure type {t!r}")
+    return FAILURE_CLASSES[variant.failure_type].sample(variant, task, rng, anchor)
 
 
 def dump_config(config: FailureConfig) -> str:

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -35,7 +35,8 @@ from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
 from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
 
-__all__ = ["AXES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "make_injection"]
+__all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "FailureType", "check_patterns",
+           "make_injection", "register"]
 
 AXES = ("x", "y", "z")
 
@@ -187,19 +188,279 @@ class WrongObjectInjection(BaseInjection):
         return set(self.params["keyframes"])
 
 
-INJECTIONS: dict[str, type[BaseInjection]] = {
-    "grasp": GraspInjection,
-    "slip": SlipInjection,
-    "translation_x": TranslationInjection,
-    "translation_y": TranslationInjection,
-    "translation_z": TranslationInjection,
-    "rotation_x": RotationInjection,
-    "rotation_y": RotationInjection,
-    "rotation_z": RotationInjection,
-    "no_rotation": NoRotationInjection,
-    "wrong_sequence": WrongSequenceInjection,
-    "wrong_object": WrongObjectInjection,
-}
+# ----------------------------------------------------------------------------- the registry
+class FailureType(BaseInjection):
+    """A registered failure type: one class owns everything about it.
+
+    Its injection behaviour is inherited from one of the injection classes above; the class
+    variables and class methods say which failure-config fields it reads, how its parameters are
+    sampled, what the planned spec records, what the recorded state says it really did (the outcome
+    description used by the descriptive answers) and which phrases name it in an answer text
+    (``failatlas check``). A test checks every registered type has templates and check patterns.
+    """
+
+    name: ClassVar[str]
+    mode: ClassVar[str]
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes",)  # FailureEntry fields this type reads
+    check_patterns: ClassVar[tuple[str, ...]] = ()  # regexes (lower-case text) that name this type
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        """What the planned spec (``FailureVariant.key``) records beyond type and keyframe."""
+        return {}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        """The sampled parameters of a variant (``anchor``: the injected keyframe's body, if any)."""
+        return {"object": anchor}
+
+    @classmethod
+    def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
+                         expected_quat: np.ndarray) -> dict[str, Any]:
+        """Realised quantities of the perturbed keyframe for the descriptive answer (measured)."""
+        return {}
+
+
+FAILURE_CLASSES: dict[str, type[FailureType]] = {}
+
+
+def register(cls: type[FailureType]) -> type[FailureType]:
+    """Register a failure type class under its ``name``."""
+    FAILURE_CLASSES[cls.name] = cls
+    return cls
+
+
+def _signed(rng: np.random.Generator, low: float, high: float) -> float:
+    sign = 1.0 if rng.random() < 0.5 else -1.0
+    return sign * float(rng.uniform(low, high))
+
+
+def _angle_about(axis: int, reached_quat: np.ndarray, expected_quat: np.ndarray) -> float:
+    diff = quat_to_euler(reached_quat) - quat_to_euler(expected_quat)
+    return float((diff[axis] + np.pi) % (2 * np.pi) - np.pi)
+
+
+@register
+@dataclass
+class Grasp(GraspInjection, FailureType):
+    """``grasp``: the close command of keyframe k is dropped."""
+
+    name: ClassVar[str] = "grasp"
+    mode: ClassVar[str] = "no_grasp"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"never (?:closed|closes|grasped|grasps|gripped)", r"(?:did not|didn't|does not|doesn't) (?:close|grasp|grip)\b",
+        r"without (?:closing|grasping|gripping)", r"\bno grasp\b", r"came away empty", r"empty[- ]handed",
+        r"(?:stayed|remained) open",
+    )
+
+
+@register
+@dataclass
+class Slip(SlipInjection, FailureType):
+    """``slip``: the held object is released once it is off its support, ``fail_after`` steps or later."""
+
+    name: ClassVar[str] = "slip"
+    mode: ClassVar[str] = "slip"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "fail_after")
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"\bslip", r"slid (?:out|from|off)", r"\bdropped\b", r"\bfell\b", r"lost (?:its |the )?(?:grip|hold)",
+        r"\blet go\b", r"released .{0,40}too (?:early|soon)",
+    )
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"fail_after": list(entry.fail_after)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        lo, hi = variant.entry.fail_after
+        return {"fail_after": int(rng.integers(lo, hi + 1)), "object": None}
+
+
+class _Translation(TranslationInjection, FailureType):
+    axis: ClassVar[str]
+    mode: ClassVar[str] = "translation"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "range_m")
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"range_m": list(entry.range_m)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        lo, hi = variant.entry.range_m
+        return {"axis": cls.axis, "delta_m": round(_signed(rng, lo, hi), 5), "object": anchor}
+
+    @classmethod
+    def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
+                         expected_quat: np.ndarray) -> dict[str, Any]:
+        return {"delta_m": round(float(reached_offset_m[AXES.index(cls.axis)]), 4)}
+
+
+@register
+@dataclass
+class TranslationX(_Translation):
+    """``translation_x``: keyframe k's target moves along world x (away from / toward the robot)."""
+
+    name: ClassVar[str] = "translation_x"
+    axis: ClassVar[str] = "x"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"(?:along|in|on) (?:the )?x(?:[- ]?axis| direction)?\b", r"\bx[- ]offset", r"offset in x\b",
+        r"\b(?:mm|cm|m) (?:forward|backward)s?\b", r"too far (?:forward|backward|back)s?\b",
+    )
+
+
+@register
+@dataclass
+class TranslationY(_Translation):
+    """``translation_y``: keyframe k's target moves along world y (left / right)."""
+
+    name: ClassVar[str] = "translation_y"
+    axis: ClassVar[str] = "y"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"(?:along|in|on) (?:the )?y(?:[- ]?axis| direction)?\b", r"\by[- ]offset", r"offset in y\b",
+        r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
+    )
+
+
+@register
+@dataclass
+class TranslationZ(_Translation):
+    """``translation_z``: keyframe k's target moves along world z (never below the table: see MIN_TARGET_Z_M)."""
+
+    name: ClassVar[str] = "translation_z"
+    axis: ClassVar[str] = "z"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"(?:along|in|on) (?:the )?z(?:[- ]?axis| direction)?\b", r"\bz[- ]offset", r"offset in z\b",
+        r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
+    )
+
+
+class _Rotation(RotationInjection, FailureType):
+    axis: ClassVar[str]
+    mode: ClassVar[str] = "rotation"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "range_rad")
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"range_rad": list(entry.range_rad)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        lo, hi = variant.entry.range_rad
+        return {"axis": cls.axis, "delta_rad": round(_signed(rng, lo, hi), 5), "object": anchor}
+
+    @classmethod
+    def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
+                         expected_quat: np.ndarray) -> dict[str, Any]:
+        return {"delta_rad": round(_angle_about(AXES.index(cls.axis), reached_quat, expected_quat), 4)}
+
+
+@register
+@dataclass
+class RotationX(_Rotation):
+    """``rotation_x``: keyframe k's roll is offset."""
+
+    name: ClassVar[str] = "rotation_x"
+    axis: ClassVar[str] = "x"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?\d", r"(?:about|around) (?:the )?x(?:[- ]?axis)?\b",
+    )
+
+
+@register
+@dataclass
+class RotationY(_Rotation):
+    """``rotation_y``: keyframe k's pitch is offset."""
+
+    name: ClassVar[str] = "rotation_y"
+    axis: ClassVar[str] = "y"
+    check_patterns: ClassVar[tuple[str, ...]] = (r"\bpitch(?:ed)?\b", r"(?:about|around) (?:the )?y(?:[- ]?axis)?\b")
+
+
+@register
+@dataclass
+class RotationZ(_Rotation):
+    """``rotation_z``: keyframe k's yaw is offset."""
+
+    name: ClassVar[str] = "rotation_z"
+    axis: ClassVar[str] = "z"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"\byaw(?:ed)?\b", r"(?:about|around) (?:the )?(?:z(?:[- ]?axis)?|vertical axis)\b",
+    )
+
+
+@register
+@dataclass
+class NoRotation(NoRotationInjection, FailureType):
+    """``no_rotation``: keyframe k keeps keyframe k-1's orientation."""
+
+    name: ClassVar[str] = "no_rotation"
+    mode: ClassVar[str] = "no_rotation"
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"(?:did not|didn't|does not|doesn't|never) (?:rotate|turn|re-?orient)", r"instead of (?:rotating|turning)",
+        r"without (?:rotating|turning|re-?orienting)", r"\bno rotation\b",
+        r"kept (?:its|the) (?:previous |old |earlier |same |last |prior )?(?:orientation|rotation)",
+        r"(?:orientation|rotation) (?:was )?(?:unchanged|not changed|not updated)",
+    )
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        return {"previous_keyframe": variant.keyframe - 1, "object": anchor}
+
+
+@register
+@dataclass
+class WrongSequence(WrongSequenceInjection, FailureType):
+    """``wrong_sequence``: keyframes a < b swap places."""
+
+    name: ClassVar[str] = "wrong_sequence"
+    mode: ClassVar[str] = "wrong_action"
+    config_fields: ClassVar[tuple[str, ...]] = ("pairs",)
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"wrong (?:order|sequence)", r"out of (?:order|sequence)", r"\bswapped\b", r"before it had (?:done|finished)",
+        r"in (?:the )?(?:reverse|incorrect) order",
+    )
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"pair": list(variant.pair)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        return {"pair": list(variant.pair)}
+
+
+@register
+@dataclass
+class WrongObject(WrongObjectInjection, FailureType):
+    """``wrong_object``: the listed keyframes are re-anchored from ``original`` onto ``alternative``."""
+
+    name: ClassVar[str] = "wrong_object"
+    mode: ClassVar[str] = "wrong_object"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "original", "alternatives")
+    check_patterns: ClassVar[tuple[str, ...]] = (
+        r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
+        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
+    )
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"alternative": variant.alternative, "original": entry.original}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        entry = variant.entry
+        listed = entry.keyframes or [i for i, kf in enumerate(task.keyframes) if kf.anchor == entry.original]
+        return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
+
+
+INJECTIONS: dict[str, type[BaseInjection]] = dict(FAILURE_CLASSES)  # the registry, by its older name
+
+
+def check_patterns() -> dict[str, tuple[str, ...]]:
+    """Phrases that clearly name each failure type in an answer (``failatlas check``), by type."""
+    return {name: cls.check_patterns for name, cls in FAILURE_CLASSES.items()}
 
 
 def make_injection(failure_type: str, keyframe: int, params: dict[str, Any]) -> BaseInjection:
@@ -208,6 +469,6 @@ def make_injection(failure_type: str, keyframe: int, params: dict[str, Any]) -> 
     Raises:
         ValueError: for an unknown failure type.
     """
-    if failure_type not in INJECTIONS:
+    if failure_type not in FAILURE_CLASSES:
         raise ValueError(f"unknown failure type {failure_type!r}; known: {', '.join(FAILURE_TYPES)}")
-    return INJECTIONS[failure_type](failure_type, keyframe, dict(params))
+    return FAILURE_CLASSES[failure_type](failure_type, keyframe, dict(params))

@@ -131,3 +131,39 @@ def test_sampled_params_are_deterministic_and_in_range() -> None:
             assert 0.5 <= abs(a["delta_rad"]) <= 1.571
         if "fail_after" in a:
             assert 5 <= a["fail_after"] <= 30
+
+
+def test_every_registered_type_is_complete() -> None:
+    """One class per type owns its mode, config fields, sampler, patterns; templates exist for it."""
+    import re
+
+    from failgen_core.failures.config import FailureEntry
+    from failgen_core.failures.types import FAILURE_CLASSES, FailureType
+    from failgen_core.qa import TERSE_ONLY_TEMPLATES_PATH, load_templates
+    from failgen_core.vocabulary import FAILURE_MODES
+
+    assert list(FAILURE_CLASSES) == list(FAILURE_TYPES)
+    template_sets = [load_templates(), load_templates(TERSE_ONLY_TEMPLATES_PATH)]
+    for name, cls in FAILURE_CLASSES.items():
+        assert issubclass(cls, FailureType) and cls.name == name
+        assert cls.mode == FAILURE_MODES[name]
+        assert cls.check_patterns and all(re.compile(p) for p in cls.check_patterns)
+        assert set(cls.config_fields) <= set(FailureEntry.model_fields), name
+        assert cls.__doc__ and name in cls.__doc__
+        for templates in template_sets:
+            assert templates.template(name, "terse") and templates.template(name, "descriptive")
+        injection = make_injection(name, 0, {})
+        assert injection.failure_type == name and isinstance(injection, cls)
+
+
+def test_every_type_samples_from_its_class() -> None:
+    from failgen_core.failures.types import FAILURE_CLASSES
+
+    task = get_task("stack_two_blocks")
+    seen = set()
+    for v in enumerate_variants(default_config(task), task):
+        params = sample_params(v, task, 3)
+        assert isinstance(params, dict)
+        assert set(v.key()) >= {"type", "keyframe"}
+        seen.add(v.failure_type)
+    assert seen == set(FAILURE_CLASSES)
