@@ -280,7 +280,7 @@ def _term_keyframe(task: TaskSpec, leaf: dict[str, Any], held: list[str | None])
     """The keyframe by whose end a positive success leaf is expected to be true."""
     (name, args), = leaf.items()
     last = len(task.keyframes) - 1
-    obj = args.get("object")
+    obj = args.get("object") or args.get("fixture")  # a held fixture (drawer, lid) counts from its release too
     if obj is not None and obj in held:
         ranges = [k for k, h in enumerate(held) if h == obj]
         end = max(ranges)
@@ -444,6 +444,8 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
             return CheckResult(f"{rule.kind}:{rule.body}", None, "held body not recorded")
         held = rec.held_at(last)
         name = _describe(task, rule.body or "")
+        if rule.body in {f.name for f in task.fixtures}:
+            name += "'s handle"
         if rule.kind == "released":
             ok = held is None
             return CheckResult(f"released:{rule.body}", ok, "" if ok else f"the gripper still held the {name} after opening")
