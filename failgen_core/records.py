@@ -191,12 +191,18 @@ def to_table(record_type: type, rows: list[Any]) -> pa.Table:
 
 
 def columns_table(record_type: type, columns: dict[str, Any]) -> pa.Table:
-    """Build an Arrow table from column arrays (fast path for steps and object poses)."""
+    """Build an Arrow table from column arrays (fast path for steps and object poses).
+
+    A column left out is filled with its field's default, when it has one.
+    """
     schema = arrow_schema(record_type)
-    missing = set(schema.names) - set(columns)
+    defaults = {f.name: f.default for f in dataclasses.fields(record_type) if f.default is not dataclasses.MISSING}
+    missing = set(schema.names) - set(columns) - set(defaults)
     if missing:
         raise ValueError(f"{record_type.__name__}: missing columns {sorted(missing)}")
-    return pa.table({name: columns[name] for name in schema.names}, schema=schema)
+    n = len(next(iter(columns.values()))) if columns else 0
+    return pa.table({name: columns[name] if name in columns else pa.array([defaults[name]] * n, schema.field(name).type)
+                     for name in schema.names}, schema=schema)
 
 
 def parquet_write_options(record_type: type) -> dict[str, Any]:

@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 from tqdm import tqdm
 
 from failgen_core.records import FILE_RECORDS, arrow_schema
-from store.schema import TABLE_FILES, qa_key_sql, record_columns, record_table_ddl
+from store.schema import ADDED_RECORD_COLUMNS, TABLE_FILES, qa_key_sql, record_columns, record_table_ddl
 
 if TYPE_CHECKING:
     from store.store import Store
@@ -132,7 +132,8 @@ def _check_files(folder: Path) -> None:
             schema = pq.read_schema(path)
         except Exception as exc:  # pyarrow raises several types for damaged files
             raise ValueError(f"{path}: unreadable Parquet ({exc})") from None
-        missing = [n for n in arrow_schema(record).names if n not in schema.names]
+        optional = {c for t, c in ADDED_RECORD_COLUMNS if TABLE_FILES.get(t) == name}
+        missing = [n for n in arrow_schema(record).names if n not in schema.names and n not in optional]
         if missing:
             raise ValueError(f"{path}: missing columns {missing}")
 
@@ -156,9 +157,12 @@ def _ingest_shard(store: Store, folder: Path, rel: str) -> ShardResult:
         if dup and dup[0]:
             raise ValueError(f"{files['episode']}: {dup[0]} episode ids are already in the store (shard {dup[1]})")
         for table in ("episode", "keyframe"):
-            cols = ", ".join(c.name for c in record_columns(table) if c.from_record)
+            names = [c.name for c in record_columns(table) if c.from_record]
+            present = set(pq.read_schema(files[table]).names)  # shards of older generators lack added columns
+            cols = ", ".join(names)
+            exprs = ", ".join(n if n in present else f"NULL AS {n}" for n in names)
             row = cur.execute(
-                f"INSERT INTO {table} ({cols}) SELECT {cols} FROM read_parquet(?)", [files[table]]
+                f"INSERT INTO {table} ({cols}) SELECT {exprs} FROM read_parquet(?)", [files[table]]
             ).fetchone()
             counts[table] = int(row[0]) if row else 0
         qa_cols = [c.name for c in record_columns("qa") if c.from_record]

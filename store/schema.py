@@ -199,8 +199,22 @@ def _v3(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
 
 
+# Record columns added after migration 1 created the record tables: (table, column), in record order.
+# A store created earlier gets them from _v4; a shard written before they existed is ingested with NULLs.
+ADDED_RECORD_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("episode", "slip_step"), ("episode", "outcome"), ("keyframe", "expected_pos"), ("keyframe", "expected_quat"),
+)
+
+
+def _v4(cur: duckdb.DuckDBPyConnection) -> None:
+    """Measured outcomes: episode.slip_step, episode.outcome, keyframe.expected_pos / expected_quat."""
+    types = {(t, c.name): c.sql_type for t in ("episode", "keyframe") for c in record_columns(t)}
+    for table, column in ADDED_RECORD_COLUMNS:
+        cur.execute(f"ALTER TABLE {table} ADD COLUMN IF NOT EXISTS {column} {types[table, column]}")
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 

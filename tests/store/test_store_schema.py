@@ -125,3 +125,31 @@ def test_qa_key_is_exact_for_generator_ids_and_total_for_others() -> None:
     assert keys[0] == int(ids[0], 16)
     for text, key in zip(ids[1:], keys[1:], strict=True):
         assert key == int(hashlib.md5(text.encode()).hexdigest()[:16], 16)
+
+
+def test_a_store_and_shards_from_before_measured_outcomes(make_root: MakeRoot) -> None:
+    """A v3 store without the outcome columns gains them (v4); shards without them ingest with NULLs."""
+    import pyarrow.parquet as pq
+
+    from store.schema import ADDED_RECORD_COLUMNS
+
+    root = make_root(shards=1, episodes=5)
+    for table, column in ADDED_RECORD_COLUMNS:  # shards written before the columns existed
+        path = root / "shards" / "shard-000" / ("episodes.parquet" if table == "episode" else "keyframes.parquet")
+        data = pq.read_table(path)
+        pq.write_table(data.drop_columns([column]), path)
+    path = root / "store.duckdb"
+    conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
+    migrate(conn, path=str(path), target=3)
+    for table, column in ADDED_RECORD_COLUMNS:
+        conn.execute(f"ALTER TABLE {table} DROP COLUMN {column}")
+    conn.close()
+    with Store.open(path, root=root) as st:
+        assert st.migrated_from == 3
+        assert st.ingest().ok
+        with st.cursor() as cur:
+            nulls = cur.execute("SELECT count(*) FROM episode WHERE slip_step IS NULL AND outcome IS NULL").fetchone()
+            total = cur.execute("SELECT count(*) FROM episode").fetchone()
+        assert nulls == total and total[0] == 5
+        names = {c[0] for c in _columns(st, "keyframe")}
+    assert {"expected_pos", "expected_quat"} <= names
