@@ -11,6 +11,7 @@ import numpy as np
 
 from failgen_core.episode import run_episode
 from failgen_core.failures.types import make_injection
+from failgen_core.outcomes import measure, recording_from_rollout
 from failgen_core.sim.world import World
 from failgen_core.tasks.library import get_task
 
@@ -30,6 +31,8 @@ def main() -> None:
     ee_z = failed.steps["ee_pos"][:, 2]
     print(f"grasp failure at keyframe {grasp_k}: success={failed.success}, "
           f"highest gripper point {float(np.max(ee_z)):.3f} m")
+    outcome = measure(recording_from_rollout(failed))  # what the recorded state shows, sub-task by sub-task
+    print(f"measured: sub-task {outcome.failed_subtask} failed: {outcome.failure_message}")
     failed.release()
     world.close()
 

@@ -25,6 +25,7 @@ def test_examples_are_numbered_and_documented() -> None:
 def test_01_run_a_task() -> None:
     out = run("01_run_a_task.py", "--task", "pick_and_lift", "--seed", "0")
     assert "nominal success=True" in out and "success=False" in out
+    assert "measured: sub-task 1 failed: the fingers stayed open and did not hold the red bar" in out
 
 
 def test_02_generate_and_inspect(tmp_path: Path) -> None:
