@@ -403,8 +403,12 @@ def test_an_egl_renderer_renders_with_egl_in_every_world() -> None:
 def _assert_same_rollout(a: Rollout, b: Rollout) -> None:
     assert a.steps.keys() == b.steps.keys()
     for key in a.steps:
+        if isinstance(a.steps[key], list):  # held body and contact names per step
+            assert a.steps[key] == b.steps[key], key
+            continue
         assert a.steps[key].dtype == b.steps[key].dtype, key
         assert np.array_equal(a.steps[key], b.steps[key]), key
+    assert a.slip_step == b.slip_step
     assert a.objects["object"] == b.objects["object"]
     for key in ("step", "pos", "quat", "joint"):
         assert np.array_equal(a.objects[key], b.objects[key], equal_nan=True), key
@@ -431,6 +435,20 @@ def test_same_task_and_seed_give_a_bit_identical_trajectory(world: World) -> Non
     _assert_same_rollout(first, fresh)
     assert first.num_steps > 100
     assert not np.array_equal(first.objects["pos"][:1], other.objects["pos"][:1])
+    assert "red_bar" in first.steps["held"] and any("red_bar" in c for c in first.steps["finger_contacts"])
+
+
+def test_a_failure_episode_is_bit_identical_for_its_seed(world: World) -> None:
+    from failgen_core.failures.types import make_injection
+
+    task = get_task("pick_and_lift")
+    runs = []
+    for _ in range(2):
+        rollout = run_episode(world, task, 1, make_injection("slip", 2, {"fail_after": 5, "object": None}))
+        rollout.release()
+        runs.append(rollout)
+    _assert_same_rollout(runs[0], runs[1])
+    assert runs[0].slip_step is not None
 
 
 def test_different_seeds_give_different_scenes(world: World) -> None:
