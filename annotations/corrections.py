@@ -6,10 +6,12 @@ transaction (DESIGN.md section 5). A pair's *revision* is the id of its last eve
 has none); every single-item save carries the revision it was based on and a stale one is refused
 with a :class:`ConflictError` that names who changed the pair and when.
 
-Status rules: reject gives ``rejected``; edit, accept and import give ``corrected`` when the
+Status rules: reject gives ``rejected`` (the values stay as they were: a rejected correction is
+still shown, exports leave the pair out); edit, accept and import give ``corrected`` when the
 resulting values differ from the generator's, else ``accepted`` (so ``accepted`` and
-``unreviewed`` always carry the generator's values, as :mod:`store.queries` reads them); undo restores the values and
-status from before the latest event not yet undone (undos stack: undo twice reverts two events).
+``unreviewed`` always carry the generator's values); undo restores the values and status from
+before the latest event not yet undone (undos stack: undo twice reverts two events). What a pair
+*shows* is defined once, in :mod:`store.effective`, for every reader.
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ import threading
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields, replace
 from datetime import UTC, datetime
-from typing import Any
 
+import duckdb
 import pyarrow as pa
 
 from annotations.text import (
@@ -30,6 +32,9 @@ from annotations.text import (
     clean_label,
     clean_note,
 )
+from failgen_core.errors import FailAtlasError
+from store.effective import ACCEPTED, CORRECTED, REJECTED, REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.protocols import StoreLike
 
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
@@ -37,7 +42,7 @@ _WRITE_LOCK = threading.RLock()
 CHECKPOINT_AFTER_EVENTS = 1000  # a bulk write of at least this many events is followed by CHECKPOINT
 
 
-class AnnotationError(ValueError):
+class AnnotationError(FailAtlasError, ValueError):
     """A correction that cannot be applied (unknown QA pair, nothing to change or to undo)."""
 
 
@@ -137,11 +142,11 @@ _EVENT_SCHEMA = pa.schema([
     *[(name, pa.string()) for name in EVENT_COLUMNS[6:]],
 ])
 
-_STATE_SQL = """
-    SELECT q.qa_id, coalesce(c.label, q.label), coalesce(c.failure_type, q.failure_type),
-           coalesce(c.explanation, q.explanation), coalesce(c.status, 'unreviewed'),
-           coalesce(c.revision, 0), c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
-    FROM qa q LEFT JOIN current_label c ON c.qa_id = q.qa_id
+_EFF = effective_sql("q", "c")
+_STATE_SQL = f"""
+    SELECT q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
+           {_EFF.revision}, c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
+    FROM qa q {_EFF.join}
 """
 
 
@@ -149,7 +154,7 @@ def _now() -> datetime:
     return datetime.now(UTC).replace(tzinfo=None)
 
 
-def _states(cur: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
+def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, LabelState]:
     """Current states of ``qa_ids`` (unknown ids are absent from the result)."""
     unique = sorted(set(qa_ids))
     if not unique:
@@ -167,7 +172,7 @@ def _states(cur: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
     return {r[0]: LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10]) for r in rows}
 
 
-def get_label(store: Any, qa_id: str) -> LabelState:
+def get_label(store: StoreLike, qa_id: str) -> LabelState:
     """The current label of one QA pair.
 
     Raises:
@@ -180,13 +185,13 @@ def get_label(store: Any, qa_id: str) -> LabelState:
     return state
 
 
-def get_labels(store: Any, qa_ids: Sequence[str]) -> dict[str, LabelState]:
+def get_labels(store: StoreLike, qa_ids: Sequence[str]) -> dict[str, LabelState]:
     """Current labels of several QA pairs, keyed by id (unknown ids are left out)."""
     with store.cursor() as cur:
         return _states(cur, qa_ids)
 
 
-def history(store: Any, qa_id: str) -> list[AnnotationEvent]:
+def history(store: StoreLike, qa_id: str) -> list[AnnotationEvent]:
     """Every event of one QA pair, oldest first."""
     cols = ", ".join(EVENT_COLUMNS)
     with store.cursor() as cur:
@@ -208,7 +213,7 @@ def _undo_target(events: Sequence[AnnotationEvent]) -> AnnotationEvent | None:
 
 
 def _derive_status(values: tuple[str, str, str], state: LabelState) -> str:
-    return "accepted" if values == state.original_values else "corrected"
+    return ACCEPTED if values == state.original_values else CORRECTED
 
 
 def _plan(change: Change, state: LabelState, *, event_id: int, author: str, created_at: datetime,
@@ -231,13 +236,12 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
             change.failure_type if change.failure_type is not None else state.failure_type,
             change.explanation if change.explanation is not None else state.explanation,
         )
-        if change.action == "reject" or change.status == "rejected":
-            status = "rejected"
-        elif change.status == "unreviewed" and new == state.original_values:
-            status = "unreviewed"
+        if change.action == "reject" or change.status == REJECTED:
+            status = REJECTED
+        elif change.status == UNREVIEWED and new == state.original_values:
+            status = UNREVIEWED
         else:
-            # accepted/unreviewed always mean "the generator's values", corrected means "other
-            # values": the store's queries read the current_label values only when corrected.
+            # accepted/unreviewed always mean "the generator's values", corrected means "other values".
             status = _derive_status(new, state)
         if change.action == "edit" and new == state.values:
             raise AnnotationError(f"nothing to change on QA pair {state.qa_id}: the values are the current ones")
@@ -252,7 +256,7 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
     )
 
 
-def _write(cur: Any, events: Sequence[AnnotationEvent]) -> None:
+def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) -> None:
     """Append events and upsert the current labels they lead to (inside the caller's transaction)."""
     final: dict[str, AnnotationEvent] = {}
     for e in events:
@@ -295,9 +299,13 @@ def _write(cur: Any, events: Sequence[AnnotationEvent]) -> None:
         cur.unregister("_new_events")
 
 
-def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict: bool = True,
-                  now: datetime | None = None) -> list[AnnotationEvent]:
+def apply_changes(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool = True,
+                  now: datetime | None = None,
+                  conflicts: list[tuple[int, ConflictError]] | None = None) -> list[AnnotationEvent]:
     """Apply changes in order, in one transaction: all or nothing.
+
+    Revisions are checked inside the write transaction (under the write lock), against the
+    values the write will replace: a save that landed after the caller read its revisions is seen.
 
     Args:
         store: An open :class:`store.Store`.
@@ -305,6 +313,8 @@ def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict:
         author: Author of the events (a change's own ``author`` wins).
         strict: Check ``base_revision`` of changes that carry one (raise :class:`ConflictError`).
         now: Event time (defaults to the current UTC time).
+        conflicts: With ``strict``, collect ``(index, ConflictError)`` of stale changes here and
+            apply the others, instead of raising on the first.
 
     Returns:
         The events written (changes that changed nothing write none).
@@ -313,11 +323,12 @@ def apply_changes(store: Any, changes: Sequence[Change], *, author: str, strict:
         AnnotationError: Unknown pair, nothing to change or undo, or (ConflictError) a stale base.
         TextError: A value is invalid.
     """
-    return _apply(store, changes, author=author, strict=strict, now=now)[0]
+    return _apply(store, changes, author=author, strict=strict, now=now, conflicts=conflicts)[0]
 
 
-def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool = True,
-           now: datetime | None = None) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
+def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool = True,
+           now: datetime | None = None, conflicts: list[tuple[int, ConflictError]] | None = None,
+           ) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
     """See :func:`apply_changes`; also returns the new states of the touched pairs."""
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
@@ -339,10 +350,16 @@ def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool =
                 events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
         next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
         written: list[AnnotationEvent] = []
-        for change in changes:
+        for index, change in enumerate(changes):
             state = states[change.qa_id]
-            event = _plan(change, state, event_id=next_id, author=author, created_at=created_at,
-                          events_of=events_of, check_revision=strict)
+            try:
+                event = _plan(change, state, event_id=next_id, author=author, created_at=created_at,
+                              events_of=events_of, check_revision=strict)
+            except ConflictError as exc:
+                if conflicts is None:
+                    raise
+                conflicts.append((index, exc))
+                continue
             if event is None:
                 continue
             written.append(event)
@@ -361,12 +378,12 @@ def _apply(store: Any, changes: Sequence[Change], *, author: str, strict: bool =
     return written, states
 
 
-def _single(store: Any, change: Change, author: str, now: datetime | None) -> LabelState:
+def _single(store: StoreLike, change: Change, author: str, now: datetime | None) -> LabelState:
     _, states = _apply(store, [change], author=author, now=now)
     return states[change.qa_id]
 
 
-def edit(store: Any, qa_id: str, *, author: str, base_revision: int, label: str | None = None,
+def edit(store: StoreLike, qa_id: str, *, author: str, base_revision: int, label: str | None = None,
          failure_type: str | None = None, explanation: str | None = None, note: str | None = None,
          now: datetime | None = None) -> LabelState:
     """Correct a pair's label, failure type and/or explanation.
@@ -400,21 +417,21 @@ def edit(store: Any, qa_id: str, *, author: str, base_revision: int, label: str 
     return _single(store, change, author, now)
 
 
-def accept(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+def accept(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
            now: datetime | None = None) -> LabelState:
     """Mark the pair's current label as reviewed and right (see :func:`edit` for the arguments)."""
     change = Change(qa_id=qa_id, action="accept", note=clean_note(note), base_revision=int(base_revision))
     return _single(store, change, author, now)
 
 
-def reject(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+def reject(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
            now: datetime | None = None) -> LabelState:
     """Mark the pair as rejected: exports leave it out (see :func:`edit` for the arguments)."""
     change = Change(qa_id=qa_id, action="reject", note=clean_note(note), base_revision=int(base_revision))
     return _single(store, change, author, now)
 
 
-def undo(store: Any, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
+def undo(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
          now: datetime | None = None) -> LabelState:
     """Append an event restoring the values from before the latest event not yet undone.
 
@@ -426,7 +443,7 @@ def undo(store: Any, qa_id: str, *, author: str, base_revision: int, note: str |
     return _single(store, change, author, now)
 
 
-def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, note: str | None = None,
+def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author: str, note: str | None = None,
                 now: datetime | None = None) -> list[AnnotationEvent]:
     """Accept or reject many pairs in one transaction; pairs already in that state are skipped.
 
@@ -454,19 +471,16 @@ def bulk_review(store: Any, qa_ids: Iterable[str], *, action: str, author: str, 
         changes = []
         for qa_id in ids:
             state = states[qa_id]
-            target = "rejected" if action == "reject" else _derive_status(state.values, state)
+            target = REJECTED if action == "reject" else _derive_status(state.values, state)
             if state.status != target:
                 changes.append(Change(qa_id=qa_id, action=action, note=note, base_revision=state.revision))
         return apply_changes(store, changes, author=author, now=now) if changes else []
 
 
-def status_counts(store: Any) -> dict[str, int]:
+def status_counts(store: StoreLike) -> dict[str, int]:
     """Number of QA pairs per review status (every status present, zero included)."""
     with store.cursor() as cur:
-        rows = cur.execute(
-            "SELECT coalesce(c.status, 'unreviewed'), count(*) FROM qa q "
-            "LEFT JOIN current_label c ON c.qa_id = q.qa_id GROUP BY 1"
-        ).fetchall()
-    out = dict.fromkeys(("unreviewed", "accepted", "corrected", "rejected"), 0)
+        rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q {_EFF.join} GROUP BY 1").fetchall()
+    out = dict.fromkeys(REVIEW_STATUSES, 0)
     out.update({str(s): int(n) for s, n in rows})
     return out
