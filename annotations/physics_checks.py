@@ -27,6 +27,8 @@ from typing import Any
 import numpy as np
 import pyarrow.parquet as pq
 
+from store.protocols import StoreLike
+
 RULES: dict[str, str] = {
     "physics_label_contradiction": "the label contradicts the sub-task's outcome measured from the recorded state",
     "physics_target_below_table": "a commanded keyframe target lies below the table top",
@@ -128,7 +130,7 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
     return out
 
 
-def physics_findings(store: Any, cur: Any, selected: Iterable[str]) -> tuple[list[Any], dict[str, str]]:
+def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tuple[list[Any], dict[str, str]]:
     """Findings of the selected physics rules over every episode of the store's dataset.
 
     Returns:
