@@ -33,7 +33,7 @@ import numpy as np
 from failgen_core.episode import PlannedKeyframe, Target
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
+from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES, TYPE_PATTERNS
 
 __all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "FailureType", "check_patterns",
            "make_injection", "register"]
@@ -202,7 +202,9 @@ class FailureType(BaseInjection):
     name: ClassVar[str]
     mode: ClassVar[str]
     config_fields: ClassVar[tuple[str, ...]] = ("keyframes",)  # FailureEntry fields this type reads
-    check_patterns: ClassVar[tuple[str, ...]] = ()  # regexes (lower-case text) that name this type
+    # Regexes (lower-case text) naming this type in an answer; kept in the light vocabulary module,
+    # which evaluation and annotations read without importing the simulator.
+    check_patterns: ClassVar[tuple[str, ...]] = ()
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
@@ -247,11 +249,7 @@ class Grasp(GraspInjection, FailureType):
 
     name: ClassVar[str] = "grasp"
     mode: ClassVar[str] = "no_grasp"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"never (?:closed|closes|grasped|grasps|gripped)", r"(?:did not|didn't|does not|doesn't) (?:close|grasp|grip)\b",
-        r"without (?:closing|grasping|gripping)", r"\bno grasp\b", r"came away empty", r"empty[- ]handed",
-        r"(?:stayed|remained) open",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 @register
@@ -262,10 +260,7 @@ class Slip(SlipInjection, FailureType):
     name: ClassVar[str] = "slip"
     mode: ClassVar[str] = "slip"
     config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "fail_after")
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"\bslip", r"slid (?:out|from|off)", r"\bdropped\b", r"\bfell\b", r"lost (?:its |the )?(?:grip|hold)",
-        r"\blet go\b", r"released .{0,40}too (?:early|soon)",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
@@ -304,10 +299,7 @@ class TranslationX(_Translation):
 
     name: ClassVar[str] = "translation_x"
     axis: ClassVar[str] = "x"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"(?:along|in|on) (?:the )?x(?:[- ]?axis| direction)?\b", r"\bx[- ]offset", r"offset in x\b",
-        r"\b(?:mm|cm|m) (?:forward|backward)s?\b", r"too far (?:forward|backward|back)s?\b",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 @register
@@ -317,10 +309,7 @@ class TranslationY(_Translation):
 
     name: ClassVar[str] = "translation_y"
     axis: ClassVar[str] = "y"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"(?:along|in|on) (?:the )?y(?:[- ]?axis| direction)?\b", r"\by[- ]offset", r"offset in y\b",
-        r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 @register
@@ -330,10 +319,7 @@ class TranslationZ(_Translation):
 
     name: ClassVar[str] = "translation_z"
     axis: ClassVar[str] = "z"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"(?:along|in|on) (?:the )?z(?:[- ]?axis| direction)?\b", r"\bz[- ]offset", r"offset in z\b",
-        r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 class _Rotation(RotationInjection, FailureType):
@@ -363,9 +349,7 @@ class RotationX(_Rotation):
 
     name: ClassVar[str] = "rotation_x"
     axis: ClassVar[str] = "x"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?\d", r"(?:about|around) (?:the )?x(?:[- ]?axis)?\b",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 @register
@@ -375,7 +359,7 @@ class RotationY(_Rotation):
 
     name: ClassVar[str] = "rotation_y"
     axis: ClassVar[str] = "y"
-    check_patterns: ClassVar[tuple[str, ...]] = (r"\bpitch(?:ed)?\b", r"(?:about|around) (?:the )?y(?:[- ]?axis)?\b")
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 @register
@@ -385,9 +369,7 @@ class RotationZ(_Rotation):
 
     name: ClassVar[str] = "rotation_z"
     axis: ClassVar[str] = "z"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"\byaw(?:ed)?\b", r"(?:about|around) (?:the )?(?:z(?:[- ]?axis)?|vertical axis)\b",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
 
 @register
@@ -397,12 +379,7 @@ class NoRotation(NoRotationInjection, FailureType):
 
     name: ClassVar[str] = "no_rotation"
     mode: ClassVar[str] = "no_rotation"
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"(?:did not|didn't|does not|doesn't|never) (?:rotate|turn|re-?orient)", r"instead of (?:rotating|turning)",
-        r"without (?:rotating|turning|re-?orienting)", r"\bno rotation\b",
-        r"kept (?:its|the) (?:previous |old |earlier |same |last |prior )?(?:orientation|rotation)",
-        r"(?:orientation|rotation) (?:was )?(?:unchanged|not changed|not updated)",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
     @classmethod
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
@@ -417,10 +394,7 @@ class WrongSequence(WrongSequenceInjection, FailureType):
     name: ClassVar[str] = "wrong_sequence"
     mode: ClassVar[str] = "wrong_action"
     config_fields: ClassVar[tuple[str, ...]] = ("pairs",)
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"wrong (?:order|sequence)", r"out of (?:order|sequence)", r"\bswapped\b", r"before it had (?:done|finished)",
-        r"in (?:the )?(?:reverse|incorrect) order",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
@@ -439,10 +413,7 @@ class WrongObject(WrongObjectInjection, FailureType):
     name: ClassVar[str] = "wrong_object"
     mode: ClassVar[str] = "wrong_object"
     config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "original", "alternatives")
-    check_patterns: ClassVar[tuple[str, ...]] = (
-        r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
-        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
-    )
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
