@@ -207,14 +207,25 @@ def _v4(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(view_sql())
 
 
+def _v5_predictions(cur: duckdb.DuckDBPyConnection) -> None:
+    """Prediction write side: run predictor spec, parsed failure type, per-item scores, metric counts."""
+    cur.execute("ALTER TABLE prediction_run ADD COLUMN predictor VARCHAR")  # e.g. 'jsonl:answers.jsonl'
+    cur.execute("ALTER TABLE prediction ADD COLUMN failure_type VARCHAR")  # parsed from text; NULL if none
+    cur.execute("ALTER TABLE metric ADD COLUMN n BIGINT")  # items the aggregate is over
+    cur.execute(
+        "CREATE TABLE prediction_score (run_id VARCHAR, qa_id VARCHAR, metric VARCHAR, value DOUBLE, "
+        "PRIMARY KEY (run_id, qa_id, metric))"
+    )
+
+
 # Record columns added after migration 1 created the record tables: (table, column), in record order.
-# A store created earlier gets them from _v5; a shard written before they existed is ingested with NULLs.
+# A store created earlier gets them from _v6; a shard written before they existed is ingested with NULLs.
 ADDED_RECORD_COLUMNS: tuple[tuple[str, str], ...] = (
     ("episode", "slip_step"), ("episode", "outcome"), ("keyframe", "expected_pos"), ("keyframe", "expected_quat"),
 )
 
 
-def _v5(cur: duckdb.DuckDBPyConnection) -> None:
+def _v6(cur: duckdb.DuckDBPyConnection) -> None:
     """Measured outcomes: episode.slip_step, episode.outcome, keyframe.expected_pos / expected_quat."""
     types = {(t, c.name): c.sql_type for t in ("episode", "keyframe") for c in record_columns(t)}
     for table, column in ADDED_RECORD_COLUMNS:
@@ -222,7 +233,7 @@ def _v5(cur: duckdb.DuckDBPyConnection) -> None:
 
 
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4, _v5]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4, _v5_predictions, _v6]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 
