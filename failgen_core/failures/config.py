@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from failgen_core.failures.types import AXES, FAILURE_MODES, FAILURE_TYPES
+from failgen_core.failures.types import AXES, FAILURE_CLASSES, FAILURE_MODES, FAILURE_TYPES
 from failgen_core.tasks.schema import TaskFileError, TaskSpec, format_validation_error, load_yaml_file
 
 LIBRARY_DIR = Path(__file__).with_name("library")
@@ -106,19 +106,9 @@ class FailureVariant:
         return FAILURE_MODES[self.failure_type]
 
     def key(self) -> dict[str, Any]:
-        """The planned spec (JSON-able): what identifies this variant."""
+        """The planned spec (JSON-able): what identifies this variant (its type class adds its fields)."""
         out: dict[str, Any] = {"type": self.failure_type, "keyframe": self.keyframe}
-        if self.pair is not None:
-            out["pair"] = list(self.pair)
-        if self.alternative is not None:
-            out["alternative"] = self.alternative
-            out["original"] = self.entry.original
-        if self.failure_type == "slip":
-            out["fail_after"] = list(self.entry.fail_after)
-        if self.failure_type.startswith("translation"):
-            out["range_m"] = list(self.entry.range_m)
-        if self.failure_type.startswith("rotation"):
-            out["range_rad"] = list(self.entry.range_rad)
+        out.update(FAILURE_CLASSES[self.failure_type].spec_extras(self.entry, self))
         return out
 
 
@@ -243,10 +233,28 @@ def enumerate_variants(config: FailureConfig, task: TaskSpec, types: set[str] | 
             out.extend(FailureVariant(entry.type, a, entry, pair=(a, b)) for a, b in entry.pairs)
         elif entry.type == "wrong_object":
             listed = entry.keyframes or _anchored_on(task, entry.original or "")
-            out.extend(FailureVariant(entry.type, min(listed), entry, alternative=alt) for alt in entry.alternatives)
+            out.extend(FailureVariant(entry.type, min(listed), entry, alternative=alt)
+                       for alt in usable_alternatives(task, entry, listed))
         else:
             out.extend(FailureVariant(entry.type, k, entry) for k in entry.keyframes)
     return out
+
+
+def usable_alternatives(task: TaskSpec, entry: FailureEntry, listed: list[int]) -> list[str]:
+    """The alternatives of a wrong_object entry that make a meaningful example.
+
+    Never the body the hand holds at one of the re-anchored keyframes (the robot would chase the
+    object it carries); and when the list names look-alike distractors, only those (re-anchoring onto
+    another task object is a different mistake: doing the right step on the wrong part of the task).
+    """
+    from failgen_core.outcomes import holding
+
+    held = holding(task)
+    carried = {held[k - 1] for k in listed if k > 0} | {held[k] for k in listed if task.keyframes[k].gripper != "close"}
+    alternatives = [a for a in entry.alternatives if a not in carried]
+    distractors = {o.name for o in task.objects if o.distractor}
+    preferred = [a for a in alternatives if a in distractors]
+    return preferred or alternatives
 
 
 def variant_rng(task_name: str, seed: int, key: dict[str, Any]) -> np.random.Generator:
@@ -258,32 +266,9 @@ def variant_rng(task_name: str, seed: int, key: dict[str, Any]) -> np.random.Gen
 def sample_params(variant: FailureVariant, task: TaskSpec, seed: int) -> dict[str, Any]:
     """The sampled parameters of a variant for ``seed`` (recorded with the episode)."""
     rng = variant_rng(task.name, seed, variant.key())
-    entry = variant.entry
-    t = variant.failure_type
     kf = task.keyframes[variant.keyframe]
     anchor = kf.anchor if kf.anchor not in ("world", "gripper") else None
-    if t == "grasp":
-        return {"object": anchor}
-    if t == "slip":
-        lo, hi = entry.fail_after
-        return {"fail_after": int(rng.integers(lo, hi + 1)), "object": None}
-    if t.startswith("translation"):
-        lo, hi = entry.range_m
-        sign = 1.0 if rng.random() < 0.5 else -1.0
-        return {"axis": t[-1], "delta_m": round(sign * float(rng.uniform(lo, hi)), 5), "object": anchor}
-    if t.startswith("rotation"):
-        lo, hi = entry.range_rad
-        sign = 1.0 if rng.random() < 0.5 else -1.0
-        return {"axis": t[-1], "delta_rad": round(sign * float(rng.uniform(lo, hi)), 5), "object": anchor}
-    if t == "no_rotation":
-        return {"previous_keyframe": variant.keyframe - 1, "object": anchor}
-    if t == "wrong_sequence":
-        assert variant.pair is not None
-        return {"pair": list(variant.pair)}
-    if t == "wrong_object":
-        listed = entry.keyframes or _anchored_on(task, entry.original or "")
-        return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
-    raise ValueError(f"unknown failure type {t!r}")
+    return FAILURE_CLASSES[variant.failure_type].sample(variant, task, rng, anchor)
 
 
 def dump_config(config: FailureConfig) -> str:

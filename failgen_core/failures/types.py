@@ -26,16 +26,17 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from failgen_core.episode import PlannedKeyframe, Target
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
+from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES, TYPE_PATTERNS
 
-__all__ = ["AXES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "make_injection"]
+__all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "FailureType", "check_patterns",
+           "make_injection", "register"]
 
 AXES = ("x", "y", "z")
 
@@ -81,28 +82,57 @@ class GraspInjection(BaseInjection):
 
 @dataclass
 class SlipInjection(BaseInjection):
-    """``slip``: ``fail_after`` steps into keyframe k the object is released and the gripper opens."""
+    """``slip``: from ``fail_after`` steps into keyframe k, the first step at which the hand holds an object
+    that touches nothing but the robot (it is off its support), the object is released and the gripper
+    opens. If that never happens during keyframe k, nothing is done and the rollout is a discard
+    (``discard_reason = "slip_not_fired"``): a slip needs something held in the air."""
 
     fired: bool = False
+    slip_step: int | None = None
+    discard_reason: str | None = None
 
     def on_step(self, world: World, k: int, steps_into_keyframe: int) -> None:
         if k != self.keyframe or self.fired or steps_into_keyframe < int(self.params["fail_after"]):
             return
+        if world.attached is None:
+            return
+        held = world.bodies[world.attached[0]].uid
+        if any(p[2] != world.robot for p in world.client.getContactPoints(bodyA=held)):
+            return  # still on its support: a release here drops nothing
         self.fired = True
-        released = world.detach()
-        self.params["object"] = released
+        self.slip_step = world.step_count
+        self.params["object"] = world.detach()
+        self.params["steps_into_keyframe"] = steps_into_keyframe
         world.command(finger_target_m=FINGER_OPEN_M)
+
+    def finish(self) -> None:
+        """Called when the rollout ends: a slip that never fired is a discard."""
+        if not self.fired:
+            self.discard_reason = "slip_not_fired"
+
+
+MIN_TARGET_Z_M = 0.01  # no commanded grasp point lower than this above the table top
 
 
 @dataclass
 class TranslationInjection(BaseInjection):
-    """``translation_<axis>``: keyframe k's world position is offset along one axis."""
+    """``translation_<axis>``: keyframe k's world position is offset along one axis.
+
+    A downward offset that would put the target below ``MIN_TARGET_Z_M`` (into the table) is applied
+    upwards instead, with the same magnitude; ``params["delta_m"]`` records the offset applied.
+    """
 
     def modify_target(self, k: int, target: Target, previous: Target | None) -> Target:
         if k != self.keyframe:
             return target
         pos = target.pos.copy()
-        pos[AXES.index(self.params["axis"])] += float(self.params["delta_m"])
+        axis = AXES.index(self.params["axis"])
+        delta = float(self.params["delta_m"])
+        if axis == 2 and pos[2] + delta < MIN_TARGET_Z_M:
+            delta = abs(delta)
+            self.params["delta_m"] = delta
+            self.params["flipped_from_below_table"] = True
+        pos[axis] += delta
         return dataclasses.replace(target, pos=pos)
 
 
@@ -158,19 +188,250 @@ class WrongObjectInjection(BaseInjection):
         return set(self.params["keyframes"])
 
 
-INJECTIONS: dict[str, type[BaseInjection]] = {
-    "grasp": GraspInjection,
-    "slip": SlipInjection,
-    "translation_x": TranslationInjection,
-    "translation_y": TranslationInjection,
-    "translation_z": TranslationInjection,
-    "rotation_x": RotationInjection,
-    "rotation_y": RotationInjection,
-    "rotation_z": RotationInjection,
-    "no_rotation": NoRotationInjection,
-    "wrong_sequence": WrongSequenceInjection,
-    "wrong_object": WrongObjectInjection,
-}
+# ----------------------------------------------------------------------------- the registry
+class FailureType(BaseInjection):
+    """A registered failure type: one class owns everything about it.
+
+    Its injection behaviour is inherited from one of the injection classes above; the class
+    variables and class methods say which failure-config fields it reads, how its parameters are
+    sampled, what the planned spec records, what the recorded state says it really did (the outcome
+    description used by the descriptive answers) and which phrases name it in an answer text
+    (``failatlas check``). A test checks every registered type has templates and check patterns.
+    """
+
+    name: ClassVar[str]
+    mode: ClassVar[str]
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes",)  # FailureEntry fields this type reads
+    # Regexes (lower-case text) naming this type in an answer; kept in the light vocabulary module,
+    # which evaluation and annotations read without importing the simulator.
+    check_patterns: ClassVar[tuple[str, ...]] = ()
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        """What the planned spec (``FailureVariant.key``) records beyond type and keyframe."""
+        return {}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        """The sampled parameters of a variant (``anchor``: the injected keyframe's body, if any)."""
+        return {"object": anchor}
+
+    @classmethod
+    def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
+                         expected_quat: np.ndarray) -> dict[str, Any]:
+        """Realised quantities of the perturbed keyframe for the descriptive answer (measured)."""
+        return {}
+
+
+FAILURE_CLASSES: dict[str, type[FailureType]] = {}
+
+
+def register(cls: type[FailureType]) -> type[FailureType]:
+    """Register a failure type class under its ``name``."""
+    FAILURE_CLASSES[cls.name] = cls
+    return cls
+
+
+def _signed(rng: np.random.Generator, low: float, high: float) -> float:
+    sign = 1.0 if rng.random() < 0.5 else -1.0
+    return sign * float(rng.uniform(low, high))
+
+
+def _angle_about(axis: int, reached_quat: np.ndarray, expected_quat: np.ndarray) -> float:
+    diff = quat_to_euler(reached_quat) - quat_to_euler(expected_quat)
+    return float((diff[axis] + np.pi) % (2 * np.pi) - np.pi)
+
+
+@register
+@dataclass
+class Grasp(GraspInjection, FailureType):
+    """``grasp``: the close command of keyframe k is dropped."""
+
+    name: ClassVar[str] = "grasp"
+    mode: ClassVar[str] = "no_grasp"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+@register
+@dataclass
+class Slip(SlipInjection, FailureType):
+    """``slip``: the held object is released once it is off its support, ``fail_after`` steps or later."""
+
+    name: ClassVar[str] = "slip"
+    mode: ClassVar[str] = "slip"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "fail_after")
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"fail_after": list(entry.fail_after)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        lo, hi = variant.entry.fail_after
+        return {"fail_after": int(rng.integers(lo, hi + 1)), "object": None}
+
+
+class _Translation(TranslationInjection, FailureType):
+    axis: ClassVar[str]
+    mode: ClassVar[str] = "translation"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "range_m")
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"range_m": list(entry.range_m)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        lo, hi = variant.entry.range_m
+        return {"axis": cls.axis, "delta_m": round(_signed(rng, lo, hi), 5), "object": anchor}
+
+    @classmethod
+    def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
+                         expected_quat: np.ndarray) -> dict[str, Any]:
+        return {"delta_m": round(float(reached_offset_m[AXES.index(cls.axis)]), 4)}
+
+
+@register
+@dataclass
+class TranslationX(_Translation):
+    """``translation_x``: keyframe k's target moves along world x (away from / toward the robot)."""
+
+    name: ClassVar[str] = "translation_x"
+    axis: ClassVar[str] = "x"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+@register
+@dataclass
+class TranslationY(_Translation):
+    """``translation_y``: keyframe k's target moves along world y (left / right)."""
+
+    name: ClassVar[str] = "translation_y"
+    axis: ClassVar[str] = "y"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+@register
+@dataclass
+class TranslationZ(_Translation):
+    """``translation_z``: keyframe k's target moves along world z (never below the table: see MIN_TARGET_Z_M)."""
+
+    name: ClassVar[str] = "translation_z"
+    axis: ClassVar[str] = "z"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+class _Rotation(RotationInjection, FailureType):
+    axis: ClassVar[str]
+    mode: ClassVar[str] = "rotation"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "range_rad")
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"range_rad": list(entry.range_rad)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        lo, hi = variant.entry.range_rad
+        return {"axis": cls.axis, "delta_rad": round(_signed(rng, lo, hi), 5), "object": anchor}
+
+    @classmethod
+    def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
+                         expected_quat: np.ndarray) -> dict[str, Any]:
+        return {"delta_rad": round(_angle_about(AXES.index(cls.axis), reached_quat, expected_quat), 4)}
+
+
+@register
+@dataclass
+class RotationX(_Rotation):
+    """``rotation_x``: keyframe k's roll is offset."""
+
+    name: ClassVar[str] = "rotation_x"
+    axis: ClassVar[str] = "x"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+@register
+@dataclass
+class RotationY(_Rotation):
+    """``rotation_y``: keyframe k's pitch is offset."""
+
+    name: ClassVar[str] = "rotation_y"
+    axis: ClassVar[str] = "y"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+@register
+@dataclass
+class RotationZ(_Rotation):
+    """``rotation_z``: keyframe k's yaw is offset."""
+
+    name: ClassVar[str] = "rotation_z"
+    axis: ClassVar[str] = "z"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+
+@register
+@dataclass
+class NoRotation(NoRotationInjection, FailureType):
+    """``no_rotation``: keyframe k keeps keyframe k-1's orientation."""
+
+    name: ClassVar[str] = "no_rotation"
+    mode: ClassVar[str] = "no_rotation"
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        return {"previous_keyframe": variant.keyframe - 1, "object": anchor}
+
+
+@register
+@dataclass
+class WrongSequence(WrongSequenceInjection, FailureType):
+    """``wrong_sequence``: keyframes a < b swap places."""
+
+    name: ClassVar[str] = "wrong_sequence"
+    mode: ClassVar[str] = "wrong_action"
+    config_fields: ClassVar[tuple[str, ...]] = ("pairs",)
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"pair": list(variant.pair)}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        return {"pair": list(variant.pair)}
+
+
+@register
+@dataclass
+class WrongObject(WrongObjectInjection, FailureType):
+    """``wrong_object``: the listed keyframes are re-anchored from ``original`` onto ``alternative``."""
+
+    name: ClassVar[str] = "wrong_object"
+    mode: ClassVar[str] = "wrong_object"
+    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "original", "alternatives")
+    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+
+    @classmethod
+    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
+        return {"alternative": variant.alternative, "original": entry.original}
+
+    @classmethod
+    def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
+        entry = variant.entry
+        listed = entry.keyframes or [i for i, kf in enumerate(task.keyframes) if kf.anchor == entry.original]
+        return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
+
+
+INJECTIONS: dict[str, type[BaseInjection]] = dict(FAILURE_CLASSES)  # the registry, by its older name
+
+
+def check_patterns() -> dict[str, tuple[str, ...]]:
+    """Phrases that clearly name each failure type in an answer (``failatlas check``), by type."""
+    return {name: cls.check_patterns for name, cls in FAILURE_CLASSES.items()}
 
 
 def make_injection(failure_type: str, keyframe: int, params: dict[str, Any]) -> BaseInjection:
@@ -179,6 +440,6 @@ def make_injection(failure_type: str, keyframe: int, params: dict[str, Any]) -> 
     Raises:
         ValueError: for an unknown failure type.
     """
-    if failure_type not in INJECTIONS:
+    if failure_type not in FAILURE_CLASSES:
         raise ValueError(f"unknown failure type {failure_type!r}; known: {', '.join(FAILURE_TYPES)}")
-    return INJECTIONS[failure_type](failure_type, keyframe, dict(params))
+    return FAILURE_CLASSES[failure_type](failure_type, keyframe, dict(params))
