@@ -114,6 +114,7 @@ def parse_split_ref(text: str) -> SplitRef:
 
 
 def create_split(store: Any, name: str, *, heldout_tasks: Sequence[str] = (), val_percent: int = 10,
+                 ignore_unknown: bool = False,
                  seed: int | None = None, now: datetime | None = None) -> SplitInfo:
     """Assign every episode of the store to train/val/test and save it as a new split version.
 
@@ -121,6 +122,7 @@ def create_split(store: Any, name: str, *, heldout_tasks: Sequence[str] = (), va
         store: An open :class:`store.Store`.
         name: Split name; a new version is added when the name exists.
         heldout_tasks: Tasks whose episodes all go to ``test``.
+        ignore_unknown: Drop held-out tasks the store has no episodes of (a default set) instead of failing.
         val_percent: Percentage (0-100) of the remaining episode groups that go to ``val``.
         seed: Optional salt of the group key, to draw another reproducible split.
         now: Creation time (defaults to the current UTC time).
@@ -149,7 +151,10 @@ def create_split(store: Any, name: str, *, heldout_tasks: Sequence[str] = (), va
         if not known:
             raise SplitError("the store has no episodes; ingest a dataset first")
         unknown = [t for t in heldout if t not in known]
-        if unknown:
+        if unknown and ignore_unknown:  # a default held-out set: keep the tasks this store has
+            heldout = [t for t in heldout if t in known]
+            params["heldout_tasks"] = heldout
+        elif unknown:
             raise SplitError(f"unknown held-out task(s) {', '.join(unknown)}; known tasks: {', '.join(sorted(known))}")
         version = int(cur.execute("SELECT coalesce(max(version), 0) + 1 FROM split WHERE name = ?", [name]).fetchall()[0][0])
         cur.execute(

@@ -155,7 +155,8 @@ def build_scene(world: World, task: TaskSpec, seed: int) -> dict[str, Any]:
                 return x, y, yaw
         raise RuntimeError(f"task {task.name}: could not place {name!r} without overlap (seed {seed})")
 
-    fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.09, "plate": 0.07, "marker": 0.0}
+    fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.09, "plate": 0.07, "marker": 0.0,
+                      "shelf": 0.15, "socket": 0.08}
     for spec in placement_order(task):
         if hasattr(spec, "kind"):
             _place_fixture(world, spec, choose, placed, footprints, scene, fixture_radius[spec.kind])
@@ -278,6 +279,12 @@ def _fixture_local_point(kind: str, p: dict[str, float], spec: KeyframeSpec) -> 
         return np.array([0.0, 0.0, p["top_z"]])
     if kind == "tray" and point in ("interior", "center"):
         return np.array([0.0, 0.0, p["floor_z"]])
+    if kind == "shelf" and point in ("top", "center"):
+        return np.array([0.0, 0.0, p["top_z"]])
+    if kind == "socket" and point == "interior":
+        return np.array([0.0, 0.0, p["floor_z"]])
+    if kind == "socket" and point in ("top", "center"):
+        return np.array([0.0, 0.0, p["top_z"]])
     if kind == "marker" and point == "center":
         return np.zeros(3)
     raise ValueError(f"unknown point {point!r} of a {kind} fixture")

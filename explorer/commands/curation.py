@@ -105,8 +105,14 @@ def _check(args: argparse.Namespace) -> int:
 def _split(args: argparse.Namespace) -> int:
     """Assign episode groups to train/val/test and store a new version of the named split."""
     with _open_store(args) as store:
-        info = splits.create_split(store, args.name, heldout_tasks=_csv(args.heldout_tasks),
-                                   val_percent=args.val_percent, seed=args.seed)
+        heldout = _csv(args.heldout_tasks)
+        default = heldout == ["default"]
+        if default:  # the task library's default held-out set (tasks marked heldout)
+            from failgen_core.tasks.library import default_heldout_tasks
+
+            heldout = default_heldout_tasks()
+        info = splits.create_split(store, args.name, heldout_tasks=heldout, val_percent=args.val_percent,
+                                   seed=args.seed, ignore_unknown=default)
     if args.json:
         print(json.dumps(info.to_json(), sort_keys=True))
         return 0
@@ -256,7 +262,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                               "val when md5(task:seed) % 100 < P. --seed S salts the key (md5(S:task:seed)).")
     _common(p)
     p.add_argument("--name", required=True, help="split name (a new version is added if it exists)")
-    p.add_argument("--heldout-tasks", metavar="A,B", help="tasks whose episodes all go to test")
+    p.add_argument("--heldout-tasks", metavar="A,B", help="tasks whose episodes all go to test; 'default': the library's held-out set")
     p.add_argument("--val-percent", type=int, default=10, metavar="P", help="percent of groups in val (default 10)")
     p.add_argument("--seed", type=int, default=None, metavar="S", help="salt of the group hash")
     p.add_argument("--json", action="store_true", help="print the split and its counts as JSON")

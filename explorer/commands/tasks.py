@@ -12,7 +12,7 @@ from explorer.commands.errors import fail
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``tasks`` verb."""
     parser = sub.add_parser("tasks", help="list the task library or check its nominal demos")
-    tsub = parser.add_subparsers(dest="tasks_verb", metavar="<list|check>")
+    tsub = parser.add_subparsers(dest="tasks_verb", metavar="<list|check|compose>")
     tsub.required = True
     p_list = tsub.add_parser("list", help="list the tasks")
     p_list.add_argument("--json", action="store_true", help="print a JSON list")
@@ -23,6 +23,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p_check.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     p_check.add_argument("--json", action="store_true", help="print JSON {task: {success_rate, seconds_per_episode}}")
     p_check.set_defaults(func=cmd_check)
+    p_comp = tsub.add_parser("compose", help="compose task files from primitive recipes (a compose spec)")
+    p_comp.add_argument("spec", help="compose spec YAML (a 'tasks' list of bodies and recipe steps)")
+    p_comp.add_argument("--out", required=True, help="folder for the task files (<name>.yaml)")
+    p_comp.add_argument("--failures-out", default=None,
+                        help="also write the recipes' proposed failure configs into this folder")
+    p_comp.set_defaults(func=cmd_compose)
 
 
 def _tasks(spec: str):  # noqa: ANN202
@@ -43,6 +49,7 @@ def cmd_list(args: argparse.Namespace) -> int:
         {
             "name": t.name,
             "family": t.family,
+            "heldout": t.heldout,
             "description": t.description,
             "num_keyframes": len(t.keyframes),
             "objects": [o.name for o in t.objects] + [f.name for f in t.fixtures],
@@ -90,4 +97,22 @@ def cmd_check(args: argparse.Namespace) -> int:
             print(f"{name:<30} success {r['success_rate']:6.1%}  {r['seconds_per_episode']:.3f} s/episode")
     mean = sum(r["success_rate"] for r in report.values()) / max(1, len(report))
     print(f"checked {len(names)} tasks x {args.seeds} seeds: mean success {mean:.1%}", file=sys.stderr)
+    return 0
+
+
+def cmd_compose(args: argparse.Namespace) -> int:
+    """Compose the spec's tasks and write them as ordinary task files."""
+    from pathlib import Path
+
+    from failgen_core.tasks.compose import load_spec, write_tasks
+    from failgen_core.tasks.schema import TaskFileError
+
+    try:
+        tasks = load_spec(args.spec)
+    except TaskFileError as exc:
+        return fail(str(exc))
+    paths = write_tasks(tasks, Path(args.out), failures_out=Path(args.failures_out) if args.failures_out else None)
+    for task, path in zip(tasks, paths, strict=True):
+        print(f"{path}  {len(task.data['keyframes'])} keyframes  family {task.data['family']}")
+    print(f"composed {len(paths)} tasks into {args.out}", file=sys.stderr)
     return 0

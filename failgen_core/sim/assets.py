@@ -273,6 +273,45 @@ def marker_urdf(color: tuple[float, ...], *, size_m: float = 0.07) -> tuple[str,
     return text, {"half": size_m / 2}
 
 
+def shelf_urdf(color: tuple[float, ...], *, depth_m: float = 0.14, width_m: float = 0.24,
+               height_m: float = 0.09) -> tuple[str, dict[str, float]]:
+    """URDF of a low shelf: a board on two side panels (one rigid link), open at the front and back.
+
+    Returns:
+        The URDF text and local points: ``top_z`` (board top), ``half_x``, ``half_y`` (board half size).
+    """
+    d, w, h, t = depth_m, width_m, height_m, 0.015
+    body = "".join([
+        _box((d, w, t), (0, 0, h - t / 2), color),  # board
+        _box((d, t, h - t), (0, w / 2 - t / 2, (h - t) / 2), color),  # +y panel
+        _box((d, t, h - t), (0, -w / 2 + t / 2, (h - t) / 2), color),  # -y panel
+    ])
+    text = f"""<?xml version="1.0"?>
+<robot name="shelf">{_link("shelf", body, 3.0, 0.2)}</robot>"""
+    return text, {"top_z": h, "half_x": d / 2, "half_y": w / 2}
+
+
+def socket_urdf(color: tuple[float, ...], *, outer_m: float = 0.10, hole_m: float = 0.05,
+                depth_m: float = 0.04) -> tuple[str, dict[str, float]]:
+    """URDF of a peg socket: a square block with a square hole (floor and four walls, one rigid link).
+
+    Returns:
+        The URDF text and local points: ``floor_z`` (hole floor), ``top_z`` (rim), ``hole_half``.
+    """
+    o, hole, d, f = outer_m, hole_m, depth_m, 0.006
+    wall = (o - hole) / 2
+    body = "".join([
+        _box((o, o, f), (0, 0, f / 2), color),
+        _box((o, wall, d), (0, hole / 2 + wall / 2, f + d / 2), color),
+        _box((o, wall, d), (0, -hole / 2 - wall / 2, f + d / 2), color),
+        _box((wall, hole, d), (hole / 2 + wall / 2, 0, f + d / 2), color),
+        _box((wall, hole, d), (-hole / 2 - wall / 2, 0, f + d / 2), color),
+    ])
+    text = f"""<?xml version="1.0"?>
+<robot name="socket">{_link("socket", body, 2.0, 0.1)}</robot>"""
+    return text, {"floor_z": f, "top_z": f + d, "hole_half": hole / 2}
+
+
 # Fixture kind -> URDF builder (colour -> URDF text, named local points). World.add_fixture loads these;
 # failgen_core.scene_record rebuilds the same text to record each fixture's visual geometry.
 FIXTURE_BUILDERS = {
@@ -282,4 +321,6 @@ FIXTURE_BUILDERS = {
     "tray": tray_urdf,
     "plate": plate_urdf,
     "marker": marker_urdf,
+    "shelf": shelf_urdf,
+    "socket": socket_urdf,
 }

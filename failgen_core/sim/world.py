@@ -57,7 +57,7 @@ class Body:
 
     name: str
     uid: int
-    kind: str  # box, cylinder, sphere, drawer, lidbox, button, tray, plate, marker
+    kind: str  # box, cylinder, sphere, drawer, lidbox, button, tray, plate, marker, shelf, socket
     description: str  # words for questions and answers, e.g. "red block"
     half_extents: tuple[float, float, float]  # axis-aligned half size of a free object (m)
     yaw_symmetry_rad: float  # rotational symmetry about z used for grasp yaw (0 = none known)
@@ -197,14 +197,7 @@ class World:
         initial_joint: float = 0.0,
     ) -> Body:
         """Add an articulated or static fixture generated as URDF (fixed base)."""
-        builders = {
-            "drawer": assets.drawer_urdf,
-            "lidbox": assets.lidbox_urdf,
-            "button": assets.button_urdf,
-            "tray": assets.tray_urdf,
-            "plate": assets.plate_urdf,
-            "marker": assets.marker_urdf,
-        }
+        builders = assets.FIXTURE_BUILDERS
         if kind not in builders:
             raise ValueError(f"unknown fixture kind {kind!r}; known: {', '.join(sorted(builders))}")
         text, points = builders[kind](color)

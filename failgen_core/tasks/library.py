@@ -45,3 +45,8 @@ def select_tasks(spec: str | None) -> list[TaskSpec]:
     if spec is None or spec.strip() in ("", "all"):
         return all_tasks()
     return [get_task(name.strip()) for name in spec.split(",") if name.strip()]
+
+
+def default_heldout_tasks() -> list[str]:
+    """Names of the tasks marked ``heldout`` (their families or objects never appear in training)."""
+    return [t.name for t in all_tasks() if t.heldout]

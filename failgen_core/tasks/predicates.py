@@ -55,8 +55,8 @@ PredicateFn = Callable[..., bool]
 FREE_SHAPES = ("box", "cylinder", "sphere")
 # Which body kinds each body-naming argument accepts, per predicate (checked at load time).
 BODY_KINDS: dict[tuple[str, str], tuple[str, ...]] = {
-    ("on_top", "support"): (*FREE_SHAPES, "plate"),
-    ("inside", "container"): ("tray", "lidbox", "drawer"),
+    ("on_top", "support"): (*FREE_SHAPES, "plate", "shelf"),
+    ("inside", "container"): ("tray", "lidbox", "drawer", "socket"),
     ("joint_above", "fixture"): ("drawer", "lidbox", "button"),
     ("joint_below", "fixture"): ("drawer", "lidbox", "button"),
     ("pressed", "button"): ("button",),
@@ -156,6 +156,11 @@ def on_top(ctx: PredicateContext, *, object: str, support: str, tolerance_m: flo
             return False
         sup_pos, _ = world.body_pose(support)
         top: float | None = float(sup_pos[2]) + sup.points["top_z"]
+    elif sup.kind == "shelf":
+        local = _local(world, support, obj_pos, moving_link=False)
+        if abs(local[0]) > sup.points["half_x"] or abs(local[1]) > sup.points["half_y"]:
+            return False
+        top = float(world.body_pose(support)[0][2]) + sup.points["top_z"]
     elif sup.is_fixture:
         raise ValueError(f"on_top: support {support!r} of kind {sup.kind} has no top face")
     else:
@@ -180,6 +185,9 @@ def _interior(world: SceneState, name: str) -> tuple[np.ndarray, np.ndarray, boo
     if body.kind == "drawer":
         # Drawer link frame coincides with the cabinet frame at q = 0.
         return np.array([0, 0, p["floor_z"] + 0.04]), np.array([0.085, 0.11, 0.05]), True
+    if body.kind == "socket":
+        h = p["hole_half"]
+        return np.array([0, 0, p["floor_z"] + 0.06]), np.array([h, h, 0.06]), False
     raise ValueError(f"inside: {name!r} of kind {body.kind} is not a container")
 
 

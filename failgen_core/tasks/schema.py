@@ -27,6 +27,8 @@ FIXTURE_POINTS: dict[str, tuple[str, ...]] = {
     "plate": ("top", "center"),
     "tray": ("interior", "center"),
     "marker": ("center",),
+    "shelf": ("top", "center"),
+    "socket": ("interior", "top", "center"),
 }
 # Colour names understood by failgen_core.sim.assets.rgba (kept here so loading needs no pybullet).
 COLOR_NAMES = ("red", "green", "blue", "yellow", "orange", "purple", "pink", "cyan", "white", "grey", "brown",
@@ -118,7 +120,7 @@ class FixtureSpec(_Strict):
     """A fixed-base fixture generated as URDF (articulated or static)."""
 
     name: str
-    kind: Literal["drawer", "lidbox", "button", "tray", "plate", "marker"]
+    kind: Literal["drawer", "lidbox", "button", "tray", "plate", "marker", "shelf", "socket"]
     color: str | list[float] = "grey"
     description: str
     place: Placement = Field(default_factory=Placement)
@@ -185,6 +187,7 @@ class TaskSpec(_Strict):
     success: dict[str, Any]
     min_separation_m: float = 0.12  # between sampled table positions (a finger must fit between)
     order_matters: bool = False  # whether swapping two sub-tasks changes the outcome
+    heldout: bool = False  # in the default held-out set (its family or objects are not in training)
 
     @model_validator(mode="after")
     def _references(self) -> TaskSpec:

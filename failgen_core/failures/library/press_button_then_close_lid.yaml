@@ -1,0 +1,23 @@
+# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+task: press_button_then_close_lid
+failures:
+- type: translation_x
+  keyframes: &id001 [1, 5, 6, 7]
+- type: translation_y
+  keyframes: *id001
+- type: translation_z
+  keyframes: *id001
+- type: rotation_x
+  keyframes: &id002 [1, 5, 6, 7]
+- type: rotation_y
+  keyframes: *id002
+- type: rotation_z
+  keyframes: *id002
+- type: no_rotation
+  keyframes: [1, 5, 6, 7]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+  - [4, 5]
+  - [5, 6]
+  - [6, 7]

@@ -1,0 +1,24 @@
+# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+task: press_button_then_open_drawer
+failures:
+- type: grasp
+  keyframes: [4]
+- type: translation_x
+  keyframes: &id001 [1, 4, 5]
+- type: translation_y
+  keyframes: *id001
+- type: translation_z
+  keyframes: *id001
+- type: rotation_x
+  keyframes: &id002 [1, 4, 5]
+- type: rotation_y
+  keyframes: *id002
+- type: rotation_z
+  keyframes: *id002
+- type: no_rotation
+  keyframes: [1, 4, 5]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+  - [3, 4]
+  - [4, 5]
