@@ -77,8 +77,7 @@ def body_geometry(task: TaskSpec) -> dict[str, _BodyGeometry]:
         else:
             half = (obj.size[0],) * 3
         out[obj.name] = _BodyGeometry(obj.name, obj.shape, obj.description, half)
-    builders = {"drawer": assets.drawer_urdf, "lidbox": assets.lidbox_urdf, "button": assets.button_urdf,
-                "tray": assets.tray_urdf, "plate": assets.plate_urdf, "marker": assets.marker_urdf}
+    builders = assets.FIXTURE_BUILDERS
     for fx in task.fixtures:
         _, points = builders[fx.kind](assets.rgba(fx.color))
         joint = 0 if fx.kind in ("drawer", "lidbox", "button") else None

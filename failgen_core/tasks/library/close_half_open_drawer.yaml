@@ -29,7 +29,7 @@ keyframes:
   subtask: [lower the gripper to the handle, bring the gripper down to handle height]
 - anchor: drawer
   point: handle
-  offset: [0.125, 0, 0.0]
+  offset: [0.065, 0, 0.0]
   subtask: [push the black drawer closed, shove the black drawer back in]
 - anchor: gripper
   offset: [-0.03, 0, 0.1]

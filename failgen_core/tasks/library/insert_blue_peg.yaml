@@ -32,19 +32,19 @@ keyframes:
   gripper: open
   subtask: [move above the blue peg, hover over the blue peg]
 - anchor: blue_peg
-  offset: [0, 0, 0.025]
+  offset: [0, 0, 0.018]
   gripper: close
   subtask: [grasp the blue peg, pick up the blue peg]
 - anchor: blue_peg
-  offset: [0, 0, 0.145]
+  offset: [0, 0, 0.138]
   subtask: [lift the blue peg, raise the blue peg]
 - anchor: socket
   point: top
-  offset: [0, 0, 0.135]
+  offset: [0, 0, 0.128]
   subtask: [carry the blue peg above the grey socket, align the blue peg over the grey socket's hole]
 - anchor: socket
   point: interior
-  offset: [0, 0, 0.081]
+  offset: [0, 0, 0.074]
   gripper: open
   speed_mps: 0.15
   reach_tolerance_m: 0.04

@@ -37,19 +37,19 @@ keyframes:
   gripper: open
   subtask: [move above the yellow peg, hover over the yellow peg]
 - anchor: yellow_peg
-  offset: [0, 0, 0.025]
+  offset: [0, 0, 0.018]
   gripper: close
   subtask: [grasp the yellow peg, pick up the yellow peg]
 - anchor: yellow_peg
-  offset: [0, 0, 0.145]
+  offset: [0, 0, 0.138]
   subtask: [lift the yellow peg, raise the yellow peg]
 - anchor: black_socket
   point: top
-  offset: [0, 0, 0.135]
+  offset: [0, 0, 0.128]
   subtask: [carry the yellow peg above the black socket, align the yellow peg over the black socket's hole]
 - anchor: black_socket
   point: interior
-  offset: [0, 0, 0.081]
+  offset: [0, 0, 0.074]
   gripper: open
   speed_mps: 0.15
   reach_tolerance_m: 0.04

@@ -41,19 +41,19 @@ keyframes:
   gripper: open
   subtask: [move above the red peg, hover over the red peg]
 - anchor: red_peg
-  offset: [0, 0, 0.025]
+  offset: [0, 0, 0.018]
   gripper: close
   subtask: [grasp the red peg, pick up the red peg]
 - anchor: red_peg
-  offset: [0, 0, 0.145]
+  offset: [0, 0, 0.138]
   subtask: [lift the red peg, raise the red peg]
 - anchor: socket
   point: top
-  offset: [0, 0, 0.135]
+  offset: [0, 0, 0.128]
   subtask: [carry the red peg above the white socket, align the red peg over the white socket's hole]
 - anchor: socket
   point: interior
-  offset: [0, 0, 0.081]
+  offset: [0, 0, 0.074]
   gripper: open
   speed_mps: 0.15
   reach_tolerance_m: 0.04

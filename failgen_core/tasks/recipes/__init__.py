@@ -49,7 +49,7 @@ class BodyInfo:
     def grasp_z(self) -> float:
         """Where the hand closes on the object, above its centre (tall pegs: near the top)."""
         if self.kind == "cylinder":
-            return max(0.005, self.size[1] / 2 - 0.025) if self.size[1] > 0.08 else 0.005
+            return 0.018 if self.size[1] > 0.08 else 0.005  # within the outcome rules' 2 cm grasp radius
         return 0.0
 
 
@@ -310,12 +310,13 @@ def close_drawer(p: FixtureParams, bodies: dict[str, BodyInfo]) -> StepPlan:
     """Put the closed gripper in front of the handle and push the drawer shut: 4 keyframes."""
     f = _need(bodies, "fixture", p.fixture, ("drawer",))
     d = f.description
+    start = f.joint if f.joint > 0 else 0.14  # as left by an open_drawer step (or the recipe's own start)
     kfs = [
         _kf(f.name, [f"close the gripper in front of the {d} handle", "move the closed gripper before the handle"],
             point="handle", offset=[-0.04, 0, 0.1], gripper="close"),
         _kf(f.name, ["lower the gripper to the handle", "bring the gripper down to handle height"], point="handle",
             offset=[-0.035, 0, 0.0]),
-        _kf(f.name, [f"push the {d} closed", f"shove the {d} back in"], point="handle", offset=[0.125, 0, 0.0]),
+        _kf(f.name, [f"push the {d} closed", f"shove the {d} back in"], point="handle", offset=[_r(start - 0.015), 0, 0.0]),
         _kf("gripper", [f"move the gripper away from the {d}", "retreat upwards"], offset=[-0.03, 0, 0.1]),
     ]
     return StepPlan(kfs, [(f.name, {"joint_below": {"fixture": f.name, "value": 0.03}})],

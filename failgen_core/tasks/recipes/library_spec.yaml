@@ -225,17 +225,6 @@ tasks:
     fixtures: [{name: drawer, kind: drawer, color: white, description: white drawer, joint: 0.14,
                 place: {x: [0.68, 0.72], y: [0.1, 0.16], yaw: [-0.1, 0.1]}}]
     steps: [{pick_place_in: {object: blue_bar, target: drawer, lift_m: 0.16}}]
-  - name: store_block_and_close_drawer
-    family: drawer_store
-    objects:
-      - {name: green_block, shape: box, size: [0.04, 0.04, 0.035], color: green, description: green block,
-         place: {x: [0.42, 0.55], y: [-0.25, -0.1], yaw: [-0.4, 0.4]}}
-    fixtures: [{name: drawer, kind: drawer, color: brown, description: drawer,
-                place: {x: [0.68, 0.72], y: [0.1, 0.16], yaw: [-0.1, 0.1]}}]
-    steps:
-      - open_drawer: {fixture: drawer}
-      - pick_place_in: {object: green_block, target: drawer, lift_m: 0.16}
-      - close_drawer: {fixture: drawer}
   # ---------------------------------------------------------------- box_store: place in a box + close the lid
   - name: put_cylinder_in_box_and_close
     family: box_store
