@@ -22,6 +22,7 @@ from failgen_core.failures.config import (
     default_config,
     dump_config,
     enumerate_variants,
+    failure_config_for,
     sample_params,
 )
 from failgen_core.failures.types import make_injection
@@ -38,16 +39,22 @@ def _world() -> Any:
     return _WORLD[0]
 
 
-def _run_item(item: tuple[str, int, int | None]) -> bool:
-    """Success of (task, seed, variant index or None for nominal)."""
+def _candidates(task: Any, from_config: bool) -> FailureConfig:
+    """What a sweep tries: every type everywhere, or only the task's packaged (e.g. composed) config."""
+    return failure_config_for(task) if from_config else default_config(task)
+
+
+def _run_item(item: tuple[str, int, int | None] | tuple[str, int, int | None, bool]) -> bool:
+    """Success of (task, seed, variant index or None for nominal[, sweep the packaged config])."""
     from failgen_core.episode import run_episode
     from failgen_core.tasks.library import get_task
 
-    name, seed, index = item
+    name, seed, index = item[:3]
+    from_config = bool(item[3]) if len(item) > 3 else False
     task = get_task(name)
     injection = None
     if index is not None:
-        variant = enumerate_variants(default_config(task), task)[index]
+        variant = enumerate_variants(_candidates(task, from_config), task)[index]
         injection = make_injection(variant.failure_type, variant.keyframe, sample_params(variant, task, seed))
     rollout = run_episode(_world(), task, seed, injection)
     rollout.release()
@@ -94,22 +101,26 @@ def _config_of(task: Any, variants: list[FailureVariant], rows: list[dict[str, A
 
 def run_sweep(
     task_name: str, *, seeds: int, root: Path, workers: int = 1, write_config: str | None = None,
-    min_break_rate: float = 0.34,
+    min_break_rate: float = 0.34, from_config: bool = False,
 ) -> SweepResult:
-    """Sweep one task; writes ``root/sweeps/<task>.json`` (and a config when asked)."""
+    """Sweep one task; writes ``root/sweeps/<task>.json`` (and a config when asked).
+
+    ``from_config`` sweeps only the variants of the task's packaged failure config (one the composer
+    proposed from its recipes) instead of every type at every keyframe.
+    """
     from failgen_core.tasks.library import get_task
 
     task = get_task(task_name)
-    variants = enumerate_variants(default_config(task), task)
+    variants = enumerate_variants(_candidates(task, from_config), task)
     result = SweepResult(task.name, seeds)
     nominal = {s: ok for (_, s, _), ok, err in map_unordered(_run_item, [(task_name, s, None) for s in range(seeds)],
                                                              workers=workers) if err is None for ok in [ok]}
     result.nominal_success = sorted(s for s, ok in nominal.items() if ok)
-    items = [(task_name, s, i) for i in range(len(variants)) for s in result.nominal_success]
+    items = [(task_name, s, i, from_config) for i in range(len(variants)) for s in result.nominal_success]
     broke: dict[int, int] = defaultdict(int)
     trials: dict[int, int] = defaultdict(int)
     errors: dict[int, int] = defaultdict(int)
-    for (_, _, index), ok, err in map_unordered(_run_item, items, workers=workers):
+    for (_, _, index, _), ok, err in map_unordered(_run_item, items, workers=workers):
         assert index is not None
         if err is not None:
             errors[index] += 1

@@ -42,6 +42,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="--write-config keeps (type, keyframe) that broke at least this often (default 0.34)")
     s.add_argument("--write-config", nargs="?", const="", default=None, metavar="PATH",
                    help="also write a failure config of what breaks (default ROOT/sweeps/<task>.failures.yaml)")
+    s.add_argument("--from-config", action="store_true",
+                   help="try only the variants of the task's packaged failure config (e.g. proposed by tasks compose)")
     s.set_defaults(func=cmd_sweep)
 
 
@@ -138,7 +140,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         return fail(f"--out {args.out} exists and is not a folder")
     try:
         result = run_sweep(args.task, seeds=args.seeds, root=args.out.resolve(), workers=args.workers,
-                           write_config=args.write_config, min_break_rate=args.min_break_rate)
+                           write_config=args.write_config, min_break_rate=args.min_break_rate,
+                           from_config=args.from_config)
     except (TaskFileError, ValueError) as exc:
         return fail(str(exc))
     print(result.line())

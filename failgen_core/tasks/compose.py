@@ -33,7 +33,7 @@ import yaml
 from pydantic import ValidationError
 
 from failgen_core.tasks.recipes import MACROS, RECIPES, BodyInfo, RecipeError, StepPlan
-from failgen_core.tasks.schema import TaskFileError, TaskSpec, format_validation_error, load_yaml_file
+from failgen_core.tasks.schema import TaskFileError, TaskSpec, load_yaml_file
 
 # Default randomisation per fixture kind and for free objects (ranges the hand-written library uses).
 FIXTURE_PLACES: dict[str, dict[str, Any]] = {
@@ -331,8 +331,11 @@ def _validate(path: Path, key: str, task: ComposedTask) -> None:
     try:
         spec = TaskSpec.model_validate(task.data)
     except ValidationError as exc:
-        lines = format_validation_error(Path(f"{key}"), exc).splitlines()
-        raise ComposeError("\n".join(f"{path}: {line}" for line in lines)) from None
+        lines = []
+        for err in exc.errors():
+            loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"])
+            lines.append(f"{path}: {key}{loc}: {str(err['msg']).removeprefix('Value error, ')}")
+        raise ComposeError("\n".join(lines)) from None
     kinds = {o.name: o.shape for o in spec.objects} | {f.name: f.kind for f in spec.fixtures}
     try:
         validate_predicate(spec.success, kinds, key=f"{key}.success")
