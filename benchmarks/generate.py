@@ -5,6 +5,13 @@ temporary folders (workers=1, then workers=2), so the ratio compares like with l
 machine. Budget (DESIGN.md section 8): >= 1 kept episode/s per core, 2 workers >= 1.7x one.
 
     python benchmarks/generate.py --tasks pick_and_lift,push_button,open_drawer,stack_two_blocks --seeds 2
+
+``--by-keyframes`` instead measures generation time per kept episode against the number of keyframes
+across the library (one task per keyframe count, one worker), and fits seconds = a + b * keyframes:
+growth is at most linear when the per-keyframe cost of the longest tasks is no more than that of the
+shortest (``max_ratio_per_keyframe`` <= ~1.2).
+
+    python benchmarks/generate.py --by-keyframes --seeds 1 --image-size 128
 """
 
 from __future__ import annotations
@@ -40,13 +47,50 @@ def run(tasks: list[str], seeds: int, workers: int, size: int, cameras: tuple[st
     }
 
 
+def by_keyframes(seeds: int, size: int, cameras: tuple[str, ...], types: tuple[str, ...]) -> None:
+    """One task per keyframe count of the library: seconds per kept episode vs keyframes."""
+    import numpy as np
+
+    from failgen_core.tasks.library import all_tasks
+
+    chosen: dict[int, str] = {}
+    for task in all_tasks():
+        chosen.setdefault(len(task.keyframes), task.name)
+    rows = []
+    for k in sorted(chosen):
+        with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
+            options = GenerationOptions(root=Path(tmp) / "ds", tasks=(chosen[k],), seeds=seeds, types=types,
+                                        cameras=cameras, image_size=size, workers=1)
+            t0 = time.perf_counter()
+            summary = run_generation(options)
+            wall = time.perf_counter() - t0
+        row = {"bench": "generate_by_keyframes", "task": chosen[k], "keyframes": k, "kept": summary.kept,
+               "discarded": summary.discarded, "wall_s": round(wall, 2),
+               "s_per_kept": round(wall / max(1, summary.kept), 3),
+               "s_per_kept_per_keyframe": round(wall / max(1, summary.kept) / k, 4)}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    ks = np.array([r["keyframes"] for r in rows], dtype=float)
+    ts = np.array([r["s_per_kept"] for r in rows], dtype=float)
+    slope, intercept = np.polyfit(ks, ts, 1)
+    per_kf = ts / ks
+    print(json.dumps({"bench": "generate_by_keyframes_fit", "s_per_kept = a + b*keyframes": {
+        "a": round(float(intercept), 4), "b": round(float(slope), 4)},
+        "max_ratio_per_keyframe": round(float(per_kf[ks == ks.max()].mean() / per_kf[ks == ks.min()].mean()), 3)}))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--tasks", default=DEFAULT_TASKS)
     parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument("--image-size", type=int, default=256)
     parser.add_argument("--cameras", default="front,overhead,wrist")
+    parser.add_argument("--by-keyframes", action="store_true", help="time per kept episode vs keyframes")
+    parser.add_argument("--types", default="translation_z,wrong_sequence", help="--by-keyframes: failure types")
     args = parser.parse_args()
+    if args.by_keyframes:
+        by_keyframes(args.seeds, args.image_size, tuple(args.cameras.split(",")), tuple(args.types.split(",")))
+        return
     tasks = [t for t in args.tasks.split(",") if t]
     cameras = tuple(args.cameras.split(","))
     one = run(tasks, args.seeds, 1, args.image_size, cameras)

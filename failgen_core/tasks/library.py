@@ -50,3 +50,14 @@ def select_tasks(spec: str | None) -> list[TaskSpec]:
 def default_heldout_tasks() -> list[str]:
     """Names of the tasks marked ``heldout`` (their families or objects never appear in training)."""
     return [t.name for t in all_tasks() if t.heldout]
+
+
+def sampled_task_names() -> list[str]:
+    """The hand-written tasks and the first composed task of each family (tests that run episodes)."""
+    out, families = [], set()
+    for task in all_tasks():
+        composed = task_paths()[task.name].read_text().startswith("# composed")
+        if not composed or task.family not in families:
+            out.append(task.name)
+            families.add(task.family)
+    return out

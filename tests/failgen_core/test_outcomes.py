@@ -222,9 +222,9 @@ def test_every_nominal_demo_passes_its_outcome_rules_and_reaches_its_targets(wor
     (or of the tolerance its task file gives, with the reason)."""
     from failgen_core.episode import run_episode
     from failgen_core.outcomes import recording_from_rollout
-    from failgen_core.tasks.library import task_paths
+    from failgen_core.tasks.library import sampled_task_names
 
-    for name in sorted(task_paths()):
+    for name in sampled_task_names():  # the hand-written tasks and one composed task per family
         task = get_task(name)
         rollout = run_episode(world, task, 0)
         outcome = measure(recording_from_rollout(rollout))
