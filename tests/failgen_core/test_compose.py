@@ -131,3 +131,21 @@ def test_new_fixtures_are_in_the_scene_record() -> None:
         links = _fixture_links(kind, assets.rgba("wood"))
         assert links and all(v["shape"] == "box" for link in links for v in link["visuals"])
         assert len(links[0]["visuals"]) >= 3
+
+
+def test_split_default_holds_out_the_library_heldout_tasks(tmp_path: Path, capsys: Any) -> None:
+    import json
+
+    from explorer.cli import main
+    from tests.annotations.curation_factory import make_dataset
+
+    heldout = default_heldout_tasks()
+    from store import Store
+
+    ds = make_dataset(tmp_path / "ds", tasks=(heldout[0], "lift_yellow_bar"), seeds=range(3), keyframes=2)
+    with Store.open(ds.root / "store.duckdb", root=ds.root) as st:
+        st.ingest()
+    assert main(["split", str(ds.root), "--name", "d", "--heldout-tasks", "default", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["params"]["heldout_tasks"] == [heldout[0]]  # the default set, as far as the store has it
+    assert out["totals"]["test"]["episodes"] == sum(1 for e in ds.episodes if e.task == heldout[0])
