@@ -149,3 +149,16 @@ def test_split_default_holds_out_the_library_heldout_tasks(tmp_path: Path, capsy
     out = json.loads(capsys.readouterr().out)
     assert out["params"]["heldout_tasks"] == [heldout[0]]  # the default set, as far as the store has it
     assert out["totals"]["test"]["episodes"] == sum(1 for e in ds.episodes if e.task == heldout[0])
+
+
+def test_tasks_list_json_has_family_and_heldout() -> None:
+    import json
+
+    from tests.failgen_core.test_tasks_cli import run_cli
+
+    result = run_cli("tasks", "list", "--json")
+    assert result.returncode == 0, result.stderr
+    rows = {r["name"]: r for r in json.loads(result.stdout)}
+    assert rows["insert_blue_peg"]["family"] == "peg_insert" and rows["insert_blue_peg"]["heldout"] is True
+    assert rows["pick_and_lift"]["heldout"] is False
+    assert sorted(n for n, r in rows.items() if r["heldout"]) == sorted(default_heldout_tasks())
