@@ -7,9 +7,10 @@ machine. Budget (DESIGN.md section 8): >= 1 kept episode/s per core, 2 workers >
     python benchmarks/generate.py --tasks pick_and_lift,push_button,open_drawer,stack_two_blocks --seeds 2
 
 ``--by-keyframes`` instead measures generation time per kept episode against the number of keyframes
-across the library (one task per keyframe count, one worker), and fits seconds = a + b * keyframes:
-growth is at most linear when the per-keyframe cost of the longest tasks is no more than that of the
-shortest (``max_ratio_per_keyframe`` <= ~1.2).
+across the library (one task per keyframe count, one worker), and fits seconds = a + b * keyframes,
+per kept episode and per attempted episode (kept or discarded: the discard rate depends on the task's
+failure config, not its length). Growth is at most linear when the per-keyframe cost of the longest
+task is no more than that of the shortest.
 
     python benchmarks/generate.py --by-keyframes --seeds 1 --image-size 128
 """
@@ -67,16 +68,21 @@ def by_keyframes(seeds: int, size: int, cameras: tuple[str, ...], types: tuple[s
         row = {"bench": "generate_by_keyframes", "task": chosen[k], "keyframes": k, "kept": summary.kept,
                "discarded": summary.discarded, "wall_s": round(wall, 2),
                "s_per_kept": round(wall / max(1, summary.kept), 3),
+               "s_per_episode": round(wall / max(1, summary.kept + summary.discarded), 3),  # kept or discarded
                "s_per_kept_per_keyframe": round(wall / max(1, summary.kept) / k, 4)}
         rows.append(row)
         print(json.dumps(row), flush=True)
     ks = np.array([r["keyframes"] for r in rows], dtype=float)
-    ts = np.array([r["s_per_kept"] for r in rows], dtype=float)
-    slope, intercept = np.polyfit(ks, ts, 1)
-    per_kf = ts / ks
-    print(json.dumps({"bench": "generate_by_keyframes_fit", "s_per_kept = a + b*keyframes": {
-        "a": round(float(intercept), 4), "b": round(float(slope), 4)},
-        "max_ratio_per_keyframe": round(float(per_kf[ks == ks.max()].mean() / per_kf[ks == ks.min()].mean()), 3)}))
+    fit: dict[str, object] = {"bench": "generate_by_keyframes_fit"}
+    for metric in ("s_per_kept", "s_per_episode"):
+        ts = np.array([r[metric] for r in rows], dtype=float)
+        slope, intercept = np.polyfit(ks, ts, 1)
+        per_kf = ts / ks
+        fit[f"{metric} = a + b*keyframes"] = {"a": round(float(intercept), 4), "b": round(float(slope), 4)}
+        # > 1 would mean the longest tasks cost more per keyframe than the shortest (super-linear).
+        fit[f"{metric}: per-keyframe cost, longest / shortest task"] = round(
+            float(per_kf[ks == ks.max()].mean() / per_kf[ks == ks.min()].mean()), 3)
+    print(json.dumps(fit))
 
 
 def main() -> None:
