@@ -1,26 +1,17 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task place_cylinder_then_press_button --seeds 1` (break rate >= 0.34)
 task: place_cylinder_then_press_button
 failures:
 - type: grasp
   keyframes: [1]
 - type: slip
-  keyframes: [2, 3]
+  keyframes: [2]
 - type: translation_x
-  keyframes: &id001 [1, 4, 7]
+  keyframes: [1, 7]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1, 7]
 - type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 4, 7]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
-  keyframes: [1, 4, 7]
+  keyframes: [1, 7]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
   - [6, 7]

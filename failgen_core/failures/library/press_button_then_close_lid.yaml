@@ -1,23 +1,16 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task press_button_then_close_lid --seeds 1` (break rate >= 0.34)
 task: press_button_then_close_lid
 failures:
 - type: translation_x
-  keyframes: &id001 [1, 5, 6, 7]
+  keyframes: [1]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1]
 - type: rotation_x
-  keyframes: &id002 [1, 5, 6, 7]
-- type: rotation_y
-  keyframes: *id002
+  keyframes: [1]
 - type: rotation_z
-  keyframes: *id002
-- type: no_rotation
-  keyframes: [1, 5, 6, 7]
+  keyframes: [1]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [4, 5]
-  - [5, 6]
-  - [6, 7]

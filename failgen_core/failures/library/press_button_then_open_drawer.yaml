@@ -1,22 +1,18 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task press_button_then_open_drawer --seeds 1` (break rate >= 0.34)
 task: press_button_then_open_drawer
 failures:
 - type: grasp
   keyframes: [4]
 - type: translation_x
-  keyframes: &id001 [1, 4, 5]
-- type: translation_y
-  keyframes: *id001
-- type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 4, 5]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4, 5]
+- type: translation_y
+  keyframes: [1, 4]
+- type: translation_z
+  keyframes: [1, 4]
+- type: rotation_x
+  keyframes: [1]
+- type: rotation_z
+  keyframes: [4, 5]
 - type: wrong_sequence
   pairs:
   - [0, 1]

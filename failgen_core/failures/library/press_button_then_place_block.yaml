@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task press_button_then_place_block --seeds 1` (break rate >= 0.34)
 task: press_button_then_place_block
 failures:
 - type: grasp
@@ -6,21 +6,16 @@ failures:
 - type: slip
   keyframes: [5, 6]
 - type: translation_x
-  keyframes: &id001 [1, 4, 7]
-- type: translation_y
-  keyframes: *id001
-- type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 4, 7]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4, 7]
+- type: translation_y
+  keyframes: [1, 4, 7]
+- type: translation_z
+  keyframes: [1, 4]
+- type: rotation_x
+  keyframes: [4]
+- type: rotation_y
+  keyframes: [1, 7]
 - type: wrong_sequence
   pairs:
   - [0, 1]
   - [3, 4]
-  - [6, 7]

@@ -1,28 +1,19 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task put_green_block_on_plate --seeds 1` (break rate >= 0.34)
 task: put_green_block_on_plate
 failures:
 - type: grasp
   keyframes: [1]
 - type: slip
-  keyframes: [2, 3]
+  keyframes: [2]
 - type: translation_x
-  keyframes: &id001 [1, 4]
+  keyframes: [1]
 - type: translation_y
-  keyframes: *id001
-- type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 4]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4]
+- type: translation_z
+  keyframes: [1]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
 - type: wrong_object
   original: green_block
   alternatives: [yellow_block]
