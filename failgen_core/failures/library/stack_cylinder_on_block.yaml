@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task stack_cylinder_on_block --seeds 1` (break rate >= 0.34)
 task: stack_cylinder_on_block
 failures:
 - type: grasp
@@ -6,23 +6,18 @@ failures:
 - type: slip
   keyframes: [2, 3]
 - type: translation_x
-  keyframes: &id001 [1, 4]
+  keyframes: [1, 4]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1, 4]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1, 4]
 - type: rotation_x
-  keyframes: &id002 [1, 4]
+  keyframes: [1]
 - type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
 - type: wrong_object
   original: purple_cylinder
   alternatives: [purple_block]
