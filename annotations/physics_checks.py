@@ -27,6 +27,8 @@ from typing import Any
 import numpy as np
 import pyarrow.parquet as pq
 
+from store.protocols import StoreLike
+
 RULES: dict[str, str] = {
     "physics_label_contradiction": "the label contradicts the sub-task's outcome measured from the recorded state",
     "physics_target_below_table": "a commanded keyframe target lies below the table top",
@@ -39,11 +41,12 @@ _EPISODES_SQL = """
     SELECT e.episode_id, e.task, e.shard_id, e.failure_type, e.failure_keyframe, e.params
     FROM episode e ORDER BY e.shard_id, e.episode_id
 """
-_LABELS_SQL = """
-    SELECT q.qa_id, q.episode_id, q.subtask, coalesce(c.label, q.label) AS label
-    FROM qa q LEFT JOIN current_label c ON c.qa_id = q.qa_id
-    WHERE coalesce(c.status, 'unreviewed') <> 'rejected'
-"""
+def _labels_sql() -> str:
+    """Every included QA pair's effective label (the one rule of store.effective)."""
+    from store.effective import effective_sql
+
+    e = effective_sql("q", "cl")
+    return f"SELECT q.qa_id, q.episode_id, q.subtask, {e.label} AS label FROM qa q {e.join} WHERE {e.included}"
 
 
 def _task_specs(root: Path) -> dict[str, Any]:
@@ -127,7 +130,7 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
     return out
 
 
-def physics_findings(store: Any, cur: Any, selected: Iterable[str]) -> tuple[list[Any], dict[str, str]]:
+def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tuple[list[Any], dict[str, str]]:
     """Findings of the selected physics rules over every episode of the store's dataset.
 
     Returns:
@@ -152,7 +155,7 @@ def physics_findings(store: Any, cur: Any, selected: Iterable[str]) -> tuple[lis
     tasks = _task_specs(root)
     episodes = cur.execute(_EPISODES_SQL).fetchall()
     qa_by_episode: dict[str, list[tuple[str, int, str]]] = {}
-    for qa_id, eid, subtask, label in cur.execute(_LABELS_SQL).fetchall():
+    for qa_id, eid, subtask, label in cur.execute(_labels_sql()).fetchall():
         qa_by_episode.setdefault(eid, []).append((qa_id, int(subtask), label))
     by_shard: dict[str, list[tuple[Any, ...]]] = {}
     for e in episodes:

@@ -17,6 +17,7 @@ import duckdb
 import pyarrow as pa
 
 from failgen_core.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
+from store.effective import view_sql
 from store.errors import StoreVersionError
 
 # Tables that hold rows of a record type, keyed by table name.
@@ -199,14 +200,21 @@ def _v3(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
 
 
+def _v4(cur: duckdb.DuckDBPyConnection) -> None:
+    """qa_effective: a view of every QA pair with its effective (curated) values and review status."""
+    # Built from store.effective; a change of that rule needs a new migration that recreates the
+    # view (a test compares the stored view with store.effective.view_sql()).
+    cur.execute(view_sql())
+
+
 # Record columns added after migration 1 created the record tables: (table, column), in record order.
-# A store created earlier gets them from _v4; a shard written before they existed is ingested with NULLs.
+# A store created earlier gets them from _v5; a shard written before they existed is ingested with NULLs.
 ADDED_RECORD_COLUMNS: tuple[tuple[str, str], ...] = (
     ("episode", "slip_step"), ("episode", "outcome"), ("keyframe", "expected_pos"), ("keyframe", "expected_quat"),
 )
 
 
-def _v4(cur: duckdb.DuckDBPyConnection) -> None:
+def _v5(cur: duckdb.DuckDBPyConnection) -> None:
     """Measured outcomes: episode.slip_step, episode.outcome, keyframe.expected_pos / expected_quat."""
     types = {(t, c.name): c.sql_type for t in ("episode", "keyframe") for c in record_columns(t)}
     for table, column in ADDED_RECORD_COLUMNS:
@@ -214,7 +222,7 @@ def _v4(cur: duckdb.DuckDBPyConnection) -> None:
 
 
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4, _v5]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 
