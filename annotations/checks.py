@@ -19,7 +19,6 @@ and its findings are stored in the ``finding`` table, so the UI can filter on th
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -32,7 +31,7 @@ import pyarrow as pa
 from annotations import physics_checks
 from annotations._files import PathResolver, parallel_map
 from failgen_core.errors import FailAtlasError
-from failgen_core.failures.types import check_patterns
+from failgen_core.vocabulary import TYPE_PATTERNS, UNKNOWN, answer_word, named_failure_types  # noqa: F401 (re-exported)
 from store.effective import effective_sql
 from store.protocols import StoreLike
 
@@ -48,11 +47,6 @@ RULES: dict[str, str] = {
 IMAGE_MODES = ("quick", "full", "skip")
 RULES.update(physics_checks.RULES)  # re-measured from the recorded state (annotations/physics_checks.py)
 
-# Phrases that clearly name a failure type in an answer text (lower-cased). Each registered failure
-# type owns its phrases (failgen_core/failures/types.py); a test checks that every default template
-# names its own type and no other.
-TYPE_PATTERNS: dict[str, tuple[str, ...]] = check_patterns()
-_COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_TRAILER = b"IEND\xaeB`\x82"
 
@@ -97,29 +91,6 @@ class CheckReport:
         }
 
 
-# Sub-task texts are quoted or follow these verbs in answers ("failed to pick up the cube"); they
-# can contain words of a failure phrase ("let go of the cube"), so they are masked before looking
-# for a type other than the episode's.
-_SUBTASK_CLAUSE = re.compile(
-    r'"[^"]*"|\b(?:failed to|fails to|could not|couldn\'t|managed to|tried to|was unable to|able to)\s[^,.;:!?"]*?'
-    r"(?=\s+because\b|\s+so\b|\s+and\b|\s+but\b|[,.;:!?\"]|$)"
-)
-
-
-def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
-    """The failure types an answer text clearly names (see :data:`TYPE_PATTERNS`).
-
-    Args:
-        text: An answer text.
-        mask_subtasks: Ignore quoted text and the clause after "failed to" / "could not" /
-            "managed to" (where answers quote sub-task texts).
-    """
-    lowered = text.lower()
-    if mask_subtasks:
-        lowered = _SUBTASK_CLAUSE.sub(" ", lowered)
-    return {t for t, rx in _COMPILED.items() if rx.search(lowered)}
-
-
 def type_mismatch(explanation: str, episode_type: str, subtask_texts: Sequence[str] = ()) -> str | None:
     """The message of an ``explanation_type_mismatch`` finding, or None when consistent.
 
@@ -133,18 +104,12 @@ def type_mismatch(explanation: str, episode_type: str, subtask_texts: Sequence[s
             lowered = lowered.replace(text.lower(), " ")
         explanation = lowered
     named = named_failure_types(explanation, mask_subtasks=True)
-    if not named or episode_type in named:
+    if not named or episode_type in named or episode_type == UNKNOWN:  # imported data may not know its type
         return None
     names = ", ".join(sorted(named))
     if episode_type == "none":
         return f"explanation names failure type {names} but the episode is nominal"
     return f"explanation names failure type {names} but the episode's failure type is {episode_type}"
-
-
-def answer_word(text: str) -> str:
-    """The leading yes/no word of an answer ("No, the ..." -> "no"; "Yes." -> "yes"), else ""."""
-    match = re.match(r"\s*(yes|no)\b", text, flags=re.IGNORECASE)
-    return match.group(1).lower() if match else ""
 
 
 def image_problem(path: Path, mode: str = "quick") -> tuple[str, str] | None:

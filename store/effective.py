@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from failgen_core.vocabulary import FAILURE_MODES, NOMINAL
+from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
 
 UNREVIEWED = "unreviewed"  # no review yet: the generator's values
 ACCEPTED = "accepted"  # reviewed, the generator's values are right
@@ -55,7 +55,7 @@ def effective_sql(qa: str = "q", cl: str = "cl") -> EffectiveSql:
     """
     status = f"coalesce({cl}.status, '{UNREVIEWED}')"
     failure_type = f"coalesce({cl}.failure_type, {qa}.failure_type)"
-    modes = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in {NOMINAL: NOMINAL, **FAILURE_MODES}.items())
+    modes = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}.items())
     return EffectiveSql(
         label=f"coalesce({cl}.label, {qa}.label)",
         failure_type=failure_type,
