@@ -387,11 +387,3 @@ tasks:
       - {name: yellow_button, kind: button, color: yellow, description: yellow button,
          place: {x: [0.45, 0.55], y: [-0.25, -0.12], yaw: [-0.5, 0.5]}}
     steps: [{press: {button: yellow_button}}, {open_drawer: {fixture: drawer}}]
-  - name: press_button_then_close_lid
-    family: press_and_open
-    heldout: true
-    fixtures:
-      - {name: box, kind: lidbox, color: orange, description: box, joint: 1.2, place: {x: [0.55, 0.6], y: [0.05, 0.15], yaw: [-0.15, 0.15]}}
-      - {name: blue_button, kind: button, color: blue, description: blue button,
-         place: {x: [0.45, 0.55], y: [-0.25, -0.12], yaw: [-0.5, 0.5]}}
-    steps: [{press: {button: blue_button}}, {close_lid: {fixture: box}}]
