@@ -1,0 +1,21 @@
+# written by `failatlas sweep --task lift_green_bar_among_bars --seeds 1` (break rate >= 0.34)
+task: lift_green_bar_among_bars
+failures:
+- type: grasp
+  keyframes: [1]
+- type: slip
+  keyframes: [2]
+- type: translation_x
+  keyframes: [1]
+- type: translation_z
+  keyframes: [1]
+- type: rotation_x
+  keyframes: [1]
+- type: no_rotation
+  keyframes: [1]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+- type: wrong_object
+  original: green_bar
+  alternatives: [cyan_bar, green_cylinder]

@@ -1,0 +1,19 @@
+# written by `failatlas sweep --task put_green_block_on_plate --seeds 1` (break rate >= 0.34)
+task: put_green_block_on_plate
+failures:
+- type: grasp
+  keyframes: [1]
+- type: slip
+  keyframes: [2]
+- type: translation_x
+  keyframes: [1]
+- type: translation_y
+  keyframes: [1, 4]
+- type: translation_z
+  keyframes: [1]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+- type: wrong_object
+  original: green_block
+  alternatives: [yellow_block]

@@ -1,0 +1,23 @@
+# written by `failatlas sweep --task put_yellow_cylinder_on_black_plate --seeds 1` (break rate >= 0.34)
+task: put_yellow_cylinder_on_black_plate
+failures:
+- type: grasp
+  keyframes: [1]
+- type: slip
+  keyframes: [2, 3]
+- type: translation_x
+  keyframes: [1, 4]
+- type: translation_y
+  keyframes: [1, 4]
+- type: translation_z
+  keyframes: [1, 4]
+- type: rotation_x
+  keyframes: [1, 4]
+- type: rotation_y
+  keyframes: [1, 4]
+- type: wrong_sequence
+  pairs:
+  - [0, 1]
+- type: wrong_object
+  original: yellow_cylinder
+  alternatives: [orange_cylinder]
