@@ -219,10 +219,7 @@ class BrowsePanel:
         self.gallery.image = images.gallery(grids, columns=3, cell_width=180)
 
     def _grid_path(self, row: dict[str, Any]) -> Any:
-        try:
-            return self.ctx.store.resolve_path(row["grid_path"])
-        except ValueError:
-            return None
+        return images.dataset_image(self.ctx.store, row["grid_path"], variant="thumb")
 
     def mark_selected(self, qa_id: str) -> None:
         """Show ``qa_id`` as chosen in the results list when it is on this page."""

@@ -6,9 +6,12 @@ import functools
 import threading
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
+
+from failgen_core.importers import thumbnail_path, view_path
 
 PLACEHOLDER_RGB = (235, 235, 235)
 _CACHE_LOCK = threading.Lock()
@@ -163,3 +166,17 @@ def bar_chart(
                            fill=palette[s % len(palette)])
             draw.text((label_w + int(area * frac) + 4, y - 1), f"{value:.2f}", fill=(0, 0, 0), font=font)
     return np.asarray(img)
+
+
+def dataset_image(store: Any, grid_path: str, *, variant: str) -> Path | None:
+    """The file that shows a grid: its thumbnail (``variant="thumb"``) or downscaled view (``"view"``)
+    when the dataset has one (imported grids can be JPEGs 10,000 px wide), else the grid itself.
+
+    Returns None when the path escapes the dataset root.
+    """
+    derived = thumbnail_path(grid_path) if variant == "thumb" else view_path(grid_path)
+    try:
+        path = store.resolve_path(derived)
+        return path if path.is_file() else store.resolve_path(grid_path)
+    except ValueError:
+        return None

@@ -101,10 +101,7 @@ class PairPanel:
         self._set_editor_enabled(True)
 
     def _grid_file(self, row: dict[str, Any]) -> Any:
-        try:
-            return self.ctx.store.resolve_path(row["grid_path"])
-        except ValueError:
-            return None
+        return images.dataset_image(self.ctx.store, row["grid_path"], variant="view")
 
     @staticmethod
     def _truth_md(row: dict[str, Any]) -> str:

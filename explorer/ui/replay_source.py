@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from failgen_core import replay as rp
+from failgen_core.importers import is_imported
 
 # The table of failgen_core/sim/world.py: a box of half extents (0.55, 0.75, 0.025) at (0.45, 0, -0.025).
 _TABLE = {"pos": (0.45, 0.0, -0.025), "size": (1.1, 1.5, 0.05), "rgba": (0.82, 0.78, 0.7, 1.0)}
@@ -134,6 +135,12 @@ class EpisodeCache:
         row = self.store.episode(episode_id)
         if row is None:
             return None
+        if is_imported(row):
+            fallback = fallback_episode(self.store, episode_id)
+            if fallback is None:
+                return None
+            return LoadedEpisode(fallback, False, [
+                "No 3D replay was recorded for this episode: it was imported, so only its grid and QA are shown."])
         scene_file = Path(self.store.root) / "images" / row["task"] / episode_id / rp.SCENE_FILE
         try:
             if not scene_file.exists():  # checked first: reading the shard twice costs the most

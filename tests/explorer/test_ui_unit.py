@@ -192,3 +192,25 @@ def test_gallery_and_chart_images(tmp_path) -> None:
     assert sheet.shape[1] == 2 * 106 + 6
     chart = images.bar_chart(["a", "b"], {"acc": [0.5, None]}, title="t")
     assert chart.shape[2] == 3
+
+
+def test_imported_episode_shows_grid_and_says_no_replay(tmp_path, server) -> None:
+    from failgen_core.importers import import_llava
+    from store import Store
+    from tests.failgen_core.import_factory import good_source
+
+    src = good_source(tmp_path / "src")
+    src.write()
+    root = tmp_path / "imported"
+    import_llava(src.json_path, images=src.images, out=root)
+    with Store.open(root / "store.duckdb", root=root) as st:
+        st.ingest()
+        s = _session(st, server)
+        wide = next(r for r in st.page(limit=50).rows if r["qa_id"] == "7")  # the 12,000-px-wide grid
+        s.select(wide["qa_id"])
+        assert "No 3D replay was recorded" in s.replay_note.content
+        assert s.scene.episode.num_steps == 0
+        grid = s.pair.grid.image
+        assert grid is not None and grid.shape[1] >= 720  # the downscaled view, fitted to the panel
+        thumb = images.dataset_image(st, wide["grid_path"], variant="thumb")
+        assert thumb is not None and "thumbs" in thumb.parts
