@@ -159,3 +159,26 @@ def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path)
     _shot(page_b, tmp_path, "explorer_conflict")
     ctx_b.close()
     ctx_a.close()
+
+
+def test_imported_dataset_shows_grid_without_replay(browser, tmp_path: Path) -> None:
+    from explorer.ui import ExplorerApp
+    from failgen_core.importers import import_llava
+    from store import Store
+    from tests.failgen_core.import_factory import good_source
+
+    src = good_source(tmp_path / "src")
+    src.write()
+    root = tmp_path / "imported"
+    import_llava(src.json_path, images=src.images, out=root)
+    with Store.open(root / "store.duckdb", root=root) as st:
+        st.ingest()
+        robot = os.environ.get("FAILATLAS_E2E_ROBOT", "collision")
+        with ExplorerApp(st, host="127.0.0.1", port=0, user="e2e", robot_kind=robot) as app:
+            context, page, session = _open(browser, app, 1)
+            page.get_by_role("tab", name="Replay").click()
+            page.get_by_text("No 3D replay was recorded").first.wait_for(state="visible", timeout=60_000)
+            wait_until(lambda: any((b := img.bounding_box()) and b["width"] >= 700 for img in page.locator("img").all()),
+                       what="the imported grid in the pair panel")
+            _shot(page, tmp_path, "explorer_imported")
+            context.close()
