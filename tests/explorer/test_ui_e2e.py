@@ -88,6 +88,8 @@ def _shot(page, tmp_path: Path, name: str) -> Path:
             close.nth(i).click(timeout=5_000)
         except playwright_api.Error:
             pass
+    if close.count():
+        page.wait_for_timeout(1_500)  # the notice fades out
     page.screenshot(path=str(path), timeout=180_000)
     out = os.environ.get("FAILATLAS_SCREENSHOT_DIR")
     if out:  # the README's screenshots: 1440 px wide, 256 colours
@@ -180,5 +182,5 @@ def test_imported_dataset_shows_grid_without_replay(browser, tmp_path: Path) -> 
             page.get_by_text("No 3D replay was recorded").first.wait_for(state="visible", timeout=60_000)
             wait_until(lambda: any((b := img.bounding_box()) and b["width"] >= 700 for img in page.locator("img").all()),
                        what="the imported grid in the pair panel")
-            _shot(page, tmp_path, "explorer_imported")
+            _shot(page, tmp_path, "e2e_imported")
             context.close()
