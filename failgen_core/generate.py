@@ -543,6 +543,20 @@ class RunSummary:
     failed_shards: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)  # inputs worth a word (tasks without a failure config)
 
+    def add(self, shard_id: str, result: ShardSummary | None, error: Any) -> None:
+        """Count one shard's outcome as an executor reported it (``error`` set when it raised)."""
+        if error is not None or result is None:
+            self.shards_failed += 1
+            self.failed_shards.append(f"{shard_id}: {error.exception if error else 'no result'}")
+        elif result.skipped:
+            self.shards_skipped += 1
+        else:
+            self.shards_done += 1
+            self.kept += result.kept
+            self.discarded += result.discarded
+            self.errored += result.errored
+            self.kept_by_type.update(result.kept_by_type)
+
     def line(self) -> str:
         """The one-line summary printed at the end."""
         rate = self.kept / self.seconds if self.seconds > 0 else 0.0
@@ -643,17 +657,7 @@ def run_generation(
             todo.append(job)
     executor = executor or LocalExecutor(workers=options.workers)
     for job, result, error in executor.map(generate_shard, todo):
-        if error is not None or result is None:
-            run.shards_failed += 1
-            run.failed_shards.append(f"{job.shard_id}: {error.exception if error else 'no result'}")
-        elif result.skipped:
-            run.shards_skipped += 1
-        else:
-            run.shards_done += 1
-            run.kept += result.kept
-            run.discarded += result.discarded
-            run.errored += result.errored
-            run.kept_by_type.update(result.kept_by_type)
+        run.add(job.shard_id, result, error)
         run.seconds = time.perf_counter() - t0
         if progress is not None:
             progress(result, run)

@@ -119,17 +119,7 @@ def run_generation_to_url(
             todo.append(job)
     executor = executor or LocalExecutor(workers=options.workers)
     for job, result, error in executor.map(UploadShard(url), todo):
-        if error is not None or result is None:
-            run.shards_failed += 1
-            run.failed_shards.append(f"{job.shard_id}: {error.exception if error else 'no result'}")
-        elif result.skipped:
-            run.shards_skipped += 1
-        else:
-            run.shards_done += 1
-            run.kept += result.kept
-            run.discarded += result.discarded
-            run.errored += result.errored
-            run.kept_by_type.update(result.kept_by_type)
+        run.add(job.shard_id, result, error)
         run.seconds = time.perf_counter() - t0
         if progress is not None:
             progress(result, run)
