@@ -38,17 +38,23 @@ def _read(path: str, mtime_ns: int) -> np.ndarray:
         return np.asarray(img.convert("RGB"))
 
 
-def read_rgb(path: Path | str | None) -> np.ndarray | None:
-    """The image at ``path`` as an (h, w, 3) uint8 array, or None when missing/unreadable (cached)."""
+def _cached(reader: Any, path: Path | str | None, *args: Any) -> np.ndarray | None:
+    """``reader(path, mtime_ns, *args)`` through its LRU cache (keyed on the file's mtime, so an
+    edited file is read again); None when the path is None, missing or unreadable."""
     if path is None:
         return None
     p = Path(path)
     try:
         mtime = p.stat().st_mtime_ns
         with _CACHE_LOCK:
-            return _read(str(p), mtime)
+            return reader(str(p), mtime, *args)
     except (OSError, ValueError):
         return None
+
+
+def read_rgb(path: Path | str | None) -> np.ndarray | None:
+    """The image at ``path`` as an (h, w, 3) uint8 array, or None when missing/unreadable (cached)."""
+    return _cached(_read, path)
 
 
 def thumbnail(rgb: np.ndarray, width: int) -> np.ndarray:
@@ -84,15 +90,7 @@ def _panel_grid(path: str, mtime_ns: int, width: int) -> np.ndarray:
 
 def panel_grid(path: Path | str | None, width: int) -> np.ndarray | None:
     """A grid enlarged to ``width`` and framed, as the pair panel shows it (cached); None if unreadable."""
-    if path is None:
-        return None
-    p = Path(path)
-    try:
-        mtime = p.stat().st_mtime_ns
-        with _CACHE_LOCK:
-            return _panel_grid(str(p), mtime, width)
-    except (OSError, ValueError):
-        return None
+    return _cached(_panel_grid, path, width)
 
 
 def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_width: int = 200) -> np.ndarray:
