@@ -140,6 +140,10 @@ def _log_visuals(rec: Any, rr: Any, entity: str, link: Any) -> None:
     boxes = [v for v in link.visuals if v.shape == "box"]
     cylinders = [v for v in link.visuals if v.shape == "cylinder"]
     spheres = [v for v in link.visuals if v.shape == "sphere"]
+    for j, v in enumerate(w for w in link.visuals if w.shape == "mesh" and w.vertices is not None):
+        m = np.array(v.link_from_visual)
+        rec.log(f"{entity}/mesh{j}", rr.Mesh3D(vertex_positions=v.vertices @ m[:3, :3].T + m[:3, 3],
+                                               triangle_indices=v.faces, albedo_factor=_rgba255(v.rgba)), static=True)
     if boxes:
         rec.log(f"{entity}/boxes", rr.Boxes3D(
             centers=[np.array(v.link_from_visual)[:3, 3] for v in boxes],

@@ -18,7 +18,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from failgen_core.sim import assets
+from failgen_core.sim import assets, shapes
 from failgen_core.sim.camera import CameraCalibration, Renderer
 from failgen_core.sim.motion import Controller, euler_to_quat
 from failgen_core.sim.world import FINGER_JOINTS, World, yaw_of
@@ -156,7 +156,7 @@ def build_scene(world: World, task: TaskSpec, seed: int) -> dict[str, Any]:
         raise RuntimeError(f"task {task.name}: could not place {name!r} without overlap (seed {seed})")
 
     fixture_radius = {"drawer": 0.17, "lidbox": 0.12, "button": 0.06, "tray": 0.09, "plate": 0.07, "marker": 0.0,
-                      "shelf": 0.15, "socket": 0.08}
+                      "shelf": 0.15, "socket": 0.08, "door": 0.15, "knob": 0.06}
     for spec in placement_order(task):
         if hasattr(spec, "kind"):
             _place_fixture(world, spec, choose, placed, footprints, scene, fixture_radius[spec.kind])
@@ -205,8 +205,8 @@ def _place_object(world: World, obj: Any, choose: Any, placed: dict, footprints:
         half_z, radius = obj.size[2] / 2, max(obj.size[0], obj.size[1]) * 0.6
     elif obj.shape == "cylinder":
         half_z, radius = obj.size[1] / 2, obj.size[0]
-    else:
-        half_z, radius = obj.size[0], obj.size[0]
+    else:  # sphere or a generated mesh shape
+        half_z, radius = shapes.rest_extent(obj.shape, obj.size)
     if obj.on is not None:
         bx, by, byaw = placed[obj.on]
         x, y, yaw = bx, by, byaw + _sample(rng, obj.place.yaw.low, obj.place.yaw.high)
@@ -287,6 +287,8 @@ def _fixture_local_point(kind: str, p: dict[str, float], spec: KeyframeSpec) -> 
         return np.array([0.0, 0.0, p["top_z"]])
     if kind == "marker" and point == "center":
         return np.zeros(3)
+    if kind in ("door", "knob"):
+        return assets.fixture_point(kind, p, point, spec.angle, spec.normal)
     raise ValueError(f"unknown point {point!r} of a {kind} fixture")
 
 

@@ -60,12 +60,15 @@ class ReplayError(ValueError):
 class Visual:
     """One visual primitive of a link (dimensions in metres)."""
 
-    shape: str  # "box", "cylinder" (axis along local z) or "sphere"
+    shape: str  # "box", "cylinder" (axis along local z), "sphere" or "mesh" (a generated shape)
     size: tuple[float, float, float] | None  # full extents of a box; None otherwise
     radius: float | None  # cylinder / sphere radius
     length: float | None  # cylinder length
     link_from_visual: tuple[tuple[float, ...], ...]  # 4x4 pose of the primitive's centre in its link
     rgba: tuple[float, float, float, float]  # colour, 0..1
+    # A mesh's (n, 3) vertices in the visual frame (m) and (m, 3) vertex indices; None otherwise.
+    vertices: np.ndarray | None = field(default=None, compare=False)
+    faces: np.ndarray | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -98,7 +101,7 @@ class BodyTrack:
     """
 
     name: str
-    kind: str  # box, cylinder, sphere, drawer, lidbox, button, tray, plate, marker, table
+    kind: str  # box, cylinder, sphere, mug, ring, lshape, drawer, lidbox, button, tray, plate, marker, table
     description: str  # words used in questions, e.g. "red block"
     is_fixture: bool
     rgba: tuple[float, float, float, float]  # the body's colour (fixtures: their main colour)
@@ -412,7 +415,10 @@ def _links(items: list[dict[str, Any]]) -> tuple[Link, ...]:
             shape=v["shape"], size=tuple(v["size"]) if v["shape"] == "box" else None,
             radius=v.get("radius"), length=v.get("length"),
             link_from_visual=tuple(map(tuple, origin_matrix(v["xyz"], v["rpy"]).tolist())),
-            rgba=tuple(v["rgba"])) for v in item["visuals"])
+            rgba=tuple(v["rgba"]),
+            vertices=np.asarray(v["vertices"], dtype=float).reshape(-1, 3) if v["shape"] == "mesh" else None,
+            faces=np.asarray(v["faces"], dtype=np.int64).reshape(-1, 3) if v["shape"] == "mesh" else None,
+        ) for v in item["visuals"])
         out.append(Link(item["name"], joint, visuals))
     return tuple(out)
 

@@ -2,8 +2,8 @@
 
 Written by the generator next to the episode's images as ``images/<task>/<episode_id>/scene.json``
 (DESIGN.md section 3) and read by :mod:`failgen_core.replay`. It holds every body's visual
-geometry and colour (primitives from their sampled size; fixtures parsed from the URDF they were
-loaded from, with their links and joints), the table, the robot's URDF and joint names, the
+geometry and colour (primitives from their sampled size, generated shapes as their triangle mesh,
+fixtures parsed from the URDF they were loaded from, with their links and joints), the table, the robot's URDF and joint names, the
 frame -> step map and every camera's calibration at every frame (the wrist camera moves).
 
 Recording costs well under a millisecond per episode: fixture geometry is parsed once per
@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from failgen_core.replay import ROBOT_JOINT_NAMES, ROBOT_URDF_REF, SCENE_FILE, SCENE_FORMAT
-from failgen_core.sim import assets
+from failgen_core.sim import assets, shapes
 
 
 class CalibrationLog:
@@ -115,6 +115,9 @@ def _primitive_links(kind: str, size: list[float], rgba: list[float]) -> list[di
         visual.update(shape="cylinder", radius=size[0], length=size[1])
     elif kind == "sphere":
         visual.update(shape="sphere", radius=size[0])
+    elif kind in shapes.MESH_SHAPES:
+        vertices, faces = shapes.record_mesh(kind, size)
+        visual.update(shape="mesh", vertices=vertices, faces=faces)
     else:
         raise ValueError(f"unknown primitive kind {kind!r}")
     return [{"name": "base", "joint": None, "visuals": [visual]}]

@@ -51,6 +51,8 @@ def _primitive_mesh(visual: rp.Visual) -> Any:
         mesh = trimesh.creation.box(extents=visual.size)
     elif visual.shape == "cylinder":
         mesh = trimesh.creation.cylinder(radius=visual.radius or 0.01, height=visual.length or 0.01, sections=24)
+    elif visual.shape == "mesh" and visual.vertices is not None and visual.faces is not None:
+        mesh = trimesh.Trimesh(vertices=visual.vertices, faces=visual.faces, process=False)
     else:
         mesh = trimesh.creation.icosphere(subdivisions=2, radius=visual.radius or 0.01)
     mesh.apply_transform(np.array(visual.link_from_visual, dtype=float))

@@ -179,7 +179,7 @@ def failure_config_for(task: TaskSpec, directory: Path | None = None) -> Failure
 
 def _held_keyframes(task: TaskSpec) -> list[int]:
     """Keyframes whose motion runs while the gripper holds what it closed on."""
-    graspable = {o.name for o in task.objects} | {f.name for f in task.fixtures if f.kind in ("drawer", "lidbox")}
+    graspable = {o.name for o in task.objects} | {f.name for f in task.fixtures if f.kind in ("drawer", "lidbox", "door", "knob")}
     held, holding = [], False
     for k, kf in enumerate(task.keyframes):
         if holding:

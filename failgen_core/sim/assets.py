@@ -1,17 +1,20 @@
 """Scene assets: primitive objects and articulated fixtures generated as URDF at run time.
 
-Fixtures (drawer cabinet, lidded box, push button, tray, plate) are written as URDF text into a
-per-process cache folder keyed by the hash of their parameters, then loaded by pybullet. All
+Fixtures (drawer cabinet, lidded box, push button, tray, plate, shelf, socket, hinged cupboard
+door, dial knob) are written as URDF text into a per-process cache folder keyed by the hash of their parameters, then loaded by pybullet. All
 lengths are metres, masses kilograms, angles radians.
 """
 
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 COLORS: dict[str, tuple[float, float, float, float]] = {
     "red": (0.85, 0.12, 0.12, 1.0),
@@ -312,6 +315,87 @@ def socket_urdf(color: tuple[float, ...], *, outer_m: float = 0.10, hole_m: floa
     return text, {"floor_z": f, "top_z": f + d, "hole_half": hole / 2}
 
 
+def door_urdf(color: tuple[float, ...], *, depth_m: float = 0.14, width_m: float = 0.2,
+              height_m: float = 0.14) -> tuple[str, dict[str, float]]:
+    """URDF of an open-topped crate whose front (-x) door hinges on its +y edge.
+
+    The crate has no top board, so a hand pushing the door shut near the crate's front does not hit
+    it.
+
+    The door link's frame sits on the hinge line; +q swings the door's free (-y) edge out towards
+    the robot (-x). A vertical handle bar stands off the door's front near its free edge.
+
+    Returns:
+        The URDF text and local points (base frame at q = 0): ``hinge_x``, ``hinge_y``,
+        ``handle_r`` (hinge to handle, along the door), ``handle_gap`` (front face to the bar),
+        ``handle_z``, ``width``, ``height``, ``thick`` (door thickness), ``floor_z``.
+    """
+    d, w, h, t = depth_m, width_m, height_m, 0.01
+    body = "".join([
+        _box((d, w, t), (0, 0, t / 2), color),  # bottom
+        _box((d, t, h), (0, w / 2 - t / 2, h / 2), color),  # +y side
+        _box((d, t, h), (0, -w / 2 + t / 2, h / 2), color),  # -y side
+        _box((t, w, h), (d / 2 - t / 2, 0, h / 2), color),  # back
+    ])
+    thick, gap = 0.012, 0.04
+    door_w, door_h = w - 0.004, h - 0.004
+    hinge_x, hinge_y = -d / 2 - thick / 2 - 0.002, w / 2
+    handle_r = door_w - 0.035
+    handle_z = h * 0.55
+    panel = _box((thick, door_w, door_h), (0, -door_w / 2, h / 2), rgba("white"))
+    handle = "".join([
+        _box((0.016, 0.016, 0.07), (-thick / 2 - gap, -handle_r, handle_z), rgba("grey")),
+        _box((gap, 0.012, 0.012), (-thick / 2 - gap / 2, -handle_r, handle_z + 0.025), rgba("grey")),
+        _box((gap, 0.012, 0.012), (-thick / 2 - gap / 2, -handle_r, handle_z - 0.025), rgba("grey")),
+    ])
+    text = f"""<?xml version="1.0"?>
+<robot name="door">
+  {_link("crate", body, 5.0, 0.2)}
+  {_link("door", panel + handle, 0.3, 0.12, com=(0.0, -door_w / 2, h / 2))}
+  <joint name="hinge" type="revolute">
+    <parent link="crate"/><child link="door"/>
+    <origin xyz="{_f(hinge_x)} {_f(hinge_y)} 0" rpy="0 0 0"/><axis xyz="0 0 -1"/>
+    <limit lower="0" upper="1.7" effort="50" velocity="2.0"/>
+    <dynamics damping="0.05" friction="0.0"/>
+  </joint>
+</robot>"""
+    return text, {"hinge_x": hinge_x, "hinge_y": hinge_y, "handle_r": handle_r, "handle_gap": thick / 2 + gap,
+                  "handle_z": handle_z, "width": door_w, "height": door_h, "thick": thick, "floor_z": t}
+
+
+def knob_urdf(color: tuple[float, ...], *, base_m: float = 0.09, base_h_m: float = 0.03) -> tuple[str, dict[str, float]]:
+    """URDF of a dial: a base block and a round knob with a grip bar on a vertical revolute joint.
+
+    +q turns the knob counter-clockwise seen from above; the grip bar lies along the knob's local x
+    at q = 0 (the fingers close on its width), and a pointer marks the knob's front.
+
+    Returns:
+        The URDF text and local points: ``top_z`` (grip bar top), ``grip_z`` (where the fingers close).
+    """
+    cap_h, bar_h = 0.012, 0.03
+    base = "".join([
+        _box((base_m, base_m, base_h_m), (0, 0, base_h_m / 2), rgba("grey")),
+        _box((0.006, 0.03, 0.002), (-base_m / 2 + 0.012, 0, base_h_m + 0.001), rgba("white")),  # zero mark
+    ])
+    knob = "".join([
+        _cyl(0.032, cap_h, (0, 0, cap_h / 2), color),
+        _box((0.06, 0.014, bar_h), (0, 0, cap_h + bar_h / 2), color),
+        _box((0.012, 0.016, 0.004), (-0.024, 0, cap_h + bar_h + 0.002), rgba("white")),  # pointer
+    ])
+    text = f"""<?xml version="1.0"?>
+<robot name="knob">
+  {_link("base", base, 2.0, 0.09)}
+  {_link("knob", knob, 0.05, 0.04)}
+  <joint name="turn" type="revolute">
+    <parent link="base"/><child link="knob"/>
+    <origin xyz="0 0 {_f(base_h_m)}" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.0" upper="3.0" effort="20" velocity="3.0"/>
+    <dynamics damping="0.01" friction="0.0"/>
+  </joint>
+</robot>"""
+    return text, {"top_z": base_h_m + cap_h + bar_h, "grip_z": base_h_m + cap_h + bar_h * 0.55}
+
+
 # Fixture kind -> URDF builder (colour -> URDF text, named local points). World.add_fixture loads these;
 # failgen_core.scene_record rebuilds the same text to record each fixture's visual geometry.
 FIXTURE_BUILDERS = {
@@ -323,4 +407,34 @@ FIXTURE_BUILDERS = {
     "marker": marker_urdf,
     "shelf": shelf_urdf,
     "socket": socket_urdf,
+    "door": door_urdf,
+    "knob": knob_urdf,
 }
+
+
+def fixture_point(kind: str, p: dict[str, float], point: str, angle: float = 0.0, normal: float = 0.0) -> np.ndarray:
+    """A named point of a door or knob in the fixture's base frame, for a keyframe's ``angle`` / ``normal``.
+
+    Door: ``door_handle`` (the bar's middle with the door at ``angle``), ``door_arc`` (the middle of the
+    door's front face, ``normal`` metres out of it), ``center``. Knob: ``grip`` (where the fingers
+    close on the grip bar), ``top``, ``center``.
+
+    Raises:
+        ValueError: a point the kind does not have.
+    """
+    if kind == "door" and point in ("door_handle", "door_arc"):
+        if point == "door_handle":
+            x, y, z = -p["handle_gap"], -p["handle_r"], p["handle_z"]
+        else:
+            x, y, z = -(p["thick"] / 2 + normal), -p["width"] / 2, p["height"] / 2
+        c, s = math.cos(angle), math.sin(angle)  # the door turns by -angle about z (axis 0 0 -1)
+        return np.array([p["hinge_x"] + x * c + y * s, p["hinge_y"] - x * s + y * c, z])
+    if kind == "door" and point == "center":
+        return np.array([0.0, 0.0, p["floor_z"]])
+    if kind == "knob" and point == "grip":
+        return np.array([0.0, 0.0, p["grip_z"]])
+    if kind == "knob" and point == "top":
+        return np.array([0.0, 0.0, p["top_z"]])
+    if kind == "knob" and point == "center":
+        return np.array([0.0, 0.0, p["top_z"] / 2])
+    raise ValueError(f"unknown point {point!r} of a {kind} fixture")

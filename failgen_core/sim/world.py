@@ -21,7 +21,7 @@ import pybullet as pb
 import pybullet_data
 from pybullet_utils import bullet_client
 
-from failgen_core.sim import assets
+from failgen_core.sim import assets, shapes
 
 TIME_STEP_S = 1.0 / 240.0
 ARM_JOINTS = (0, 1, 2, 3, 4, 5, 6)
@@ -156,7 +156,7 @@ class World:
         friction: float,
         description: str,
     ) -> Body:
-        """Add a free box / cylinder / sphere resting at ``position`` (its centre)."""
+        """Add a free box / cylinder / sphere or generated mesh shape resting at ``position`` (its centre)."""
         c = self.client
         if shape == "box":
             half = (size[0] / 2, size[1] / 2, size[2] / 2)
@@ -175,6 +175,8 @@ class World:
             col = c.createCollisionShape(pb.GEOM_SPHERE, radius=radius)
             vis = c.createVisualShape(pb.GEOM_SPHERE, radius=radius, rgbaColor=color)
             symmetry = 2 * math.pi
+        elif shape in shapes.MESH_SHAPES:
+            col, vis, half, symmetry = self._mesh_shape(shape, size, color)
         else:
             raise ValueError(f"unknown primitive shape {shape!r}")
         uid = c.createMultiBody(
@@ -216,13 +218,39 @@ class World:
             if kind == "button":
                 c.setJointMotorControl2(uid, 0, pb.POSITION_CONTROL, targetPosition=0.0, force=6.0, positionGain=0.2)
             else:
-                hold = 0.1 if kind == "lidbox" else 1.0
+                hold = {"lidbox": 0.1, "door": 0.15, "knob": 0.03}.get(kind, 1.0)
                 c.setJointMotorControl2(uid, 0, pb.VELOCITY_CONTROL, targetVelocity=0.0, force=hold)
             # A low-friction lid lets the knob turn between the fingers while the hand pulls it.
             c.changeDynamics(uid, 0, lateralFriction=0.05 if kind == "lidbox" else 1.0)
         c.changeDynamics(uid, -1, lateralFriction=0.8)
         self.bodies[name] = body
         return body
+
+    def _mesh_shape(self, shape: str, size: tuple[float, ...], color: tuple[float, float, float, float]
+                    ) -> tuple[int, int, tuple[float, float, float], float]:
+        """Collision compound and visual mesh of a generated shape (see :mod:`failgen_core.sim.shapes`)."""
+        c = self.client
+        mesh = shapes.mesh_shape(shape, tuple(size))
+        types, halves, radii, lengths, frames, turns = [], [], [], [], [], []
+        for part in mesh.parts:
+            if isinstance(part, shapes.CollisionBox):
+                types.append(pb.GEOM_BOX)
+                halves.append(part.half)
+                radii.append(0.0)
+                lengths.append(0.0)
+                turns.append(c.getQuaternionFromEuler((0, 0, part.yaw)))
+            else:
+                types.append(pb.GEOM_CYLINDER)
+                halves.append((0.0, 0.0, 0.0))
+                radii.append(part.radius)
+                lengths.append(part.length)
+                turns.append((0.0, 0.0, 0.0, 1.0))
+            frames.append(part.pos)
+        col = c.createCollisionShapeArray(types, radii=radii, halfExtents=halves, lengths=lengths,
+                                          collisionFramePositions=frames, collisionFrameOrientations=turns)
+        vis = c.createVisualShape(pb.GEOM_MESH, rgbaColor=color, vertices=mesh.vertices.tolist(),
+                                  indices=mesh.faces.reshape(-1).tolist(), normals=mesh.normals.tolist())
+        return col, vis, mesh.half_extents, mesh.yaw_symmetry_rad
 
     # ----------------------------------------------------------------- state access
     def body_pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:

@@ -45,6 +45,8 @@ FIXTURE_PLACES: dict[str, dict[str, Any]] = {
     "marker": {"x": [0.5, 0.6], "y": [-0.2, 0.2]},
     "shelf": {"x": [0.58, 0.64], "y": [-0.15, 0.15], "yaw": [-0.2, 0.2]},
     "socket": {"x": [0.5, 0.62], "y": [-0.18, 0.18], "yaw": [-0.3, 0.3]},
+    "door": {"x": [0.62, 0.68], "y": [-0.1, 0.06], "yaw": [-0.15, 0.15]},
+    "knob": {"x": [0.45, 0.62], "y": [-0.18, 0.18], "yaw": [-0.4, 0.4]},
 }
 OBJECT_PLACE = {"x": [0.42, 0.62], "y": [-0.22, 0.22]}
 TASK_KEYS = ("name", "family", "heldout", "description", "objects", "fixtures", "steps", "success",
@@ -81,6 +83,8 @@ def _default_object_place(obj: dict[str, Any]) -> dict[str, Any]:
         place["yaw"] = [1.3, 1.85]  # a bar lies across the approach so the fingers close on its width
     elif obj.get("shape") == "box":
         place["yaw"] = [-0.5, 0.5]
+    elif obj.get("shape") in ("mug", "lshape"):  # the handle / short arm points anywhere ahead of the robot
+        place["yaw"] = [-0.8, 0.8]
     return place
 
 

@@ -57,8 +57,8 @@ FREE_SHAPES = ("box", "cylinder", "sphere")
 BODY_KINDS: dict[tuple[str, str], tuple[str, ...]] = {
     ("on_top", "support"): (*FREE_SHAPES, "plate", "shelf"),
     ("inside", "container"): ("tray", "lidbox", "drawer", "socket"),
-    ("joint_above", "fixture"): ("drawer", "lidbox", "button"),
-    ("joint_below", "fixture"): ("drawer", "lidbox", "button"),
+    ("joint_above", "fixture"): ("drawer", "lidbox", "button", "door", "knob"),
+    ("joint_below", "fixture"): ("drawer", "lidbox", "button", "door", "knob"),
     ("pressed", "button"): ("button",),
     ("pressed_in_order", "buttons"): ("button",),
 }

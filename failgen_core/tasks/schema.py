@@ -31,6 +31,8 @@ FIXTURE_POINTS: dict[str, tuple[str, ...]] = {
     "marker": ("center",),
     "shelf": ("top", "center"),
     "socket": ("interior", "top", "center"),
+    "door": ("door_handle", "door_arc", "center"),
+    "knob": ("grip", "top", "center"),
 }
 # Colour names understood by failgen_core.sim.assets.rgba (kept here so loading needs no pybullet).
 COLOR_NAMES = ("red", "green", "blue", "yellow", "orange", "purple", "pink", "cyan", "white", "grey", "brown",
@@ -90,11 +92,13 @@ class Placement(_Strict):
 
 
 class ObjectSpec(_Strict):
-    """A free primitive object."""
+    """A free object: a primitive (box, cylinder, sphere) or a mesh generated at run time (mug, ring, L)."""
 
     name: str
-    shape: Literal["box", "cylinder", "sphere"]
-    size: list[float]  # box: x y z; cylinder: radius height; sphere: radius (m)
+    shape: Literal["box", "cylinder", "sphere", "mug", "ring", "lshape"]
+    # box: x y z; cylinder: radius height; sphere: radius; generated meshes (failgen_core.sim.shapes):
+    # mug: radius height; ring: ring radius, tube radius; lshape: long arm, short arm, width, height (m)
+    size: list[float]
     color: str | list[float]
     description: str  # words used in questions and answers ("red block")
     mass: float = 0.1
@@ -110,7 +114,7 @@ class ObjectSpec(_Strict):
 
     @model_validator(mode="after")
     def _size(self) -> ObjectSpec:
-        need = {"box": 3, "cylinder": 2, "sphere": 1}[self.shape]
+        need = {"box": 3, "cylinder": 2, "sphere": 1, "mug": 2, "ring": 2, "lshape": 4}[self.shape]
         if len(self.size) != need:
             raise ValueError(f"a {self.shape} needs {need} size values, got {len(self.size)}")
         if any(s <= 0 for s in self.size):
@@ -122,11 +126,11 @@ class FixtureSpec(_Strict):
     """A fixed-base fixture generated as URDF (articulated or static)."""
 
     name: str
-    kind: Literal["drawer", "lidbox", "button", "tray", "plate", "marker", "shelf", "socket"]
+    kind: Literal["drawer", "lidbox", "button", "tray", "plate", "marker", "shelf", "socket", "door", "knob"]
     color: str | list[float] = "grey"
     description: str
     place: Placement = Field(default_factory=Placement)
-    joint: float = 0.0  # initial joint position (drawer travel m, lid angle rad)
+    joint: float = 0.0  # initial joint position (drawer travel m; lid, door, knob angle rad)
 
     @field_validator("color")
     @classmethod
@@ -139,7 +143,7 @@ class KeyframeSpec(_Strict):
 
     anchor: str = "world"  # body name, "world" or "gripper" (the pose at keyframe start)
     point: str = "center"  # a named point of the anchor (fixtures: handle, interior, top, lid_arc, ...)
-    angle: float = 0.0  # lid angle of the lid_arc / knob points (rad)
+    angle: float = 0.0  # lid / door angle of the lid_arc, knob, door_handle and door_arc points (rad)
     normal: float = 0.0  # lid_arc: distance out of the lid's top face along its normal (m)
     offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])  # anchor yaw frame (m)
     rpy: list[float] = Field(default_factory=lambda: [PI, 0.0, 0.0])  # relative to the anchor yaw

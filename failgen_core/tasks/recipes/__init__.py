@@ -14,9 +14,12 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from failgen_core.sim import shapes
+
 PI = 3.14159265
 HALF_PI = 1.5707963
-FREE_SHAPES = ("box", "cylinder", "sphere")
+FREE_SHAPES = ("box", "cylinder", "sphere", "mug", "ring", "lshape")
+SUPPORT_SHAPES = ("box", "cylinder", "sphere")  # free bodies whose top face holds another (see predicates)
 
 
 @dataclass(frozen=True)
@@ -31,19 +34,22 @@ class BodyInfo:
 
     @property
     def is_free(self) -> bool:
-        """A free object (box, cylinder, sphere)."""
+        """A free object (a primitive or a generated mesh shape)."""
         return self.kind in FREE_SHAPES
 
     @property
     def half_height(self) -> float:
         """Half the object's height as it rests (m)."""
-        if self.kind == "box":
-            return self.size[2] / 2
-        if self.kind == "cylinder":
-            return self.size[1] / 2
-        if self.kind == "sphere":
-            return self.size[0]
+        if self.kind in FREE_SHAPES:
+            return shapes.rest_extent(self.kind, self.size)[0]
         return 0.0
+
+    @property
+    def grasp_xy(self) -> tuple[float, float]:
+        """Where the hand closes on the object, in its yaw frame: a ring is pinched at its rim (+y)."""
+        if self.kind == "ring":
+            return 0, _r(self.size[0])
+        return 0, 0  # ints: composed files keep writing [0, 0, z]
 
     @property
     def grasp_z(self) -> float:
@@ -112,10 +118,12 @@ def pick(p: PickParams, bodies: dict[str, BodyInfo]) -> StepPlan:
     """Move above the object (gripper open), grasp it, lift it: 3 keyframes."""
     o = _need(bodies, "object", p.object, FREE_SHAPES)
     d = o.description
+    gx, gy = o.grasp_xy
     kfs = [
-        _kf(o.name, [f"move above the {d}", f"hover over the {d}"], offset=[0, 0, 0.1], orient="world", gripper="open"),
-        _kf(o.name, [f"grasp the {d}", f"pick up the {d}"], offset=[0, 0, _r(o.grasp_z)], gripper="close"),
-        _kf(o.name, [f"lift the {d}", f"raise the {d}"], offset=[0, 0, _r(p.lift_m + o.grasp_z)]),
+        _kf(o.name, [f"move above the {d}", f"hover over the {d}"], offset=[gx, gy, 0.1], orient="world",
+            gripper="open"),
+        _kf(o.name, [f"grasp the {d}", f"pick up the {d}"], offset=[gx, gy, _r(o.grasp_z)], gripper="close"),
+        _kf(o.name, [f"lift the {d}", f"raise the {d}"], offset=[gx, gy, _r(p.lift_m + o.grasp_z)]),
     ]
     return StepPlan(kfs, [(o.name, {"lifted": {"object": o.name, "height_m": _r(p.lift_m - 0.04)}})],
                     [f"the {d} is lifted at least {p.lift_m - 0.04:.2f} m"], o.name,
@@ -133,19 +141,20 @@ class PlaceParams(_Params):
 def place_on(p: PlaceParams, bodies: dict[str, BodyInfo]) -> StepPlan:
     """Carry the held object above the target, set it down on the target's top, retreat: 3 keyframes."""
     o = _need(bodies, "object", p.object, FREE_SHAPES)
-    t = _need(bodies, "target", p.target, (*FREE_SHAPES, "plate", "shelf"))
+    t = _need(bodies, "target", p.target, (*SUPPORT_SHAPES, "plate", "shelf"))
     d, td = o.description, t.description
     low = o.half_height + 0.006 + o.grasp_z
+    gx, gy = o.grasp_xy
     kfs = [
         _kf(t.name, [f"carry the {d} above the {td}", f"move the {d} over the {td}"], point="top",
-            offset=[0, 0, _r(p.carry_m + low)]),
+            offset=[gx, gy, _r(p.carry_m + low)]),
         _kf(t.name, [f"place the {d} on the {td} and release it", f"set the {d} down on the {td}"], point="top",
-            offset=[0, 0, _r(low)], gripper="open"),
+            offset=[gx, gy, _r(low)], gripper="open"),
         _kf("gripper", ["move the gripper up", f"retreat from the {td}"], offset=[0, 0, 0.1]),
     ]
     success = [(o.name, {"on_top": {"object": o.name, "support": t.name}})]
     words = [f"the {d} rests on the {td}, released"]
-    if o.kind == "cylinder":
+    if o.kind in ("cylinder", "mug"):
         success.append((o.name + ":upright", {"upright": {"object": o.name}}))
         words.append(f"the {d} stands upright")
     return StepPlan(kfs, success, words, o.name, roles={"carry": [0], "place": [1]}, order_matters=True)
@@ -157,11 +166,14 @@ def place_in(p: PlaceParams, bodies: dict[str, BodyInfo]) -> StepPlan:
     t = _need(bodies, "target", p.target, ("tray", "lidbox", "drawer", "socket"))
     d, td = o.description, t.description
     gz = o.grasp_z
+    gx, gy = o.grasp_xy
     if t.kind == "tray":
         above = _kf(t.name, [f"carry the {d} above the {td}", f"move the {d} over the {td}"], point="interior",
-                    offset=[0, 0, _r(p.carry_m + gz)])
+                    offset=[gx, gy, _r(p.carry_m + gz)])
         down = _kf(t.name, [f"lower the {d} into the {td} and release it", f"drop the {d} in the {td}"],
-                   point="interior", offset=[0, 0, _r(0.035 + gz)], gripper="open")
+                   point="interior",
+                   offset=[gx, gy, _r((0.035 if o.kind in SUPPORT_SHAPES else o.half_height + 0.012) + gz)],
+                   gripper="open")
         up = 0.1
     elif t.kind == "lidbox":
         above = _kf(t.name, [f"carry the {d} above the {td}", f"move the {d} over the open {td}"], point="interior",
@@ -377,6 +389,99 @@ def close_lid(p: CloseLidParams, bodies: dict[str, BodyInfo]) -> StepPlan:
                     joints={f.name: a})
 
 
+# ----------------------------------------------------------------------------- door
+class DoorParams(_Params):
+    """open a hinged door by its handle (to ``angle``), or push an open one shut."""
+
+    fixture: str
+    angle: float = Field(default=1.05, ge=0.6, le=1.4)  # open: how far to swing it; close: its starting angle
+
+
+def open_door(p: DoorParams, bodies: dict[str, BodyInfo]) -> StepPlan:
+    """Grasp the door's handle from above, swing the door open along the handle's arc, release, retreat: 6 keyframes."""
+    f = _need(bodies, "fixture", p.fixture, ("door",))
+    d = f.description
+    a = p.angle
+    why = ("the hand pulls the handle along chords of its arc while the door's hinge holds it on the arc; "
+           "the hand ends up to 3 cm off the chord's end (measured)")
+    kfs = [
+        _kf(f.name, [f"move the gripper above the {d}'s handle", "bring the open gripper over the door handle"],
+            point="door_handle", offset=[0, 0, 0.1], gripper="open"),
+        _kf(f.name, [f"grasp the {d}'s handle", "lower the gripper and close it on the handle"], point="door_handle",
+            offset=[0, 0, 0.01], gripper="close"),
+        _kf(f.name, [f"start pulling the {d} open", "swing the door towards the robot"], point="door_handle",
+            angle=_r(a / 3), offset=[0, 0, 0.01], reach_tolerance_m=0.03, reach_why=why),
+        _kf(f.name, [f"keep swinging the {d} open", "pull the door further open"], point="door_handle",
+            angle=_r(2 * a / 3), offset=[0, 0, 0.01], reach_tolerance_m=0.03, reach_why=why),
+        _kf(f.name, [f"swing the {d} fully open and let go", "open the door and release the handle"],
+            point="door_handle", angle=_r(a), offset=[0, 0, 0.01], gripper="open", reach_tolerance_m=0.03, reach_why=why),
+        _kf("gripper", [f"move the gripper up and away from the {d}", "retreat upwards"], offset=[0, 0, 0.1]),
+    ]
+    target = _r(a - 0.3)
+    return StepPlan(kfs, [(f.name, {"joint_above": {"fixture": f.name, "value": target}})],
+                    [f"the {d} is open beyond {target:g} rad"], f.name, roles={"grasp": [1], "contact": [2, 3, 4]},
+                    joints={f.name: 0.0})
+
+
+def close_door(p: DoorParams, bodies: dict[str, BodyInfo]) -> StepPlan:
+    """Put the closed gripper in front of the open door, push its face round to shut, retreat: 6 keyframes."""
+    f = _need(bodies, "fixture", p.fixture, ("door",))
+    d = f.description
+    a = f.joint if f.joint > 0 else p.angle  # as left by an open_door step (or the recipe's own start)
+    z = -0.035  # below the door's mid-height: the hand clears the crate's walls
+    kfs = [
+        _kf(f.name, [f"close the gripper and move it in front of the open {d}", "go over the front of the open door"],
+            point="door_arc", angle=_r(a), normal=0.07, offset=[0, 0, 0.1], gripper="close"),
+        _kf(f.name, [f"lower the gripper in front of the {d}", "descend next to the door's face"], point="door_arc",
+            angle=_r(a), normal=0.07, offset=[0, 0, z]),
+        _kf(f.name, [f"touch the front of the {d}", "bring the gripper against the door"], point="door_arc",
+            angle=_r(a), normal=0.012, offset=[0, 0, z]),
+        _kf(f.name, [f"push the {d} part of the way shut", "start closing the door"], point="door_arc",
+            angle=_r(a / 2), normal=0.008, offset=[0, 0, z]),
+        _kf(f.name, [f"push the {d} shut", f"close the {d}"], point="door_arc", angle=0.0, normal=0.008,
+            offset=[0, 0, z]),
+        _kf("gripper", ["move the gripper up", f"retreat from the {d}"], offset=[-0.03, 0, 0.1]),
+    ]
+    return StepPlan(kfs, [(f.name, {"joint_below": {"fixture": f.name, "value": 0.15}})],
+                    [f"the {d} is shut (below 0.15 rad)"], f.name, roles={"contact": [2, 3, 4]},
+                    joints={f.name: _r(a)})
+
+
+# ----------------------------------------------------------------------------- knob
+class KnobParams(_Params):
+    """turn a knob (dial) by ``turn_rad`` (counter-clockwise seen from above when positive)."""
+
+    fixture: str
+    turn_rad: float = Field(default=1.2, ge=-2.0, le=2.0)
+
+
+def turn_knob(p: KnobParams, bodies: dict[str, BodyInfo]) -> StepPlan:
+    """Grasp the knob's grip bar from above, turn the hand in two moves, release, retreat: 5 keyframes."""
+    f = _need(bodies, "fixture", p.fixture, ("knob",))
+    if abs(p.turn_rad) < 0.5:
+        raise RecipeError("turn_rad", "expected a turn of at least 0.5 rad either way")
+    d = f.description
+    q0, q1 = f.joint, f.joint + p.turn_rad
+    way = "counter-clockwise" if p.turn_rad > 0 else "clockwise"
+    kfs = [
+        _kf(f.name, [f"move the gripper above the {d}", f"hover over the {d}"], point="top", offset=[0, 0, 0.08],
+            rpy=[PI, 0, _r(q0)], gripper="open"),
+        _kf(f.name, [f"grasp the {d}", f"close the gripper on the {d}'s grip"], point="grip", rpy=[PI, 0, _r(q0)],
+            gripper="close"),
+        _kf(f.name, [f"start turning the {d} {way}", f"turn the {d} part of the way"], point="grip",
+            rpy=[PI, 0, _r((q0 + q1) / 2)]),
+        _kf(f.name, [f"turn the {d} {way} to the mark and let go", f"finish turning the {d} and release it"],
+            point="grip", rpy=[PI, 0, _r(q1)], gripper="open"),
+        _kf(f.name, ["move the gripper up", f"retreat from the {d}"], point="top", offset=[0, 0, 0.08],
+            rpy=[PI, 0, _r(q1)]),
+    ]
+    past = _r(q0 + p.turn_rad * 0.7)
+    pred = {"joint_above" if p.turn_rad > 0 else "joint_below": {"fixture": f.name, "value": past}}
+    words = f"the {d} is turned {way} past {past:g} rad"
+    return StepPlan(kfs, [(f.name, pred)], [words], f.name, roles={"grasp": [1], "contact": [2, 3]},
+                    joints={f.name: f.joint})
+
+
 RECIPES: dict[str, tuple[type[_Params], Any]] = {
     "pick": (PickParams, pick),
     "place_on": (PlaceParams, place_on),
@@ -388,6 +493,9 @@ RECIPES: dict[str, tuple[type[_Params], Any]] = {
     "close_drawer": (FixtureParams, close_drawer),
     "open_lid": (FixtureParams, open_lid),
     "close_lid": (CloseLidParams, close_lid),
+    "open_door": (DoorParams, open_door),
+    "close_door": (DoorParams, close_door),
+    "turn_knob": (KnobParams, turn_knob),
 }
 # Macro recipes expand into primitive steps (the composer expands them first).
 MACROS = ("pick_place_on", "pick_place_in", "pick_place_beside", "insert_peg", "stack")

@@ -387,3 +387,49 @@ tasks:
       - {name: yellow_button, kind: button, color: yellow, description: yellow button,
          place: {x: [0.45, 0.55], y: [-0.25, -0.12], yaw: [-0.5, 0.5]}}
     steps: [{press: {button: yellow_button}}, {open_drawer: {fixture: drawer}}]
+  # ---------------------------------------------------------------- mug, ring, L: meshes generated at run time
+  - name: lift_red_mug
+    family: mug
+    objects:
+      - {name: red_mug, shape: mug, size: [0.03, 0.08], color: red, description: red mug}
+      - {name: blue_mug, shape: mug, size: [0.03, 0.08], color: blue, description: blue mug, distractor: true}
+      - {name: red_cylinder, shape: cylinder, size: [0.03, 0.08], color: red, description: red cylinder, distractor: true}
+    steps: [{pick: {object: red_mug, lift_m: 0.14}}]
+  - name: put_blue_mug_on_plate
+    family: mug
+    objects:
+      - {name: blue_mug, shape: mug, size: [0.028, 0.075], color: blue, description: blue mug}
+      - {name: white_mug, shape: mug, size: [0.028, 0.075], color: white, description: white mug, distractor: true}
+    fixtures: [{name: plate, kind: plate, color: yellow, description: yellow plate}]
+    steps: [{pick_place_on: {object: blue_mug, target: plate}}]
+  - name: lift_green_ring
+    family: ring
+    objects:
+      - {name: green_ring, shape: ring, size: [0.04, 0.012], color: green, description: green ring}
+      - {name: yellow_ring, shape: ring, size: [0.04, 0.012], color: yellow, description: yellow ring, distractor: true}
+    steps: [{pick: {object: green_ring}}]
+  - name: put_orange_ring_in_tray
+    family: ring
+    objects:
+      - {name: orange_ring, shape: ring, size: [0.04, 0.012], color: orange, description: orange ring}
+      - {name: orange_cylinder, shape: cylinder, size: [0.025, 0.03], color: orange, description: orange cylinder,
+         distractor: true}
+      - {name: purple_ring, shape: ring, size: [0.04, 0.012], color: purple, description: purple ring, distractor: true}
+    fixtures: [{name: tray, kind: tray, color: grey, description: tray}]
+    steps: [{pick_place_in: {object: orange_ring, target: tray}}]
+  - name: lift_yellow_l_block
+    family: lshape
+    objects:
+      - {name: yellow_l, shape: lshape, size: [0.12, 0.07, 0.03, 0.03], color: yellow, description: yellow L-shaped block}
+      - {name: cyan_l, shape: lshape, size: [0.12, 0.07, 0.03, 0.03], color: cyan, description: cyan L-shaped block,
+         distractor: true}
+      - {name: yellow_bar, shape: box, size: [0.12, 0.03, 0.03], color: yellow, description: yellow bar, distractor: true}
+    steps: [{pick: {object: yellow_l}}]
+  - name: put_red_l_block_in_tray
+    family: lshape
+    objects:
+      - {name: red_l, shape: lshape, size: [0.11, 0.065, 0.03, 0.03], color: red, description: red L-shaped block}
+      - {name: pink_l, shape: lshape, size: [0.11, 0.065, 0.03, 0.03], color: pink, description: pink L-shaped block,
+         distractor: true}
+    fixtures: [{name: tray, kind: tray, color: white, description: white tray}]
+    steps: [{pick_place_in: {object: red_l, target: tray}}]
