@@ -1,0 +1,84 @@
+"""Explanations from measurements: words and numbers for what the frames show."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from failgen_core.outcomes.recording import RecordedScene, Recording
+from failgen_core.tasks.schema import TaskSpec
+
+
+def fmt_m(d: float) -> str:
+    cm = abs(d) * 100
+    return f"{cm:.1f} cm" if cm < 10 else f"{cm:.0f} cm"
+
+
+def direction_words(delta: np.ndarray) -> str:
+    """The dominant direction of an offset in the robot's frame (x forward, y left, z up)."""
+    axis = int(np.argmax(np.abs(delta)))
+    positive = delta[axis] >= 0
+    return [("beyond", "short of"), ("to the left of", "to the right of"), ("above", "below")][axis][0 if positive else 1]
+
+
+def describe(task: TaskSpec, name: str) -> str:
+    return task.description_of(name) if name in task.body_names else name
+
+
+def quat_angle(a: np.ndarray, b: np.ndarray) -> float:
+    dot = abs(float(np.dot(a / np.linalg.norm(a), b / np.linalg.norm(b))))
+    return 2.0 * math.acos(min(1.0, dot))
+
+
+def term_message(task: TaskSpec, leaf: dict[str, Any], scene: RecordedScene, rec: Recording,
+                  initial: dict[str, np.ndarray]) -> tuple[str, dict[str, Any]]:
+    """Words and numbers for a success leaf that is false."""
+    (name, args), = leaf.items()
+    d = describe
+    if name == "not":
+        (inner, iargs), = args.items()
+        if inner == "pressed":
+            return f"the {d(task, iargs['button'])} was pressed", {}
+        if inner == "lifted":
+            obj = iargs["object"]
+            rise = float(scene.body_pose(obj)[0][2] - initial[obj][2])
+            return f"the {d(task, obj)} was lifted {fmt_m(rise)}", {"rise_m": rise}
+        return "a condition the task forbids came true", {}
+    if name in ("joint_above", "joint_below"):
+        fx = args["fixture"]
+        q = scene.joint_position(fx)
+        unit = "rad" if scene.bodies[fx].kind == "lidbox" else "m"
+        word = "opened" if name == "joint_above" else "is still open"
+        value = f"{q:.2f} rad" if unit == "rad" else fmt_m(q)
+        need = f"{args['value']:.2f} rad" if unit == "rad" else fmt_m(args["value"])
+        if name == "joint_above":
+            return f"the {d(task, fx)} {word} only {value} (it needed {need})", {"joint": q}
+        return f"the {d(task, fx)} {word} by {value} (it needed less than {need})", {"joint": q}
+    if name == "pressed":
+        b = args["button"]
+        travel = scene.bodies[b].points.get("travel", 1.0)
+        frac = max(0.0, scene.joint_position(b) / travel) if travel else 0.0
+        return f"the {d(task, b)} was not pressed down", {"travel_fraction": frac}
+    if name == "pressed_in_order":
+        return "the buttons were not pressed in the right order", {}
+    obj = args.get("object")
+    if obj is None:
+        return f"{name} did not hold", {}
+    pos, _ = scene.body_pose(obj)
+    if name == "lifted":
+        rise = float(pos[2] - initial[obj][2])
+        return f"the {d(task, obj)} was only {fmt_m(rise)} above where it started", {"rise_m": rise}
+    if scene.attached is not None and scene.attached[0] == obj:
+        return f"the {d(task, obj)} was still in the gripper", {}
+    if name in ("on_top", "inside", "near"):
+        other = args.get("support") or args.get("container") or args.get("target")
+        opos, _ = scene.body_pose(other)
+        horiz = math.hypot(pos[0] - opos[0], pos[1] - opos[1])
+        word = {"on_top": "on", "inside": "inside", "near": "on"}[name]
+        return (f"the {d(task, obj)} ended {fmt_m(horiz)} from the centre of the {d(task, other)}, not {word} it",
+                {"distance_m": horiz, "height_m": float(pos[2] - opos[2])})
+    if name == "upright":
+        return f"the {d(task, obj)} fell over", {}
+    return f"the {d(task, obj)} did not end up as the task needs ({name})", {}
