@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from failgen_core.outcomes.recording import RecordedScene, Recording
+from failgen_core.sim import assets
 from failgen_core.tasks.schema import TaskSpec
 
 
@@ -49,10 +50,13 @@ def term_message(task: TaskSpec, leaf: dict[str, Any], scene: RecordedScene, rec
     if name in ("joint_above", "joint_below"):
         fx = args["fixture"]
         q = scene.joint_position(fx)
-        unit = "rad" if scene.bodies[fx].kind == "lidbox" else "m"
+        unit = assets.JOINT_UNITS.get(scene.bodies[fx].kind, "m")
         word = "opened" if name == "joint_above" else "is still open"
         value = f"{q:.2f} rad" if unit == "rad" else fmt_m(q)
         need = f"{args['value']:.2f} rad" if unit == "rad" else fmt_m(args["value"])
+        if scene.bodies[fx].kind == "knob":
+            more = "more" if name == "joint_above" else "less"
+            return f"the {d(task, fx)} stands at {value} (it needed {more} than {need})", {"joint": q}
         if name == "joint_above":
             return f"the {d(task, fx)} {word} only {value} (it needed {need})", {"joint": q}
         return f"the {d(task, fx)} {word} by {value} (it needed less than {need})", {"joint": q}

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from failgen_core.sim import assets
+from failgen_core.sim import assets, shapes
 from failgen_core.tasks.predicates import rotation_matrix
 from failgen_core.tasks.schema import TaskSpec
 
@@ -33,13 +33,13 @@ def body_geometry(task: TaskSpec) -> dict[str, _BodyGeometry]:
             half = (obj.size[0] / 2, obj.size[1] / 2, obj.size[2] / 2)
         elif obj.shape == "cylinder":
             half = (obj.size[0], obj.size[0], obj.size[1] / 2)
-        else:
-            half = (obj.size[0],) * 3
+        else:  # sphere or a generated mesh shape
+            half = shapes.half_extents(obj.shape, obj.size)
         out[obj.name] = _BodyGeometry(obj.name, obj.shape, obj.description, half)
     builders = assets.FIXTURE_BUILDERS
     for fx in task.fixtures:
         _, points = builders[fx.kind](assets.rgba(fx.color))
-        joint = 0 if fx.kind in ("drawer", "lidbox", "button") else None
+        joint = 0 if fx.kind in assets.JOINT_UNITS else None
         out[fx.name] = _BodyGeometry(fx.name, fx.kind, fx.description, (0.0, 0.0, 0.0), points, True, joint)
     return out
 

@@ -7,13 +7,14 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from failgen_core.sim import shapes
 from failgen_core.tasks.predicates import bodies_in
 from failgen_core.tasks.schema import TaskSpec
 
 REACH_TOLERANCE_M = 0.02  # default position tolerance of the reach rule
 REACH_TOLERANCE_RAD = 0.35  # orientation tolerance of the reach rule (20 degrees)
 GRASP_OFFSET_M = 0.02  # a close within this distance of an object's centre is a grasp of it
-GRASPABLE_FIXTURE_POINTS = ("handle", "knob")
+GRASPABLE_FIXTURE_POINTS = ("handle", "knob", "door_handle", "grip")
 
 
 @dataclass(frozen=True)
@@ -55,9 +56,11 @@ def graspable(task: TaskSpec, k: int) -> str | None:
     kf = task.keyframes[k]
     if kf.gripper != "close" or kf.anchor in ("world", "gripper"):
         return None
-    names = {o.name for o in task.objects}
-    if kf.anchor in names:
-        near = kf.point == "center" and math.hypot(*kf.offset) <= GRASP_OFFSET_M
+    objects = {o.name: o for o in task.objects}
+    if kf.anchor in objects:
+        rim = shapes.grasp_radius(objects[kf.anchor].shape, objects[kf.anchor].size)  # a ring: its rim
+        off = kf.offset
+        near = kf.point == "center" and math.hypot(math.hypot(off[0], off[1]) - rim, off[2]) <= GRASP_OFFSET_M
         return kf.anchor if near else None
     near = kf.point in GRASPABLE_FIXTURE_POINTS and math.hypot(*kf.offset) <= GRASP_OFFSET_M
     return kf.anchor if near else None

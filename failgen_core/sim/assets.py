@@ -410,6 +410,8 @@ FIXTURE_BUILDERS = {
     "door": door_urdf,
     "knob": knob_urdf,
 }
+# The articulated kinds (one joint, index 0) and their joint's unit: prismatic m, revolute rad.
+JOINT_UNITS = {"drawer": "m", "lidbox": "rad", "button": "m", "door": "rad", "knob": "rad"}
 
 
 def fixture_point(kind: str, p: dict[str, float], point: str, angle: float = 0.0, normal: float = 0.0) -> np.ndarray:

@@ -249,6 +249,11 @@ def rest_extent(kind: str, size: tuple[float, ...] | list[float]) -> tuple[float
     return shape.half_extents[2], shape.footprint_m
 
 
+def grasp_radius(kind: str, size: tuple[float, ...] | list[float]) -> float:
+    """How far from the base frame's vertical axis the hand grasps a shape: a ring's rim, else 0 (m)."""
+    return float(size[0]) if kind == "ring" else 0.0
+
+
 def half_extents(kind: str, size: tuple[float, ...] | list[float]) -> tuple[float, float, float]:
     """Axis-aligned half size about the base frame of any free shape (m)."""
     if kind == "box":
@@ -272,5 +277,5 @@ def record_mesh(kind: str, size: tuple[float, ...] | list[float]) -> tuple[list[
     return unique.tolist(), faces[keep].tolist()
 
 
-__all__ = ["MESH_SHAPES", "CollisionBox", "CollisionCylinder", "MeshShape", "half_extents", "mesh_shape",
+__all__ = ["MESH_SHAPES", "CollisionBox", "CollisionCylinder", "MeshShape", "grasp_radius", "half_extents", "mesh_shape",
            "record_mesh", "rest_extent"]

@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task open_drawer_put_cylinder_in --seeds 2` (break rate >= 0.5)
 task: open_drawer_put_cylinder_in
 failures:
 - type: grasp
@@ -6,19 +6,17 @@ failures:
 - type: slip
   keyframes: [6, 7]
 - type: translation_x
-  keyframes: &id001 [1, 2, 5, 8]
+  keyframes: [2, 5]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1, 5]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1, 5]
 - type: rotation_x
-  keyframes: &id002 [1, 2, 5, 8]
+  keyframes: [1, 8]
 - type: rotation_y
-  keyframes: *id002
+  keyframes: [1, 5]
 - type: rotation_z
-  keyframes: *id002
-- type: no_rotation
-  keyframes: [1, 2, 5, 8]
+  keyframes: [1]
 - type: wrong_sequence
   pairs:
   - [0, 1]

@@ -1,24 +1,21 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task open_purple_box_lid --seeds 2` (break rate >= 0.5)
 task: open_purple_box_lid
 failures:
 - type: grasp
   keyframes: [1]
 - type: translation_x
-  keyframes: &id001 [1, 2, 3]
+  keyframes: [1, 3]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1, 3]
 - type: rotation_x
-  keyframes: &id002 [1, 2, 3]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 2, 3]
+- type: rotation_y
+  keyframes: [1]
+- type: no_rotation
+  keyframes: [1]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [1, 2]
   - [2, 3]

@@ -1,24 +1,19 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task press_two_buttons_in_order --seeds 2` (break rate >= 0.5)
 task: press_two_buttons_in_order
 failures:
 - type: translation_x
-  keyframes: &id001 [1, 4]
+  keyframes: [1, 4]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1, 4]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1, 4]
 - type: rotation_x
-  keyframes: &id002 [1, 4]
+  keyframes: [1, 4]
 - type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
 - type: wrong_object
   original: blue_button
   alternatives: [red_button]

@@ -47,9 +47,8 @@ class BodyInfo:
     @property
     def grasp_xy(self) -> tuple[float, float]:
         """Where the hand closes on the object, in its yaw frame: a ring is pinched at its rim (+y)."""
-        if self.kind == "ring":
-            return 0, _r(self.size[0])
-        return 0, 0  # ints: composed files keep writing [0, 0, z]
+        rim = shapes.grasp_radius(self.kind, self.size) if self.kind in FREE_SHAPES else 0.0
+        return (0, _r(rim)) if rim else (0, 0)  # ints: composed files keep writing [0, 0, z]
 
     @property
     def grasp_z(self) -> float:
@@ -398,7 +397,10 @@ class DoorParams(_Params):
 
 
 def open_door(p: DoorParams, bodies: dict[str, BodyInfo]) -> StepPlan:
-    """Grasp the door's handle from above, swing the door open along the handle's arc, release, retreat: 6 keyframes."""
+    """Grasp the door's handle from above, swing the door open along the handle's arc, release, retreat: 6 keyframes.
+
+    The hand turns with the door (yaw -angle), so the fingers open across the handle and do not push it back.
+    """
     f = _need(bodies, "fixture", p.fixture, ("door",))
     d = f.description
     a = p.angle
@@ -410,36 +412,45 @@ def open_door(p: DoorParams, bodies: dict[str, BodyInfo]) -> StepPlan:
         _kf(f.name, [f"grasp the {d}'s handle", "lower the gripper and close it on the handle"], point="door_handle",
             offset=[0, 0, 0.01], gripper="close"),
         _kf(f.name, [f"start pulling the {d} open", "swing the door towards the robot"], point="door_handle",
-            angle=_r(a / 3), offset=[0, 0, 0.01], reach_tolerance_m=0.03, reach_why=why),
+            angle=_r(a / 3), offset=[0, 0, 0.01], rpy=[PI, 0, _r(-a / 3)], reach_tolerance_m=0.03, reach_why=why),
         _kf(f.name, [f"keep swinging the {d} open", "pull the door further open"], point="door_handle",
-            angle=_r(2 * a / 3), offset=[0, 0, 0.01], reach_tolerance_m=0.03, reach_why=why),
+            angle=_r(2 * a / 3), offset=[0, 0, 0.01], rpy=[PI, 0, _r(-2 * a / 3)], reach_tolerance_m=0.03, reach_why=why),
         _kf(f.name, [f"swing the {d} fully open and let go", "open the door and release the handle"],
-            point="door_handle", angle=_r(a), offset=[0, 0, 0.01], gripper="open", reach_tolerance_m=0.03, reach_why=why),
+            point="door_handle", angle=_r(a), offset=[0, 0, 0.01], rpy=[PI, 0, _r(-a)], gripper="open",
+            reach_tolerance_m=0.03, reach_why=why),
         _kf("gripper", [f"move the gripper up and away from the {d}", "retreat upwards"], offset=[0, 0, 0.1]),
     ]
     target = _r(a - 0.3)
     return StepPlan(kfs, [(f.name, {"joint_above": {"fixture": f.name, "value": target}})],
-                    [f"the {d} is open beyond {target:g} rad"], f.name, roles={"grasp": [1], "contact": [2, 3, 4]},
+                    [f"the {d} is open beyond {target:g} rad"], f.name,
+                    roles={"grasp": [1], "carry": [2, 3], "contact": [2, 3, 4]},
                     joints={f.name: 0.0})
 
 
 def close_door(p: DoorParams, bodies: dict[str, BodyInfo]) -> StepPlan:
-    """Put the closed gripper in front of the open door, push its face round to shut, retreat: 6 keyframes."""
+    """Put the closed gripper in front of the open door, push its face round to shut, retreat: 6 keyframes.
+
+    The hand's long side stays parallel to the door (yaw -angle), so only the fingers meet it.
+    """
     f = _need(bodies, "fixture", p.fixture, ("door",))
     d = f.description
     a = f.joint if f.joint > 0 else p.angle  # as left by an open_door step (or the recipe's own start)
     z = -0.035  # below the door's mid-height: the hand clears the crate's walls
+    turn = [PI, 0, _r(-a)]
     kfs = [
         _kf(f.name, [f"close the gripper and move it in front of the open {d}", "go over the front of the open door"],
-            point="door_arc", angle=_r(a), normal=0.07, offset=[0, 0, 0.1], gripper="close"),
+            point="door_arc", angle=_r(a), normal=0.07, offset=[0, 0, 0.1], rpy=turn, gripper="close"),
         _kf(f.name, [f"lower the gripper in front of the {d}", "descend next to the door's face"], point="door_arc",
-            angle=_r(a), normal=0.07, offset=[0, 0, z]),
+            angle=_r(a), normal=0.07, offset=[0, 0, z], rpy=turn),
         _kf(f.name, [f"touch the front of the {d}", "bring the gripper against the door"], point="door_arc",
-            angle=_r(a), normal=0.012, offset=[0, 0, z]),
+            angle=_r(a), normal=0.012, offset=[0, 0, z], rpy=turn),
         _kf(f.name, [f"push the {d} part of the way shut", "start closing the door"], point="door_arc",
-            angle=_r(a / 2), normal=0.008, offset=[0, 0, z]),
+            angle=_r(a / 2), normal=0.008, offset=[0, 0, z], rpy=[PI, 0, _r(-a / 2)], reach_tolerance_m=0.03,
+            reach_why="the pushed door swings on ahead of the fingers, which then move on without touching it"),
         _kf(f.name, [f"push the {d} shut", f"close the {d}"], point="door_arc", angle=0.0, normal=0.008,
-            offset=[0, 0, z]),
+            offset=[0, 0, z], reach_tolerance_m=0.12,
+            reach_why="the hand's housing meets the shut door's top edge while the fingers are still 7-11 cm "
+                      "short of their target just off the door's face (measured); the door is shut by then"),
         _kf("gripper", ["move the gripper up", f"retreat from the {d}"], offset=[-0.03, 0, 0.1]),
     ]
     return StepPlan(kfs, [(f.name, {"joint_below": {"fixture": f.name, "value": 0.15}})],
@@ -478,7 +489,7 @@ def turn_knob(p: KnobParams, bodies: dict[str, BodyInfo]) -> StepPlan:
     past = _r(q0 + p.turn_rad * 0.7)
     pred = {"joint_above" if p.turn_rad > 0 else "joint_below": {"fixture": f.name, "value": past}}
     words = f"the {d} is turned {way} past {past:g} rad"
-    return StepPlan(kfs, [(f.name, pred)], [words], f.name, roles={"grasp": [1], "contact": [2, 3]},
+    return StepPlan(kfs, [(f.name, pred)], [words], f.name, roles={"grasp": [1], "carry": [2], "contact": [2, 3]},
                     joints={f.name: f.joint})
 
 

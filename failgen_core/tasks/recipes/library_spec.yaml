@@ -433,3 +433,41 @@ tasks:
          distractor: true}
     fixtures: [{name: tray, kind: tray, color: white, description: white tray}]
     steps: [{pick_place_in: {object: red_l, target: tray}}]
+  # ---------------------------------------------------------------- door: a crate's hinged front door (revolute)
+  - name: open_crate_door
+    family: door_open
+    fixtures: [{name: crate, kind: door, color: brown, description: crate door}]
+    steps: [{open_door: {fixture: crate}}]
+  - name: open_grey_crate_door_wide
+    family: door_open
+    objects:
+      - {name: red_block, shape: box, size: [0.04, 0.04, 0.04], color: red, description: red block,
+         place: {x: [0.4, 0.46], y: [-0.25, -0.18], yaw: [-0.5, 0.5]}}
+    fixtures: [{name: crate, kind: door, color: grey, description: grey crate door}]
+    steps: [{open_door: {fixture: crate, angle: 1.2}}]
+  - name: close_crate_door
+    family: door_close
+    fixtures: [{name: crate, kind: door, color: brown, description: crate door}]
+    steps: [{close_door: {fixture: crate, angle: 1.2}}]
+  - name: close_half_open_door
+    family: door_close
+    fixtures: [{name: crate, kind: door, color: green, description: green crate door}]
+    steps: [{close_door: {fixture: crate, angle: 0.8}}]
+  # ---------------------------------------------------------------- knob / dial (revolute, turned by the gripper)
+  - name: turn_red_knob
+    family: knob
+    fixtures:
+      - {name: red_knob, kind: knob, color: red, description: red knob}
+      - {name: blue_knob, kind: knob, color: blue, description: blue knob}
+    steps: [{turn_knob: {fixture: red_knob, turn_rad: 1.2}}]
+  - name: turn_blue_dial_back
+    family: knob
+    fixtures: [{name: dial, kind: knob, color: blue, description: blue dial, joint: 1.0}]
+    steps: [{turn_knob: {fixture: dial, turn_rad: -1.2}}]
+  - name: turn_dial_then_press_button
+    family: knob
+    fixtures:
+      - {name: dial, kind: knob, color: yellow, description: yellow dial, place: {x: [0.45, 0.58], y: [0.08, 0.22], yaw: [-0.3, 0.3]}}
+      - {name: button, kind: button, color: green, description: green button,
+         place: {x: [0.45, 0.6], y: [-0.22, -0.08], yaw: [-0.5, 0.5]}}
+    steps: [{turn_knob: {fixture: dial, turn_rad: 1.0}}, {press: {button: button}}]
