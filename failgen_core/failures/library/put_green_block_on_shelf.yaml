@@ -1,28 +1,23 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task put_green_block_on_shelf --seeds 2` (break rate >= 0.5)
 task: put_green_block_on_shelf
 failures:
 - type: grasp
   keyframes: [1]
 - type: slip
-  keyframes: [2, 3]
+  keyframes: [2]
 - type: translation_x
-  keyframes: &id001 [1, 4]
+  keyframes: [1]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1]
 - type: rotation_x
-  keyframes: &id002 [1, 4]
+  keyframes: [1]
 - type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
 - type: wrong_object
   original: green_block
   alternatives: [cyan_block]

@@ -1,19 +1,17 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task slide_purple_block_far --seeds 2` (break rate >= 0.5)
 task: slide_purple_block_far
 failures:
 - type: translation_x
-  keyframes: &id001 [1, 2]
+  keyframes: [1, 2]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1, 2]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1, 2]
 - type: rotation_x
-  keyframes: &id002 [1, 2]
+  keyframes: [1, 2]
 - type: rotation_y
-  keyframes: *id002
+  keyframes: [2]
 - type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 2]
 - type: wrong_sequence
   pairs:

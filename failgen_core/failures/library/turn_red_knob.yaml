@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task turn_red_knob --seeds 2` (break rate >= 0.5)
 task: turn_red_knob
 failures:
 - type: grasp
@@ -6,24 +6,20 @@ failures:
 - type: slip
   keyframes: [2]
 - type: translation_x
-  keyframes: &id001 [1, 2, 3]
-- type: translation_y
-  keyframes: *id001
-- type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 2, 3]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 2, 3]
+- type: translation_y
+  keyframes: [1]
+- type: translation_z
+  keyframes: [1]
+- type: rotation_x
+  keyframes: [1, 3]
+- type: rotation_y
+  keyframes: [1]
+- type: no_rotation
+  keyframes: [3]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [1, 2]
-  - [2, 3]
 - type: wrong_object
   original: red_knob
   alternatives: [blue_knob]
