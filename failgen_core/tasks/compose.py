@@ -83,7 +83,9 @@ def _default_object_place(obj: dict[str, Any]) -> dict[str, Any]:
         place["yaw"] = [1.3, 1.85]  # a bar lies across the approach so the fingers close on its width
     elif obj.get("shape") == "box":
         place["yaw"] = [-0.5, 0.5]
-    elif obj.get("shape") in ("mug", "lshape"):  # the handle / short arm points anywhere ahead of the robot
+    elif obj.get("shape") == "lshape":  # like a bar: the long arm lies across the approach
+        place["yaw"] = [1.3, 1.85]
+    elif obj.get("shape") == "mug":  # the handle points anywhere ahead of the robot
         place["yaw"] = [-0.8, 0.8]
     return place
 

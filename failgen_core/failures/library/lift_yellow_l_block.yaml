@@ -1,19 +1,23 @@
-# written by `failatlas sweep --task lift_yellow_l_block --seeds 2` (break rate >= 0.5)
+# proposed by `failatlas tasks compose` from the recipes' keyframe roles
 task: lift_yellow_l_block
 failures:
 - type: grasp
   keyframes: [1]
 - type: slip
   keyframes: [2]
+- type: translation_x
+  keyframes: &id001 [1]
 - type: translation_y
-  keyframes: [1]
+  keyframes: *id001
 - type: translation_z
-  keyframes: [1]
+  keyframes: *id001
 - type: rotation_x
-  keyframes: [1]
+  keyframes: &id002 [1]
 - type: rotation_y
-  keyframes: [1]
+  keyframes: *id002
 - type: rotation_z
+  keyframes: *id002
+- type: no_rotation
   keyframes: [1]
 - type: wrong_sequence
   pairs:

@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task sort_blocks_by_colour --seeds 2` (break rate >= 0.5)
 task: sort_blocks_by_colour
 failures:
 - type: grasp
@@ -6,25 +6,19 @@ failures:
 - type: slip
   keyframes: [2, 3, 8, 9]
 - type: translation_x
-  keyframes: &id001 [1, 4, 7, 10]
+  keyframes: [1, 4, 7]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1, 7]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1, 7]
 - type: rotation_x
-  keyframes: &id002 [1, 4, 7, 10]
+  keyframes: [1, 7]
 - type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4, 7, 10]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
   - [6, 7]
-  - [9, 10]
 - type: wrong_object
   original: orange_block
   alternatives: [purple_block]

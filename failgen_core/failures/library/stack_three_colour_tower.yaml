@@ -1,33 +1,27 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task stack_three_colour_tower --seeds 2` (break rate >= 0.5)
 task: stack_three_colour_tower
 failures:
 - type: grasp
   keyframes: [1, 7]
 - type: slip
-  keyframes: [2, 3, 8, 9]
+  keyframes: [2, 8, 9]
 - type: translation_x
-  keyframes: &id001 [1, 4, 7, 10]
-- type: translation_y
-  keyframes: *id001
-- type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 4, 7, 10]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4, 7, 10]
+- type: translation_y
+  keyframes: [1, 4, 7, 10]
+- type: translation_z
+  keyframes: [1, 7]
+- type: rotation_x
+  keyframes: [1, 4, 7, 10]
+- type: rotation_y
+  keyframes: [1, 4, 10]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
   - [6, 7]
-  - [9, 10]
 - type: wrong_object
   original: yellow_block
-  alternatives: [brown_block, cyan_block]
+  alternatives: [brown_block]
 - type: wrong_object
   original: cyan_block
   alternatives: [brown_block, yellow_block]

@@ -3,7 +3,7 @@ name: lift_yellow_l_block
 family: lshape
 heldout: false
 description: Grasp the yellow L-shaped block.
-randomisation: yellow L-shaped block at x 0.42 to 0.62 m, y -0.22 to 0.22 m, yaw -0.8 to 0.8 rad; look-alike cyan L-shaped
+randomisation: yellow L-shaped block at x 0.42 to 0.62 m, y -0.22 to 0.22 m, yaw 1.3 to 1.85 rad; look-alike cyan L-shaped
   block, yellow bar placed at random
 success_condition: the yellow L-shaped block is lifted at least 0.08 m
 order_matters: false
@@ -16,7 +16,7 @@ objects:
   place:
     x: &id001 [0.42, 0.62]
     y: &id002 [-0.22, 0.22]
-    yaw: [-0.8, 0.8]
+    yaw: [1.3, 1.85]
 - name: cyan_l
   shape: lshape
   size: [0.12, 0.07, 0.03, 0.03]
@@ -26,7 +26,7 @@ objects:
   place:
     x: *id001
     y: *id002
-    yaw: [-0.8, 0.8]
+    yaw: [1.3, 1.85]
 - name: yellow_bar
   shape: box
   size: [0.12, 0.03, 0.03]

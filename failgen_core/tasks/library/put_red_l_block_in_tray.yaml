@@ -4,7 +4,7 @@ family: lshape
 heldout: false
 description: Grasp the red L-shaped block, then lower the red L-shaped block into the white tray and release it.
 randomisation: white tray at x 0.5 to 0.65 m, y -0.2 to 0.2 m, yaw -0.3 to 0.3 rad; red L-shaped block at x 0.42 to 0.62 m,
-  y -0.22 to 0.22 m, yaw -0.8 to 0.8 rad; look-alike pink L-shaped block placed at random
+  y -0.22 to 0.22 m, yaw 1.3 to 1.85 rad; look-alike pink L-shaped block placed at random
 success_condition: the red L-shaped block is inside the white tray, released
 order_matters: true
 objects:
@@ -16,7 +16,7 @@ objects:
   place:
     x: &id001 [0.42, 0.62]
     y: &id002 [-0.22, 0.22]
-    yaw: [-0.8, 0.8]
+    yaw: [1.3, 1.85]
 - name: pink_l
   shape: lshape
   size: [0.11, 0.065, 0.03, 0.03]
@@ -26,7 +26,7 @@ objects:
   place:
     x: *id001
     y: *id002
-    yaw: [-0.8, 0.8]
+    yaw: [1.3, 1.85]
 fixtures:
 - name: tray
   kind: tray

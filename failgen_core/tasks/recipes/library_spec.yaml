@@ -471,3 +471,35 @@ tasks:
       - {name: button, kind: button, color: green, description: green button,
          place: {x: [0.45, 0.6], y: [-0.22, -0.08], yaw: [-0.5, 0.5]}}
     steps: [{turn_knob: {fixture: dial, turn_rad: 1.0}}, {press: {button: button}}]
+  # ---------------------------------------------------------------- more L-shaped blocks and dials
+  - name: put_green_l_block_on_plate
+    family: lshape
+    objects:
+      - {name: green_l, shape: lshape, size: [0.11, 0.065, 0.03, 0.03], color: green, description: green L-shaped block}
+      - {name: green_bar, shape: box, size: [0.11, 0.03, 0.03], color: green, description: green bar, distractor: true}
+    fixtures: [{name: plate, kind: plate, color: white, description: plate}]
+    steps: [{pick_place_on: {object: green_l, target: plate}}]
+  - name: lift_orange_l_among_bars
+    family: lshape
+    objects:
+      - {name: orange_l, shape: lshape, size: [0.12, 0.07, 0.03, 0.03], color: orange, description: orange L-shaped block}
+      - {name: orange_bar, shape: box, size: [0.12, 0.03, 0.03], color: orange, description: orange bar, distractor: true}
+      - {name: purple_l, shape: lshape, size: [0.12, 0.07, 0.03, 0.03], color: purple, description: purple L-shaped block,
+         distractor: true}
+    steps: [{pick: {object: orange_l, lift_m: 0.15}}]
+  - name: turn_green_knob_clockwise
+    family: knob
+    fixtures:
+      - {name: green_knob, kind: knob, color: green, description: green knob}
+      - {name: white_knob, kind: knob, color: white, description: white knob}
+    steps: [{turn_knob: {fixture: green_knob, turn_rad: -1.3}}]
+  - name: turn_purple_dial_far
+    family: knob
+    fixtures: [{name: dial, kind: knob, color: purple, description: purple dial, joint: -0.6}]
+    steps: [{turn_knob: {fixture: dial, turn_rad: 1.7}}]
+  - name: turn_dial_then_open_drawer
+    family: knob
+    fixtures:
+      - {name: drawer, kind: drawer, color: white, description: drawer, place: {x: [0.68, 0.72], y: [0.1, 0.16], yaw: [-0.1, 0.1]}}
+      - {name: dial, kind: knob, color: orange, description: orange dial, place: {x: [0.45, 0.55], y: [-0.25, -0.12], yaw: [-0.3, 0.3]}}
+    steps: [{turn_knob: {fixture: dial, turn_rad: 1.1}}, {open_drawer: {fixture: drawer}}]
