@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task lift_orange_l_among_bars --seeds 2` (break rate >= 0.5)
 task: lift_orange_l_among_bars
 failures:
 - type: grasp
@@ -6,17 +6,15 @@ failures:
 - type: slip
   keyframes: [2]
 - type: translation_x
-  keyframes: &id001 [1]
-- type: translation_y
-  keyframes: *id001
+  keyframes: [1]
 - type: translation_z
-  keyframes: *id001
+  keyframes: [1]
 - type: rotation_x
-  keyframes: &id002 [1]
+  keyframes: [1]
 - type: rotation_y
-  keyframes: *id002
+  keyframes: [1]
 - type: rotation_z
-  keyframes: *id002
+  keyframes: [1]
 - type: no_rotation
   keyframes: [1]
 - type: wrong_sequence

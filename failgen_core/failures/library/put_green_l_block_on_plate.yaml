@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task put_green_l_block_on_plate --seeds 2` (break rate >= 0.5)
 task: put_green_l_block_on_plate
 failures:
 - type: grasp
@@ -6,23 +6,22 @@ failures:
 - type: slip
   keyframes: [2, 3]
 - type: translation_x
-  keyframes: &id001 [1, 4]
-- type: translation_y
-  keyframes: *id001
-- type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 4]
-- type: rotation_y
-  keyframes: *id002
-- type: rotation_z
-  keyframes: *id002
-- type: no_rotation
   keyframes: [1, 4]
+- type: translation_y
+  keyframes: [1, 4]
+- type: translation_z
+  keyframes: [1, 4]
+- type: rotation_x
+  keyframes: [1, 4]
+- type: rotation_y
+  keyframes: [1]
+- type: rotation_z
+  keyframes: [1]
+- type: no_rotation
+  keyframes: [1]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [3, 4]
 - type: wrong_object
   original: green_l
   alternatives: [green_bar]

@@ -1,4 +1,4 @@
-# proposed by `failatlas tasks compose` from the recipes' keyframe roles
+# written by `failatlas sweep --task turn_green_knob_clockwise --seeds 2` (break rate >= 0.5)
 task: turn_green_knob_clockwise
 failures:
 - type: grasp
@@ -6,24 +6,18 @@ failures:
 - type: slip
   keyframes: [2]
 - type: translation_x
-  keyframes: &id001 [1, 2, 3]
+  keyframes: [1]
 - type: translation_y
-  keyframes: *id001
+  keyframes: [1]
 - type: translation_z
-  keyframes: *id001
-- type: rotation_x
-  keyframes: &id002 [1, 2, 3]
-- type: rotation_y
-  keyframes: *id002
+  keyframes: [1]
 - type: rotation_z
-  keyframes: *id002
+  keyframes: [3]
 - type: no_rotation
-  keyframes: [1, 2, 3]
+  keyframes: [3]
 - type: wrong_sequence
   pairs:
   - [0, 1]
-  - [1, 2]
-  - [2, 3]
 - type: wrong_object
   original: green_knob
   alternatives: [white_knob]
