@@ -136,3 +136,21 @@ def _broken(tmp_path: Path, change: Any) -> str:
 ])
 def test_a_broken_spec_with_new_kinds_names_its_file_and_key(tmp_path: Path, change: Any, expected: str) -> None:
     assert expected in _broken(tmp_path, change)
+
+
+def test_the_library_uses_the_new_shapes_and_fixtures() -> None:
+    from failgen_core.tasks.library import all_tasks
+
+    tasks = all_tasks()
+    with_shape = {s: [t.name for t in tasks if any(o.shape == s and not o.distractor for o in t.objects)]
+                  for s in shapes.MESH_SHAPES}
+    assert sum(len(v) for v in with_shape.values()) >= 4 and all(len(v) >= 2 for v in with_shape.values())
+    for kind in ("door", "knob"):
+        assert len([t for t in tasks if any(f.kind == kind for f in t.fixtures)]) >= 2, kind
+    # every mesh-shape task offers wrong_object a look-alike: same shape other colour, or same colour other shape
+    for names in with_shape.values():
+        for name in names:
+            task = get_task(name)
+            target = next(o for o in task.objects if o.shape in shapes.MESH_SHAPES and not o.distractor)
+            looks = [o for o in task.objects if o.distractor and (o.shape == target.shape or o.color == target.color)]
+            assert looks, name
