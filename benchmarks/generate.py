@@ -13,12 +13,25 @@ failure config, not its length). Growth is at most linear when the per-keyframe 
 task is no more than that of the shortest.
 
     python benchmarks/generate.py --by-keyframes --seeds 1 --image-size 128
+
+``--baseline-rev REV`` compares this tree's generator with the one at git revision REV (e.g. 2d93a9f, the
+last landing before the outcome-grounded labels): REV is checked out into a temporary git worktree and
+the same plan (tasks, seeds, types, cameras, size, one worker) runs there and here in fresh subprocesses,
+each with its tree first on PYTHONPATH, alternating baseline / current for ``--rounds`` rounds. It
+prints one line per run and a ratio line: kept episodes per second and seconds per attempted episode
+(kept or discarded), current over baseline. The kept counts differ when the generators discard
+differently, so seconds per attempted episode is the like-for-like cost of a rollout.
+
+    python benchmarks/generate.py --baseline-rev 2d93a9f --seeds 1 --image-size 128 --rounds 2
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -46,6 +59,82 @@ def run(tasks: list[str], seeds: int, workers: int, size: int, cameras: tuple[st
         "kept_per_s_per_worker": round(summary.kept / wall / workers, 3),
         "sim_s": round(sim, 2), "render_s": round(render, 2),
     }
+
+
+# Runs one plan with whatever failgen_core is first on sys.path and prints one JSON line: the same code
+# for the baseline and the current tree, so both pay the same start-up and measure the same way.
+_RUNNER = r"""
+import json, sys, tempfile, time
+from pathlib import Path
+import failgen_core
+from failgen_core.failures.types import FAILURE_TYPES
+from failgen_core.generate import GenerationOptions, run_generation
+a = json.loads(sys.argv[1])
+with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
+    options = GenerationOptions(root=Path(tmp) / "ds", tasks=tuple(a["tasks"]), seeds=a["seeds"],
+                                types=FAILURE_TYPES, cameras=tuple(a["cameras"]), image_size=a["size"], workers=1)
+    t0 = time.perf_counter()
+    summary = run_generation(options)
+    wall = time.perf_counter() - t0
+    shards = [json.loads(p.read_text()) for p in (Path(tmp) / "ds" / "shards").glob("*/shard.json")]
+print(json.dumps({"package": str(Path(failgen_core.__file__).parent), "kept": summary.kept,
+                  "discarded": summary.discarded, "errors": summary.errored, "wall_s": wall,
+                  "sim_s": sum(s["sim_seconds"] for s in shards), "render_s": sum(s["render_seconds"] for s in shards)}))
+"""
+
+
+def _run_in(tree: Path, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...]) -> dict:
+    """One generate run in a fresh interpreter with ``tree`` first on PYTHONPATH."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tree), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
+    args = json.dumps({"tasks": tasks, "seeds": seeds, "size": size, "cameras": list(cameras)})
+    done = subprocess.run([sys.executable, "-c", _RUNNER, args], env=env, cwd=tree, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"generate run in {tree} failed:\n{done.stderr[-3000:]}")
+    out = json.loads(done.stdout.strip().splitlines()[-1])
+    if Path(out["package"]).resolve() != (tree / "failgen_core").resolve():
+        raise SystemExit(f"the run in {tree} imported failgen_core from {out['package']}")
+    attempted = out["kept"] + out["discarded"] + out["errors"]
+    return {**out, "attempted": attempted, "kept_per_s": out["kept"] / out["wall_s"],
+            "s_per_attempted": out["wall_s"] / max(1, attempted), "sim_s_per_attempted": out["sim_s"] / max(1, attempted),
+            "render_s_per_kept": out["render_s"] / max(1, out["kept"])}
+
+
+def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...], rounds: int) -> None:
+    """Baseline (git revision ``rev``) against this tree, interleaved, one worker each."""
+    here = Path(__file__).resolve().parents[1]
+    tmp = Path(tempfile.mkdtemp(prefix="failatlas-baseline-"))
+    tree = tmp / "tree"
+    added = subprocess.run(["git", "-C", str(here), "worktree", "add", "--detach", str(tree), rev],
+                           capture_output=True, text=True)
+    if added.returncode != 0:
+        raise SystemExit(f"cannot check out revision {rev!r}: {added.stderr.strip()}")
+    totals: dict[str, dict[str, float]] = {"baseline": {}, "current": {}}
+    try:
+        for r in range(rounds):
+            for name, root in (("baseline", tree), ("current", here)):
+                row = _run_in(root, tasks, seeds, size, cameras)
+                for key in ("kept", "discarded", "errors", "attempted", "wall_s", "sim_s", "render_s"):
+                    totals[name][key] = totals[name].get(key, 0.0) + row[key]
+                print(json.dumps({"bench": "generate_vs_baseline", "tree": name, "rev": rev if name == "baseline" else "HEAD",
+                                  "round": r, "tasks": len(tasks), "seeds": seeds, "image_size": size,
+                                  "cameras": len(cameras), **{k: (round(v, 4) if isinstance(v, float) else v)
+                                                               for k, v in row.items() if k != "package"}}), flush=True)
+    finally:
+        subprocess.run(["git", "-C", str(here), "worktree", "remove", "--force", str(tree)], capture_output=True)
+        subprocess.run(["rm", "-rf", str(tmp)], check=False)
+    b, c = totals["baseline"], totals["current"]
+    print(json.dumps({
+        "bench": "generate_vs_baseline_ratio", "rev": rev, "rounds": rounds,
+        "kept": {"baseline": int(b["kept"]), "current": int(c["kept"])},
+        "attempted": {"baseline": int(b["attempted"]), "current": int(c["attempted"])},
+        # > 1: the current tree is faster per kept episode; < 1: slower.
+        "kept_per_s_current_over_baseline": round((c["kept"] / c["wall_s"]) / (b["kept"] / b["wall_s"]), 3),
+        # > 1: the current tree costs more per attempted (kept or discarded) episode.
+        "s_per_attempted_current_over_baseline": round((c["wall_s"] / c["attempted"]) / (b["wall_s"] / b["attempted"]), 3),
+        "sim_s_per_attempted_current_over_baseline": round((c["sim_s"] / c["attempted"]) / (b["sim_s"] / b["attempted"]), 3),
+        "render_s_per_kept_current_over_baseline": round((c["render_s"] / c["kept"]) / (b["render_s"] / b["kept"]), 3),
+        "budget": "current within 10% of baseline",
+    }))
 
 
 def by_keyframes(seeds: int, size: int, cameras: tuple[str, ...], types: tuple[str, ...]) -> None:
@@ -93,7 +182,13 @@ def main() -> None:
     parser.add_argument("--cameras", default="front,overhead,wrist")
     parser.add_argument("--by-keyframes", action="store_true", help="time per kept episode vs keyframes")
     parser.add_argument("--types", default="translation_z,wrong_sequence", help="--by-keyframes: failure types")
+    parser.add_argument("--baseline-rev", default=None, help="compare with the generator at this git revision")
+    parser.add_argument("--rounds", type=int, default=2, help="--baseline-rev: baseline/current pairs to run")
     args = parser.parse_args()
+    if args.baseline_rev:
+        compare_with(args.baseline_rev, [t for t in args.tasks.split(",") if t], args.seeds, args.image_size,
+                     tuple(args.cameras.split(",")), args.rounds)
+        return
     if args.by_keyframes:
         by_keyframes(args.seeds, args.image_size, tuple(args.cameras.split(",")), tuple(args.types.split(",")))
         return

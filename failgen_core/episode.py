@@ -21,7 +21,7 @@ import numpy as np
 from failgen_core.sim import assets
 from failgen_core.sim.camera import CameraCalibration, Renderer
 from failgen_core.sim.motion import Controller, euler_to_quat
-from failgen_core.sim.world import FINGER_JOINTS, World, yaw_of
+from failgen_core.sim.world import ARM_JOINTS, EE_LINK, FINGER_JOINTS, World, yaw_of
 from failgen_core.tasks.predicates import PredicateContext, evaluate
 from failgen_core.tasks.schema import KeyframeSpec, TaskSpec
 
@@ -319,14 +319,17 @@ class _Recorder:
 
     Contacts are recorded as names: the bodies touching a finger, the bodies touching any other robot
     link, and the bodies (other than the robot) touching the held body, i.e. what supports it.
+
+    It runs after every simulation step, so it keeps the client's query functions bound once (each
+    attribute read of a ``BulletClient`` builds a new partial) and stores plain tuples, converted to
+    arrays once at the end; the values are the ones :class:`World`'s accessors return.
     """
 
     def __init__(self, world: World, buttons: list[str]) -> None:
         self.world = world
-        self.buttons = buttons
         self.active_keyframe = -1
-        self.rows_q: list[np.ndarray] = []
-        self.rows_ee: list[np.ndarray] = []
+        self.rows_q: list[tuple[float, ...]] = []
+        self.rows_ee: list[tuple[float, ...]] = []
         self.rows_grip: list[float] = []
         self.rows_kf: list[int] = []
         self.rows_step: list[int] = []
@@ -339,40 +342,52 @@ class _Recorder:
         self.first_press_step: dict[str, int] = {}
         self.names_by_uid = {b.uid: n for n, b in world.bodies.items()}
         self.names_by_uid[world.table] = "table"
+        c = world.client
+        self._contact_points = c.getContactPoints
+        self._base_pose = c.getBasePositionAndOrientation
+        self._joint_state = c.getJointState
+        self._joint_states = c.getJointStates
+        self._link_state = c.getLinkState
+        self._robot = world.robot
+        self._robot_joints = (*ARM_JOINTS, *FINGER_JOINTS)
+        self._finger_links = frozenset(FINGER_JOINTS)
         self._uids = [(i, world.bodies[n].uid, world.bodies[n].joint) for i, n in enumerate(self.obj_names)]
-        self._fixed = {i: world.client.getBasePositionAndOrientation(uid)
-                       for i, uid, _ in self._uids if world.bodies[self.obj_names[i]].is_fixture}
+        self._fixed = {i: self._base_pose(uid) for i, uid, _ in self._uids if world.bodies[self.obj_names[i]].is_fixture}
+        # Buttons not yet pressed: (name, uid, joint, press threshold).
+        self._buttons = [(b, world.bodies[b].uid, world.bodies[b].joint, PRESS_FRACTION * world.bodies[b].points["travel"])
+                         for b in buttons]
 
     def __call__(self, world: World) -> None:
         step = world.step_count
         self.rows_step.append(step)
-        self.rows_q.append(world.joint_positions())
-        pos, quat = world.ee_pose()
-        self.rows_ee.append(np.concatenate([pos, quat]))
+        self.rows_q.append(tuple(s[0] for s in self._joint_states(self._robot, self._robot_joints)))
+        ee = self._link_state(self._robot, EE_LINK, computeForwardKinematics=True)
+        self.rows_ee.append((*ee[4], *ee[5]))
         self.rows_grip.append(world.finger_target_m)
         self.rows_kf.append(self.active_keyframe)
         self.record_contacts(world)
-        for b in self.buttons:
-            if b not in self.first_press_step:
-                body = world.bodies[b]
-                if world.joint_position(b) >= PRESS_FRACTION * body.points["travel"]:
-                    self.first_press_step[b] = step
-        self.sample_objects(world.client, step)
+        if self._buttons:
+            for entry in list(self._buttons):
+                name, uid, joint, threshold = entry
+                if float(self._joint_state(uid, joint)[0]) >= threshold:
+                    self.first_press_step[name] = step
+                    self._buttons.remove(entry)
+        self.sample_objects(step)
 
     def record_contacts(self, world: World) -> None:
-        c = world.client
         names = self.names_by_uid
         held = world.attached[0] if world.attached else None
         finger: set[str] = set()
         arm: set[str] = set()
-        for p in c.getContactPoints(bodyA=world.robot):
+        finger_links = self._finger_links
+        for p in self._contact_points(bodyA=self._robot):
             other = names.get(p[2])
             if other is None:
                 continue
-            (finger if p[3] in FINGER_JOINTS else arm).add(other)
+            (finger if p[3] in finger_links else arm).add(other)
         support: set[str] = set()
         if held is not None:
-            for p in c.getContactPoints(bodyA=world.bodies[held].uid):
+            for p in self._contact_points(bodyA=world.bodies[held].uid):
                 other = names.get(p[2])
                 if other is not None:
                     support.add(other)
@@ -381,13 +396,14 @@ class _Recorder:
         self.rows_arm.append(",".join(sorted(arm)))
         self.rows_support.append(",".join(sorted(support)))
 
-    def sample_objects(self, c: Any, step: int) -> None:
+    def sample_objects(self, step: int) -> None:
         rows = self.obj_rows
         fixed = self._fixed
+        base_pose, joint_state = self._base_pose, self._joint_state
+        nan = float("nan")
         for i, uid, joint in self._uids:
-            pos, quat = fixed[i] if i in fixed else c.getBasePositionAndOrientation(uid)
-            q = float("nan") if joint is None else c.getJointState(uid, joint)[0]
-            rows.append((i, step, pos, quat, q))
+            pos, quat = fixed[i] if i in fixed else base_pose(uid)
+            rows.append((i, step, pos, quat, nan if joint is None else joint_state(uid, joint)[0]))
 
 
 def run_episode(
