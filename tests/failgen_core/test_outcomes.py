@@ -236,3 +236,22 @@ def test_every_nominal_demo_passes_its_outcome_rules_and_reaches_its_targets(wor
             assert miss <= tolerance, (name, kf["k"], miss)
             assert spec.reach_tolerance_m is None or spec.reach_why
         rollout.release()
+
+
+def test_the_recorder_stores_what_the_world_accessors_return(world: Any) -> None:
+    """The per-step recorder reads the client directly; its last row equals World's own accessors."""
+    from failgen_core.episode import run_episode
+
+    rollout = run_episode(world, get_task("push_button"), 0)
+    pos, quat = world.ee_pose()
+    assert np.array_equal(rollout.steps["q"][-1], world.joint_positions().astype(np.float32))
+    assert np.array_equal(rollout.steps["ee_pos"][-1], pos.astype(np.float32))
+    assert np.array_equal(rollout.steps["ee_quat"][-1], quat.astype(np.float32))
+    names = rollout.objects["object"]
+    last = {n: i for i, n in enumerate(names)}  # the last row of each body
+    for name in world.bodies:
+        i = last[name]
+        assert np.array_equal(rollout.objects["pos"][i], world.body_pose(name)[0].astype(np.float32))
+        assert np.array_equal(rollout.objects["joint"][i], np.float32(world.joint_position(name)), equal_nan=True)
+    assert set(rollout.scene["press_steps"]) == {"red_button"}
+    rollout.release()
