@@ -35,6 +35,26 @@ def _listening_addresses(port: int) -> set[str]:
     return out
 
 
+def _stop_with_ctrl_c(proc: subprocess.Popen, err_path: Path) -> None:
+    """Send Ctrl-C and wait for exit 0; on a hang, dump every thread's stack (faulthandler) into the failure."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        code = proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGABRT)  # PYTHONFAULTHANDLER=1: the child writes all thread stacks to stderr
+        proc.wait(timeout=30)
+        pytest.fail("serve did not stop within 30 s of Ctrl-C; its stderr:\n" + err_path.read_text()[-8000:])
+    assert code == 0, err_path.read_text()[-4000:]
+
+
+def _serve(args: list[str], err_path: Path) -> subprocess.Popen:
+    """Start ``failatlas serve`` with stderr in a file (a pipe nobody reads can fill up and block the child)."""
+    env = {**os.environ, "PYTHONFAULTHANDLER": "1"}
+    with err_path.open("w") as err:
+        return subprocess.Popen([sys.executable, "-m", "explorer", "serve", *args], stdout=subprocess.PIPE,
+                                stderr=err, text=True, env=env)
+
+
 def _ingested(root: Path) -> Path:
     from store import Store
 
@@ -43,14 +63,14 @@ def _ingested(root: Path) -> Path:
     return root
 
 
-def test_serve_answers_on_loopback_and_stops_on_ctrl_c(dataset_copy: Path) -> None:
+def test_serve_answers_on_loopback_and_stops_on_ctrl_c(dataset_copy: Path, tmp_path: Path) -> None:
     root = _ingested(dataset_copy)
     port = _free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "explorer", "serve", str(root), "--port", str(port), "--light-robot"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    err_path = tmp_path / "serve.err"
+    proc = _serve([str(root), "--port", str(port), "--light-robot"], err_path)
     try:
         line = proc.stdout.readline()
-        assert f"http://127.0.0.1:{port}/" in line, line + proc.stderr.read() if proc.poll() is not None else line
+        assert f"http://127.0.0.1:{port}/" in line, line + err_path.read_text()
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=20) as resp:
             assert resp.status == 200 and b"<html" in resp.read().lower()
         if Path("/proc/net/tcp").exists():
@@ -59,8 +79,7 @@ def test_serve_answers_on_loopback_and_stops_on_ctrl_c(dataset_copy: Path) -> No
         other = subprocess.run([sys.executable, "-m", "explorer", "ingest", str(root)], capture_output=True, text=True,
                                timeout=60)
         assert other.returncode != 0 and str(proc.pid) in other.stderr
-        proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=30) == 0
+        _stop_with_ctrl_c(proc, err_path)
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -74,16 +93,15 @@ def test_serve_refuses_a_missing_store(tmp_path: Path) -> None:
     assert res.returncode == 2 and "failatlas ingest" in res.stderr
 
 
-def test_serve_warns_when_not_loopback(dataset_copy: Path) -> None:
+def test_serve_warns_when_not_loopback(dataset_copy: Path, tmp_path: Path) -> None:
     root = _ingested(dataset_copy)
     port = _free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "explorer", "serve", str(root), "--port", str(port), "--host",
-                             "0.0.0.0", "--light-robot"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    err_path = tmp_path / "serve.err"
+    proc = _serve([str(root), "--port", str(port), "--host", "0.0.0.0", "--light-robot"], err_path)
     try:
         assert "http://" in proc.stdout.readline()
-        proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=30) == 0
-        assert "no authentication" in proc.stderr.read()
+        _stop_with_ctrl_c(proc, err_path)
+        assert "no authentication" in err_path.read_text()
     finally:
         if proc.poll() is None:
             proc.kill()
