@@ -1,8 +1,9 @@
 """Label corrections and review: append-only events plus the current label, one transaction each.
 
 Every change of a QA pair (edit, accept, reject, undo, import) appends one ``annotation_event``
-row with the old and new values and upserts the pair's ``current_label`` row in the same
-transaction (DESIGN.md section 5). A pair's *revision* is the id of its last event (0 while it
+row with the old and new values and stores the pair's new current label (in its ``qa`` row,
+:mod:`store.effective`; the ``current_label`` view shows it) in the same transaction (DESIGN.md
+section 5). A pair's *revision* is the id of its last event (0 while it
 has none); every single-item save carries the revision it was based on and a stale one is refused
 with a :class:`ConflictError` that names who changed the pair and when.
 
@@ -33,8 +34,18 @@ from annotations.text import (
     clean_note,
 )
 from failgen_core.errors import FailAtlasError
-from store.effective import ACCEPTED, CORRECTED, REJECTED, REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.effective import (
+    ACCEPTED,
+    CORRECTED,
+    REJECTED,
+    REVIEW_STATUSES,
+    UNREVIEWED,
+    effective_sql,
+    set_labels_sql,
+    set_one_label_sql,
+)
 from store.protocols import StoreLike
+from store.schema import qa_key
 
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
@@ -142,16 +153,21 @@ _EVENT_SCHEMA = pa.schema([
     *[(name, pa.string()) for name in EVENT_COLUMNS[6:]],
 ])
 
-_EFF = effective_sql("q", "c")
-_STATE_SQL = f"""
-    SELECT q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
-           {_EFF.revision}, c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
-    FROM qa q {_EFF.join}
-"""
+_EFF = effective_sql("q")
+_STATE_COLUMNS = f"""q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
+           {_EFF.revision}, {_EFF.updated_by}, {_EFF.updated_at}, q.label, q.failure_type, q.explanation"""
+_STATE_SQL = f"SELECT {_STATE_COLUMNS} FROM qa q"
+# One pair's state and the next event id in one statement: the single-save path reads both.
+_ONE_STATE_SQL = (f"SELECT {_STATE_COLUMNS}, (SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event) "
+                  "FROM qa q WHERE q.qa_key = ? AND q.qa_id = ?")
 
 
 def _now() -> datetime:
     return datetime.now(UTC).replace(tzinfo=None)
+
+
+def _state(r: tuple) -> LabelState:
+    return LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10])
 
 
 def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, LabelState]:
@@ -159,7 +175,9 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
     unique = sorted(set(qa_ids))
     if not unique:
         return {}
-    if len(unique) <= 64:
+    if len(unique) == 1:
+        rows = cur.execute(f"{_STATE_SQL} WHERE q.qa_key = ? AND q.qa_id = ?", [qa_key(unique[0]), unique[0]]).fetchall()
+    elif len(unique) <= 64:
         marks = ", ".join("?" * len(unique))
         rows = cur.execute(f"{_STATE_SQL} WHERE q.qa_id IN ({marks})", unique).fetchall()
     else:
@@ -169,7 +187,7 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
             rows = cur.execute(f"{_STATE_SQL} JOIN _wanted_ids w ON w.qa_id = q.qa_id").fetchall()
         finally:
             cur.unregister("_wanted_ids")
-    return {r[0]: LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10]) for r in rows}
+    return {r[0]: _state(r) for r in rows}
 
 
 def get_label(store: StoreLike, qa_id: str) -> LabelState:
@@ -257,44 +275,32 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
 
 
 def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) -> None:
-    """Append events and upsert the current labels they lead to (inside the caller's transaction)."""
-    final: dict[str, AnnotationEvent] = {}
-    for e in events:
-        final[e.qa_id] = e
+    """Append events and store the current labels they lead to (inside the caller's transaction).
+
+    The current label is stored in the pair's ``qa`` row (:mod:`store.effective`): one ``UPDATE``
+    per pair for a few events, one ``UPDATE ... FROM`` for many.
+    """
     if len(events) <= 8:
+        final: dict[str, AnnotationEvent] = {}
+        for e in events:
+            final[e.qa_id] = e
         marks = ", ".join("?" * len(EVENT_COLUMNS))
         for e in events:
             cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) VALUES ({marks})",
                         [getattr(e, c) for c in EVENT_COLUMNS])
         for e in final.values():
-            # UPDATE, then INSERT when no row was there: a third of the cost of INSERT OR REPLACE
-            # (which deletes and re-inserts) on a large store.
-            cur.execute(
-                "UPDATE current_label SET label = ?, failure_type = ?, explanation = ?, status = ?, revision = ?, "
-                "updated_by = ?, updated_at = ? WHERE qa_id = ? RETURNING qa_id",
-                [e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id, e.author,
-                 e.created_at, e.qa_id],
-            )
-            if not cur.fetchall():
-                cur.execute(
-                    "INSERT INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
-                    "updated_by, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                    [e.qa_id, e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id,
-                     e.author, e.created_at],
-                )
+            cur.execute(set_one_label_sql(), [e.new_label, e.new_failure_type, e.new_explanation, e.new_status,
+                                              e.event_id, e.author, e.created_at, qa_key(e.qa_id), e.qa_id])
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
     try:
         cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) SELECT * FROM _new_events")
-        cur.execute(
-            """
-            INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision,
-                                                  updated_by, updated_at)
-            SELECT qa_id, new_label, new_failure_type, new_explanation, new_status, event_id, author, created_at
-            FROM _new_events QUALIFY row_number() OVER (PARTITION BY qa_id ORDER BY event_id DESC) = 1
-            """
-        )
+        cur.execute(set_labels_sql(
+            "(SELECT qa_id, new_label AS label, new_failure_type AS failure_type, new_explanation AS explanation, "
+            "new_status AS status, event_id AS revision, author AS updated_by, created_at AS updated_at "
+            "FROM _new_events QUALIFY row_number() OVER (PARTITION BY qa_id ORDER BY event_id DESC) = 1)"
+        ))
     finally:
         cur.unregister("_new_events")
 
@@ -333,7 +339,15 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
     with _WRITE_LOCK, store.transaction() as cur:
-        states = _states(cur, [c.qa_id for c in changes])
+        ids = {c.qa_id for c in changes}
+        next_id = 0
+        if len(ids) == 1:  # the single-save path: state and next event id in one statement
+            (qa_id,) = ids
+            rows = cur.execute(_ONE_STATE_SQL, [qa_key(qa_id), qa_id]).fetchall()
+            states = {r[0]: _state(r) for r in rows}
+            next_id = int(rows[0][-1]) if rows else 0
+        else:
+            states = _states(cur, list(ids))
         missing = sorted({c.qa_id for c in changes} - set(states))
         if missing:
             more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
@@ -348,7 +362,8 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
             ).fetchall()
             for r in rows:
                 events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
-        next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
+        if not next_id:
+            next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
         written: list[AnnotationEvent] = []
         for index, change in enumerate(changes):
             state = states[change.qa_id]
@@ -480,7 +495,7 @@ def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author:
 def status_counts(store: StoreLike) -> dict[str, int]:
     """Number of QA pairs per review status (every status present, zero included)."""
     with store.cursor() as cur:
-        rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q {_EFF.join} GROUP BY 1").fetchall()
+        rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q GROUP BY 1").fetchall()
     out = dict.fromkeys(REVIEW_STATUSES, 0)
     out.update({str(s): int(n) for s, n in rows})
     return out

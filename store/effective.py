@@ -1,17 +1,27 @@
-"""The one definition of a QA pair's *effective* (curated) values and of the review-status names.
+"""The one definition of a QA pair's *effective* (curated) values, of how they are stored, and of the review-status names.
 
 Every reader of curated labels (the browse queries of :mod:`store.queries`, the item iterator of
 :mod:`store.items`, ``annotations.corrections``, ``annotations.checks`` and ``annotations.exports``)
-builds its SQL from :func:`effective_sql`; migration 4 creates the ``qa_effective`` view from the
-same fragments for the SQL console.
+builds its SQL from :func:`effective_sql`; every writer (``annotations.corrections``, ingest, the
+schema migration) goes through :func:`set_one_label_sql`, :func:`set_labels_sql` or
+:func:`restore_from_events_sql`.
+
+Storage (migration 7): a pair's current label lives in its own ``qa`` row, in the nullable
+columns :data:`LABEL_COLUMNS` (``cl_label``, ``cl_failure_type``, ``cl_explanation``,
+``cl_status``, ``cl_revision``, ``cl_updated_by``, ``cl_updated_at``), all NULL while the pair has
+never been touched. ``current_label`` is a view of the rows whose ``cl_status`` is set (the same
+columns as the table it replaced) and ``qa_effective`` a view of every pair's effective values.
+There is no second copy to keep in step: a browse page is one statement on ``qa`` with no join.
+The append-only ``annotation_event`` log stays the history; a pair's stored label is always its
+latest event's new values (ingest restores it from the log for re-ingested pairs).
 
 The rule:
 
-* A pair without a ``current_label`` row is ``unreviewed`` and shows the generator's values.
-* A pair with a ``current_label`` row shows that row's label / failure type / explanation
-  (each column falls back to the generator's when NULL), *whatever its status*. ``accepted`` rows
-  hold the generator's values by construction (``annotations.corrections`` derives the status), so
-  only ``corrected`` and ``rejected`` pairs can differ from the generator.
+* A pair without a current label (``cl_status`` NULL) is ``unreviewed`` and shows the generator's values.
+* A pair with one shows its label / failure type / explanation (each column falls back to the
+  generator's when NULL), *whatever its status*. ``accepted`` labels hold the generator's values
+  by construction (``annotations.corrections`` derives the status), so only ``corrected`` and
+  ``rejected`` pairs can differ from the generator.
 * A ``rejected`` pair keeps its (possibly corrected) values for display and history, and is
   *excluded* from exports and consistency checks (:attr:`EffectiveSql.included`).
 """
@@ -28,10 +38,27 @@ CORRECTED = "corrected"  # reviewed, values differ from the generator's
 REJECTED = "rejected"  # reviewed, the pair must not be used (left out of exports and checks)
 REVIEW_STATUSES: tuple[str, ...] = (UNREVIEWED, ACCEPTED, CORRECTED, REJECTED)
 
+# The current-label columns of qa: (qa column, current_label column, DuckDB type), in table order.
+LABEL_COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("cl_label", "label", "VARCHAR"),
+    ("cl_failure_type", "failure_type", "VARCHAR"),
+    ("cl_explanation", "explanation", "VARCHAR"),
+    ("cl_status", "status", "VARCHAR"),  # NULL: never touched (unreviewed)
+    ("cl_revision", "revision", "BIGINT"),  # event id of the pair's last event
+    ("cl_updated_by", "updated_by", "VARCHAR"),
+    ("cl_updated_at", "updated_at", "TIMESTAMP"),
+)
+# The same, as the values an annotation event sets: (qa column, annotation_event column).
+_EVENT_SOURCES: tuple[tuple[str, str], ...] = (
+    ("cl_label", "new_label"), ("cl_failure_type", "new_failure_type"), ("cl_explanation", "new_explanation"),
+    ("cl_status", "new_status"), ("cl_revision", "event_id"), ("cl_updated_by", "author"),
+    ("cl_updated_at", "created_at"),
+)
+
 
 @dataclass(frozen=True)
 class EffectiveSql:
-    """SQL expressions of the effective values over ``qa`` (alias ``qa``) LEFT JOIN ``current_label``."""
+    """SQL expressions of the effective values over the ``qa`` table (alias ``qa``); no join needed."""
 
     label: str  # effective label ("yes" / "no")
     failure_type: str  # effective failure type
@@ -39,40 +66,44 @@ class EffectiveSql:
     explanation: str  # effective explanation (answer text)
     review_status: str  # one of REVIEW_STATUSES
     revision: str  # the pair's revision: event id of its last event, 0 when never touched
+    updated_by: str  # who made the last event (NULL when never touched)
+    updated_at: str  # when (NULL when never touched)
     included: str  # true when the pair may be exported / checked (not rejected)
-    join: str  # "LEFT JOIN current_label <cl> ON <cl>.qa_id = <qa>.qa_id"
+    join: str  # empty: the label lives in qa (kept so that readers written for a join keep working)
 
 
 def effective_sql(qa: str = "q", cl: str = "cl") -> EffectiveSql:
-    """The effective-value expressions for table aliases ``qa`` (table ``qa``) and ``cl`` (``current_label``).
+    """The effective-value expressions for the alias ``qa`` of table ``qa``.
 
     Args:
         qa: alias of the ``qa`` table in the caller's query.
-        cl: alias of the ``current_label`` table (joined with :attr:`EffectiveSql.join`).
+        cl: unused; the alias of the ``current_label`` join readers used before the label moved into ``qa``.
 
     Returns:
-        The expressions; use them with ``LEFT JOIN current_label {cl} ON {cl}.qa_id = {qa}.qa_id``.
+        The expressions (they read ``qa``'s own columns only).
     """
-    status = f"coalesce({cl}.status, '{UNREVIEWED}')"
-    failure_type = f"coalesce({cl}.failure_type, {qa}.failure_type)"
+    del cl
+    status = f"coalesce({qa}.cl_status, '{UNREVIEWED}')"
     modes = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}.items())
     return EffectiveSql(
-        label=f"coalesce({cl}.label, {qa}.label)",
-        failure_type=failure_type,
-        # Only a corrected failure type can change the mode: no CASE over rows without a label row.
-        failure_mode=f"CASE WHEN {cl}.failure_type IS NULL THEN {qa}.failure_mode "
-        f"ELSE coalesce(CASE {cl}.failure_type {modes} END, {qa}.failure_mode) END",
-        explanation=f"coalesce({cl}.explanation, {qa}.explanation)",
+        label=f"coalesce({qa}.cl_label, {qa}.label)",
+        failure_type=f"coalesce({qa}.cl_failure_type, {qa}.failure_type)",
+        # Only a corrected failure type can change the mode: no CASE over rows without a label.
+        failure_mode=f"CASE WHEN {qa}.cl_failure_type IS NULL THEN {qa}.failure_mode "
+        f"ELSE coalesce(CASE {qa}.cl_failure_type {modes} END, {qa}.failure_mode) END",
+        explanation=f"coalesce({qa}.cl_explanation, {qa}.explanation)",
         review_status=status,
-        revision=f"coalesce({cl}.revision, 0)",
+        revision=f"coalesce({qa}.cl_revision, 0)",
+        updated_by=f"{qa}.cl_updated_by",
+        updated_at=f"{qa}.cl_updated_at",
         included=f"{status} <> '{REJECTED}'",
-        join=f"LEFT JOIN current_label {cl} ON {cl}.qa_id = {qa}.qa_id",
+        join="",
     )
 
 
 def view_sql() -> str:
     """``CREATE VIEW qa_effective``: every QA pair with its effective values (see the module rule)."""
-    e = effective_sql("q", "cl")
+    e = effective_sql("q")
     return f"""CREATE OR REPLACE VIEW qa_effective AS
 SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {e.label} AS label, {e.failure_type} AS failure_type, {e.explanation} AS explanation,
@@ -80,5 +111,55 @@ SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {e.failure_mode} AS failure_mode, q.failure_keyframe, q.grid_path, q.shard_id,
   q.label AS original_label, q.failure_type AS original_failure_type, q.explanation AS original_explanation,
   q.failure_mode AS original_failure_mode,
-  cl.updated_by, cl.updated_at
-FROM qa q {e.join}"""
+  {e.updated_by} AS updated_by, {e.updated_at} AS updated_at
+FROM qa q"""
+
+
+def current_label_view_sql() -> str:
+    """``CREATE VIEW current_label``: the stored current labels, with the columns of the former table."""
+    cols = ", ".join(f"{qa_col} AS {name}" for qa_col, name, _ in LABEL_COLUMNS)
+    return f"CREATE OR REPLACE VIEW current_label AS SELECT qa_id, {cols} FROM qa WHERE cl_status IS NOT NULL"
+
+
+def set_one_label_sql() -> str:
+    """``UPDATE qa`` of one pair's current label.
+
+    Parameters: the :data:`LABEL_COLUMNS` values in order, then the pair's ``qa_key`` and ``qa_id``.
+    """
+    sets = ", ".join(f"{qa_col} = ?" for qa_col, _, _ in LABEL_COLUMNS)
+    return f"UPDATE qa SET {sets} WHERE qa_key = ? AND qa_id = ?"
+
+
+def set_labels_sql(source: str) -> str:
+    """``UPDATE qa`` of the current labels of the pairs in ``source``.
+
+    Args:
+        source: a relation (table, view or parenthesised query) with a ``qa_id`` column and one
+            column per :data:`LABEL_COLUMNS` entry named as in ``current_label``
+            (label, failure_type, explanation, status, revision, updated_by, updated_at), at most
+            one row per qa_id.
+    """
+    sets = ", ".join(f"{qa_col} = s.{name}" for qa_col, name, _ in LABEL_COLUMNS)
+    return f"UPDATE qa SET {sets} FROM {source} s WHERE qa.qa_id = s.qa_id"
+
+
+def latest_events_sql(where: str = "true") -> str:
+    """A query of each pair's current label as its latest event left it (``current_label`` columns).
+
+    Args:
+        where: a condition on ``annotation_event`` columns selecting the events considered.
+    """
+    cols = ", ".join(f"{src} AS {name}" for (_, src), (_, name, _) in zip(_EVENT_SOURCES, LABEL_COLUMNS, strict=True))
+    return (f"(SELECT qa_id, {cols} FROM annotation_event WHERE {where} "
+            "QUALIFY row_number() OVER (PARTITION BY qa_id ORDER BY event_id DESC) = 1)")
+
+
+def restore_from_events_sql(event_condition: str) -> str:
+    """``UPDATE qa``: set the current labels of the pairs whose events match ``event_condition`` from their latest event.
+
+    Used by ingest for pairs whose rows come (back) into the store while the log holds events of them.
+
+    Args:
+        event_condition: a condition on ``annotation_event`` columns, e.g. ``qa_id IN (SELECT ...)``.
+    """
+    return set_labels_sql(latest_events_sql(event_condition))

@@ -19,6 +19,7 @@ import pyarrow.parquet as pq
 from tqdm import tqdm
 
 from failgen_core.records import FILE_RECORDS, arrow_schema
+from store.effective import restore_from_events_sql
 from store.protocols import StoreLike
 from store.schema import ADDED_RECORD_COLUMNS, TABLE_FILES, qa_key_sql, record_columns, record_table_ddl
 
@@ -172,6 +173,9 @@ def _ingest_shard(store: StoreLike, folder: Path, rel: str) -> ShardResult:
             [files["qa"], files["episode"]],
         ).fetchone()
         counts["qa"] = int(row[0]) if row else 0
+        if cur.execute("SELECT EXISTS (SELECT 1 FROM annotation_event)").fetchall()[0][0]:
+            # Pairs coming back into the store (re-ingested) get the label their latest event left.
+            cur.execute(restore_from_events_sql("qa_id IN (SELECT qa_id FROM read_parquet(?))"), [files["qa"]])
         cur.execute(
             "INSERT INTO shard VALUES (?, ?, now()::TIMESTAMP, ?, ?, ?, ?)",
             [folder.name, rel, counts["qa"], counts["episode"], counts["keyframe"], manifest_text],

@@ -233,8 +233,8 @@ def add_predictions(
                 cur.execute(
                     "INSERT INTO prediction (run_id, qa_id, text, label, correct, failure_type) "
                     f"SELECT ?, b.qa_id, b.text, b.label, CASE WHEN b.label IS NULL OR q.qa_id IS NULL THEN NULL "
-                    f"ELSE b.label = {effective_sql('q', 'cl').label} END, b.failure_type FROM incoming_predictions b "
-                    "LEFT JOIN qa q ON q.qa_id = b.qa_id LEFT JOIN current_label cl ON cl.qa_id = b.qa_id",
+                    f"ELSE b.label = {effective_sql('q').label} END, b.failure_type FROM incoming_predictions b "
+                    "LEFT JOIN qa q ON q.qa_id = b.qa_id",
                     [run_id],
                 )
             finally:

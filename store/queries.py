@@ -1,8 +1,9 @@
 """Query building for the QA browser: filters, keyset pages, facets, stats.
 
 Every query here reads the *effective* values of a QA pair, as defined once in
-:mod:`store.effective`: a QA with a ``current_label`` row shows that row's label / failure type /
-explanation (rejected ones included), any other QA shows the generator's and is ``unreviewed``.
+:mod:`store.effective`: a QA with a current label shows its label / failure type / explanation
+(rejected ones included), any other QA shows the generator's and is ``unreviewed``. The current
+label is stored in the pair's own ``qa`` row, so no query here joins another table for it.
 
 Pages are keyset-paged on ``qa_id`` (``qa_id > after ORDER BY qa_id``); the ``qa`` table is kept
 physically clustered by ``qa_id`` (see :func:`store.ingest.recluster_qa`), so that a page only
@@ -18,25 +19,24 @@ from typing import Any
 
 import duckdb
 
-from store.effective import REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.effective import REVIEW_STATUSES, effective_sql
 from store.errors import FilterError
-from store.schema import qa_key_sql
 
-_EFF = effective_sql("q", "cl")
+_EFF = effective_sql("q")
 EFF_LABEL = _EFF.label
 EFF_FAILURE_TYPE = _EFF.failure_type
 EFF_FAILURE_MODE = _EFF.failure_mode
 EFF_EXPLANATION = _EFF.explanation
 REVIEW_STATUS = _EFF.review_status
-EFFECTIVE_JOIN = _EFF.join  # "LEFT JOIN current_label cl ON cl.qa_id = q.qa_id"
 
-# The columns of a QA row as returned by pages, qa() and episode_detail().
+# The columns of a QA row as returned by pages, qa() and episode_detail() (from ``qa q`` alone).
 ROW_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {EFF_LABEL} AS label, {EFF_FAILURE_TYPE} AS failure_type, {EFF_EXPLANATION} AS explanation,
   q.terse_explanation, {EFF_FAILURE_MODE} AS failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
   q.label AS original_label, q.failure_type AS original_failure_type,
   q.explanation AS original_explanation, q.failure_mode AS original_failure_mode,
-  {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision, cl.updated_by, cl.updated_at"""
+  {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision, {_EFF.updated_by} AS updated_by,
+  {_EFF.updated_at} AS updated_at"""
 
 Choice = str | tuple[str, ...] | None
 
@@ -91,17 +91,14 @@ class Page:
     next_after: str | None  # pass as ``after_qa_id`` for the next page; None on the last page
 
 
-# The value expressions of a QA pair: the effective ones (store.effective) or the
-# generator's (what a QA without a current_label row shows, used by the facet decomposition).
+# The effective value expressions of a QA pair (store.effective), by filter field.
 EFFECTIVE = {"label": EFF_LABEL, "failure_type": EFF_FAILURE_TYPE, "failure_mode": EFF_FAILURE_MODE,
              "explanation": EFF_EXPLANATION, "review_status": REVIEW_STATUS}
-GENERATOR = {"label": "q.label", "failure_type": "q.failure_type", "failure_mode": "q.failure_mode",
-             "explanation": "q.explanation", "review_status": f"'{UNREVIEWED}'"}
 
 
 @dataclass
 class SqlParts:
-    """Joins and conditions of a filtered QA query over ``qa q`` (and ``current_label cl``)."""
+    """Joins and conditions of a filtered QA query over ``qa q``."""
 
     joins: list[str] = field(default_factory=list)
     join_params: list[Any] = field(default_factory=list)
@@ -116,24 +113,14 @@ class SqlParts:
         return [*self.join_params, *self.where_params]
 
     @property
-    def uses_labels(self) -> bool:
-        """Whether a condition reads current_label (effective values, review status)."""
-        return any("cl." in cond for cond in self.where)
-
-    @property
     def joins_sql(self) -> str:
         """The filter's joins (split assignment, prediction)."""
         return " ".join(self.joins)
 
     @property
     def from_sql(self) -> str:
-        """``FROM qa q LEFT JOIN current_label cl ...`` with the filter's joins."""
-        return " ".join(["FROM qa q", _EFF.join, *self.joins])
-
-    @property
-    def filter_from_sql(self) -> str:
-        """Like :attr:`from_sql`, without the current_label join when no condition needs it."""
-        return self.from_sql if self.uses_labels else " ".join(["FROM qa q", *self.joins])
+        """``FROM qa q ...`` with the filter's joins."""
+        return " ".join(["FROM qa q", *self.joins])
 
     @property
     def condition(self) -> str:
@@ -176,15 +163,14 @@ def latest_split_version(cur: duckdb.DuckDBPyConnection, name: str) -> int | Non
     return None if row[0] is None else int(row[0])
 
 
-def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, values: dict[str, str] = EFFECTIVE) -> SqlParts:
-    """Translate a :class:`QAFilter` into joins, conditions and parameters.
+def build_filter(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> SqlParts:
+    """Translate a :class:`QAFilter` into joins, conditions and parameters (on effective values).
 
     Args:
         cur: a cursor (to look up a split's latest version).
         flt: the filter.
-        values: the expressions for label / failure type / explanation / review status:
-            :data:`EFFECTIVE` (the default) or :data:`GENERATOR`.
     """
+    values = EFFECTIVE
     parts = SqlParts()
     if flt.split is not None:
         version = flt.split_version if flt.split_version is not None else latest_split_version(cur, flt.split)
@@ -276,8 +262,9 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
          total_rows: int | None = None) -> Page:
     """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id.
 
-    One statement per key window (a first page usually needs one): the window's matching ids,
-    then their full rows joined back by qa_id (the join's key range prunes qa's row groups).
+    One statement on ``qa`` per key window (a first page usually needs one): the current label
+    is in the same rows, so the window's matches come with their full rows and no join (a split
+    or prediction filter joins its own table).
 
     Args:
         cur: a store cursor.
@@ -295,8 +282,7 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
         *([("p.text", "_p_text"), ("p.label", "_p_label"), ("p.correct", "_p_correct")]
           if parts.prediction_run is not None else []),
     ]
-    hit_cols = ", ".join(["q.qa_id AS _hit", *(f"{expr} AS {alias}" for expr, alias in extra)])
-    out_cols = ", ".join([ROW_COLUMNS, *(f"h.{alias}" for _, alias in extra)])
+    out_cols = ", ".join([ROW_COLUMNS, *(f"{expr} AS {alias}" for expr, alias in extra)])
     if total_rows is None:
         total_rows = int(cur.execute("SELECT count(*) FROM qa").fetchall()[0][0])
     found: list[dict[str, Any]] = []
@@ -309,11 +295,7 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
         if upper is not None:
             where.append("q.qa_id < ?")
             params.append(upper)
-        sql = (
-            f"WITH h AS MATERIALIZED (SELECT {hit_cols} {parts.filter_from_sql} "
-            f"WHERE {' AND '.join(where) or 'true'} ORDER BY q.qa_id LIMIT ?) "
-            f"SELECT {out_cols} FROM h JOIN qa q ON q.qa_id = h._hit {EFFECTIVE_JOIN} ORDER BY q.qa_id"
-        )
+        sql = f"SELECT {out_cols} {parts.from_sql} WHERE {' AND '.join(where) or 'true'} ORDER BY q.qa_id LIMIT ?"
         found += fetch_dicts(cur, sql, [*params, limit + 1 - len(found)])
         if len(found) > limit:
             break
@@ -332,75 +314,44 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
 FACET_DIMENSIONS = ("task", "failure_type", "failure_mode", "keyframe", "label", "review_status")
 
 
-def _facet_columns(values: dict[str, str], parts: SqlParts) -> str:
-    cols = {
-        "task": "q.task",
-        "failure_type": values["failure_type"],
-        "failure_mode": values["failure_mode"],
-        "keyframe": "q.failure_keyframe",
-        "label": values["label"],
-        "review_status": values["review_status"],
-        "split_part": "sa.part" if parts.split is not None else "NULL::VARCHAR",
-        "correct": "p.correct" if parts.prediction_run is not None else "NULL::BOOLEAN",
-    }
-    return ", ".join(f"{expr} AS {name}" for name, expr in cols.items())
-
-
 def facets(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> dict[str, Any]:
-    """Counts of the QA pairs matching ``flt`` per value of each dimension.
-
-    The counts are computed without joining every QA pair to current_label: the generator's
-    values of all matching pairs, minus the generator's values of the pairs that have a
-    current_label row, plus those pairs' effective values (one scan of qa, one join of the
-    reviewed pairs).
+    """Counts of the QA pairs matching ``flt`` per value of each dimension (one scan of ``qa``).
 
     Returns:
         ``{"total": n, "task": {..}, "failure_type": {..}, "failure_mode": {..}, "keyframe": {..},
         "label": {..}, "review_status": {..}, "split": {name: {part: n}}, "correct": {..}}``.
         ``split`` is filled only when the filter names a split (its parts under the filter);
         ``correct`` (``{"correct", "incorrect", "unscored"}``) only when it names a prediction run.
+        A filter matching nothing gives ``total`` 0 and empty counts.
     """
-    gen = build_filter(cur, flt, values=GENERATOR)
-    eff = build_filter(cur, flt, values=EFFECTIVE)
-    dims = [*FACET_DIMENSIONS, "split_part", "correct"]
+    parts = build_filter(cur, flt)
+    cols = {
+        "task": "q.task",
+        "failure_type": EFF_FAILURE_TYPE,
+        "failure_mode": EFF_FAILURE_MODE,
+        "keyframe": "q.failure_keyframe",
+        "label": EFF_LABEL,
+        "review_status": REVIEW_STATUS,
+        **({"split_part": "sa.part"} if flt.split is not None else {}),
+        **({"correct": "p.correct"} if flt.prediction_run is not None else {}),
+    }
     # Each grouping set is one more aggregation over every matching row: only the ones asked for.
-    grouped = [
-        *FACET_DIMENSIONS,
-        *(["split_part"] if flt.split is not None else []),
-        *(["correct"] if flt.prediction_run is not None else []),
-    ]
+    grouped = list(cols)
+    select = ", ".join(f"{expr} AS {name}" for name, expr in cols.items())
     sql = f"""
-WITH reviewed AS MATERIALIZED (
-  SELECT {gen.condition} AS m_gen, {eff.condition} AS m_eff,
-    {_facet_columns(GENERATOR, gen)},
-    {", ".join(f"{expr} AS e_{name}" for name, expr in
-               (("failure_type", EFF_FAILURE_TYPE), ("failure_mode", EFF_FAILURE_MODE), ("label", EFF_LABEL),
-                ("review_status", REVIEW_STATUS)))}
-  FROM current_label cl JOIN qa q ON q.qa_key = {qa_key_sql("cl.qa_id")} {gen.joins_sql}
-),
-weighted AS (
-  SELECT 1 AS w, {_facet_columns(GENERATOR, gen)} FROM qa q {gen.joins_sql} WHERE {gen.condition}
-  UNION ALL
-  SELECT -1, {", ".join(dims)} FROM reviewed WHERE m_gen
-  UNION ALL
-  SELECT 1, task, e_failure_type, e_failure_mode, keyframe, e_label, e_review_status, split_part, correct
-  FROM reviewed WHERE m_eff
-)
-SELECT {", ".join(f"GROUPING({d}) = 0" for d in grouped)}, {", ".join(grouped)}, sum(w)::BIGINT AS n
-FROM weighted GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in grouped)}, ())"""
-    params = [*gen.where_params, *eff.where_params, *gen.join_params, *gen.join_params, *gen.where_params]
-    cur.execute(sql, params)
+WITH m AS (SELECT {select} {parts.from_sql} {parts.where_sql})
+SELECT {", ".join(f"GROUPING({d}) = 0" for d in grouped)}, {", ".join(grouped)}, count(*) AS n
+FROM m GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in grouped)}, ())"""
+    cur.execute(sql, parts.params)
     out: dict[str, Any] = {d: {} for d in FACET_DIMENSIONS}
     out.update(total=0, split={}, correct={})
     ndim = len(grouped)
     for row in cur.fetchall():
-        flags, values, n = row[:ndim], row[ndim : 2 * ndim], int(row[-1])
+        flags, values, n = row[:ndim], row[ndim : 2 * ndim], int(row[-1] or 0)
         if True not in flags:
             out["total"] = n
             continue
         i = flags.index(True)
-        if n == 0:
-            continue  # every pair of this value was relabelled to another one
         if grouped[i] == "split_part":
             out["split"].setdefault(flt.split, {})[values[i]] = n
         elif grouped[i] == "correct":
@@ -437,7 +388,7 @@ def stats(cur: duckdb.DuckDBPyConnection) -> dict[str, Any]:
         by_split.setdefault(name, {})[part] = int(n)
     for name, part, n in cur.execute(split_sql + "SELECT name, part, count(*) FROM sa GROUP BY ALL").fetchall():
         episodes_by_split.setdefault(name, {})[part] = int(n)
-    status_sql = f"SELECT {REVIEW_STATUS}, count(*) FROM qa q {_EFF.join} GROUP BY ALL"
+    status_sql = f"SELECT {REVIEW_STATUS}, count(*) FROM qa q GROUP BY ALL"
     return {
         "episodes": int(one[0]),
         "qa": int(one[1]),

@@ -10,6 +10,7 @@ transaction and one CHECKPOINT per step.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -17,7 +18,8 @@ import duckdb
 import pyarrow as pa
 
 from failgen_core.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
-from store.effective import view_sql
+from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
+from store.effective import LABEL_COLUMNS, current_label_view_sql, set_labels_sql, view_sql
 from store.errors import StoreVersionError
 
 # Tables that hold rows of a record type, keyed by table name.
@@ -28,11 +30,12 @@ TABLE_FILES: dict[str, str] = {"episode": "episodes.parquet", "keyframe": "keyfr
 
 # Columns the store adds to record tables: (name, DuckDB type); ingest fills them.
 # qa.failure_keyframe is denormalised from the episode so that keyframe filters need no join;
-# qa.qa_key is an integer image of qa_id (see QA_KEY_SQL) for fast joins with small tables.
+# qa.qa_key is an integer image of qa_id (see qa_key_sql) for fast joins and point look-ups;
+# the cl_* columns hold the pair's current label (store.effective.LABEL_COLUMNS, migration 7).
 EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
     "episode": [],
     "keyframe": [],
-    "qa": [("failure_keyframe", "BIGINT"), ("qa_key", "UBIGINT")],
+    "qa": [("failure_keyframe", "BIGINT"), ("qa_key", "UBIGINT"), *((c, t) for c, _, t in LABEL_COLUMNS)],
 }
 # The extra columns as migration 1 created them (later ones are added by their migrations).
 _V1_EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
@@ -53,6 +56,16 @@ def qa_key_sql(column: str) -> str:
         f"coalesce(CASE WHEN length({column}) = 16 THEN TRY_CAST('0x' || {column} AS UBIGINT) END, "
         f"('0x' || left(md5({column}), 16))::UBIGINT)"
     )
+
+
+_HEX_DIGITS = frozenset("0123456789abcdefABCDEF")
+
+
+def qa_key(qa_id: str) -> int:
+    """The integer key of one qa_id, equal to what :func:`qa_key_sql` computes in SQL (tested)."""
+    if len(qa_id) == 16 and set(qa_id) <= _HEX_DIGITS:
+        return int(qa_id, 16)
+    return int(hashlib.md5(qa_id.encode()).hexdigest()[:16], 16)
 
 
 def duckdb_type(arrow: pa.DataType) -> str:
@@ -200,11 +213,27 @@ def _v3(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
 
 
+def _v4_view_sql() -> str:
+    """qa_effective as migration 4 made it (over the current_label table); migration 7 replaces it."""
+    modes = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}.items())
+    status = "coalesce(cl.status, 'unreviewed')"
+    return f"""CREATE OR REPLACE VIEW qa_effective AS
+SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
+  coalesce(cl.label, q.label) AS label, coalesce(cl.failure_type, q.failure_type) AS failure_type,
+  coalesce(cl.explanation, q.explanation) AS explanation,
+  {status} AS review_status, coalesce(cl.revision, 0) AS revision, {status} <> 'rejected' AS included,
+  CASE WHEN cl.failure_type IS NULL THEN q.failure_mode
+  ELSE coalesce(CASE cl.failure_type {modes} END, q.failure_mode) END AS failure_mode,
+  q.failure_keyframe, q.grid_path, q.shard_id,
+  q.label AS original_label, q.failure_type AS original_failure_type, q.explanation AS original_explanation,
+  q.failure_mode AS original_failure_mode,
+  cl.updated_by, cl.updated_at
+FROM qa q LEFT JOIN current_label cl ON cl.qa_id = q.qa_id"""
+
+
 def _v4(cur: duckdb.DuckDBPyConnection) -> None:
     """qa_effective: a view of every QA pair with its effective (curated) values and review status."""
-    # Built from store.effective; a change of that rule needs a new migration that recreates the
-    # view (a test compares the stored view with store.effective.view_sql()).
-    cur.execute(view_sql())
+    cur.execute(_v4_view_sql())
 
 
 def _v5_predictions(cur: duckdb.DuckDBPyConnection) -> None:
@@ -232,8 +261,22 @@ def _v6(cur: duckdb.DuckDBPyConnection) -> None:
         cur.execute(f"ALTER TABLE {table} ADD COLUMN IF NOT EXISTS {column} {types[table, column]}")
 
 
+def _v7_labels_in_qa(cur: duckdb.DuckDBPyConnection) -> None:
+    """Current labels stored in qa (cl_* columns); current_label becomes a view of them."""
+    # The rule and the storage are store.effective's: a change of either needs a new migration
+    # that recreates the views (a test compares the stored views with store.effective's SQL).
+    for column, _, sql_type in LABEL_COLUMNS:
+        cur.execute(f"ALTER TABLE qa ADD COLUMN {column} {sql_type}")
+    cur.execute(set_labels_sql("current_label"))
+    cur.execute(view_sql())  # no longer reads the current_label table
+    cur.execute("DROP TABLE current_label")
+    cur.execute(current_label_view_sql())
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
-MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [_v1, _v2, _v3, _v4, _v5_predictions, _v6]
+MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [
+    _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa,
+]
 SCHEMA_VERSION = len(MIGRATIONS)
 
 

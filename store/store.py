@@ -29,7 +29,7 @@ from store.ingest import RECLUSTER_MIN_ROWS, IngestReport, ingest
 from store.lock import OwnerLock
 from store.paths import resolve_inside
 from store.queries import Page, QAFilter
-from store.schema import SCHEMA_VERSION, current_version, migrate
+from store.schema import SCHEMA_VERSION, current_version, migrate, qa_key
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -100,6 +100,7 @@ class Store:
         self._root = root
         self.migrated_from = migrated_from  # schema version found on open (0 for a new store)
         self._qa_rows: int | None = None  # cached count of qa rows (sizes page windows); reset by ingest
+        self._idle: list[duckdb.DuckDBPyConnection] = []  # cursors handed back by finished requests
 
     # ----------------------------------------------------------------- lifecycle
 
@@ -156,7 +157,10 @@ class Store:
         """Close the connection (DuckDB checkpoints on close) and release the owner lock. Idempotent."""
         with self._lock:
             conn, self._conn = self._conn, None
+            idle, self._idle = self._idle, []
             try:
+                for cur in idle:
+                    cur.close()
                 if conn is not None:
                     conn.close()
             finally:
@@ -202,12 +206,31 @@ class Store:
                 cur.close()
 
     @contextmanager
+    def _request(self) -> Iterator[duckdb.DuckDBPyConnection]:
+        """Like :meth:`cursor`, for the store's own statements: a cursor that ends its request
+        cleanly (results fetched, no open transaction) is kept for the next one, since creating one
+        costs about as much as a small query. Nested requests get cursors of their own."""
+        with self._lock:
+            if self._conn is None:
+                raise StoreError(f"store {self.path} is closed")
+            cur = self._idle.pop() if self._idle else _cursor(self._conn)
+            clean = False
+            try:
+                yield cur
+                clean = True
+            finally:
+                if clean and self._conn is not None and len(self._idle) < 4:
+                    self._idle.append(cur)
+                else:
+                    cur.close()
+
+    @contextmanager
     def transaction(self) -> Iterator[duckdb.DuckDBPyConnection]:
         """A cursor inside ``BEGIN``; ``COMMIT`` on normal exit (durable), ``ROLLBACK`` on an exception.
 
         Do not nest transactions: a nested one runs on its own cursor and may conflict.
         """
-        with self.cursor() as cur:
+        with self._request() as cur:
             cur.execute("BEGIN TRANSACTION")
             try:
                 yield cur
@@ -236,7 +259,7 @@ class Store:
 
     def revision(self) -> int:
         """The store's annotation revision: the largest ``annotation_event.event_id``, 0 when none."""
-        with self.cursor() as cur:
+        with self._request() as cur:
             row = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchone()
         return int(row[0]) if row else 0
 
@@ -292,7 +315,7 @@ class Store:
             ``original_*`` values, review_status, label_revision; split_* and prediction_* columns
             when the filter names a split or a prediction run) and the next cursor.
         """
-        with self.cursor() as cur:
+        with self._request() as cur:
             return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit,
                                 total_rows=self._qa_count(cur))
 
@@ -307,17 +330,16 @@ class Store:
 
         See :func:`store.queries.facets` for the shape.
         """
-        with self.cursor() as cur:
+        with self._request() as cur:
             return queries.facets(cur, filter or QAFilter())
 
     def qa(self, qa_id: str) -> dict[str, Any] | None:
         """One QA row (same columns as a page row), or None when unknown."""
-        with self.cursor() as cur:
+        with self._request() as cur:
             rows = queries.fetch_dicts(
                 cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q {queries.EFFECTIVE_JOIN} "
-                "WHERE q.qa_id = ?",
-                [qa_id],
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q WHERE q.qa_key = ? AND q.qa_id = ?",
+                [qa_key(qa_id), qa_id],
             )
         return rows[0] if rows else None
 
@@ -338,7 +360,7 @@ class Store:
             The QA row, or None when no unreviewed QA matches.
         """
         flt = (filter or QAFilter()).replace(review_status="unreviewed")
-        with self.cursor() as cur:
+        with self._request() as cur:
             total = self._qa_count(cur)
             found = queries.page(cur, flt, after_qa_id=after, limit=1, total_rows=total)
             if not found.rows and after is not None:
@@ -347,7 +369,7 @@ class Store:
 
     def episode(self, episode_id: str) -> dict[str, Any] | None:
         """One episode row, or None when unknown."""
-        with self.cursor() as cur:
+        with self._request() as cur:
             rows = queries.fetch_dicts(cur, "SELECT * FROM episode WHERE episode_id = ?", [episode_id])
         return rows[0] if rows else None
 
@@ -357,15 +379,14 @@ class Store:
         Trajectory and object poses are read from the shard's Parquet by episode id; every path is
         resolved inside :attr:`root` and a path escaping it is refused (see ``problems``).
         """
-        with self.cursor() as cur:
+        with self._request() as cur:
             episodes = queries.fetch_dicts(cur, "SELECT * FROM episode WHERE episode_id = ?", [episode_id])
             if not episodes:
                 return None
             keyframes = queries.fetch_dicts(cur, "SELECT * FROM keyframe WHERE episode_id = ? ORDER BY k", [episode_id])
             qa_rows = queries.fetch_dicts(
                 cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q {queries.EFFECTIVE_JOIN} "
-                "WHERE q.episode_id = ? ORDER BY q.subtask",
+                f"SELECT {queries.ROW_COLUMNS} FROM qa q WHERE q.episode_id = ? ORDER BY q.subtask",
                 [episode_id],
             )
             shard = cur.execute("SELECT path FROM shard WHERE shard_id = ?", [episodes[0]["shard_id"]]).fetchone()
@@ -414,7 +435,7 @@ class Store:
 
     def stats(self) -> dict[str, Any]:
         """Dataset statistics; what ``failatlas stats --json`` prints (see :func:`store.queries.stats`)."""
-        with self.cursor() as cur:
+        with self._request() as cur:
             return queries.stats(cur)
 
     def prediction_runs(self) -> list[dict[str, Any]]:

@@ -36,3 +36,14 @@ def ingested(make_root: MakeRoot) -> Iterator[Store]:
         report = st.ingest()
         assert report.ok and report.rows == 240
         yield st
+
+
+def put_label(cur: object, qa_id: str, *, label: str | None, failure_type: str | None, explanation: str | None,
+              status: str, revision: int, updated_by: str = "tester") -> None:
+    """Store a current label as given (no event), through store.effective's writer: a test shortcut."""
+    from store.effective import set_labels_sql
+
+    source = ("(SELECT ?::VARCHAR AS qa_id, ?::VARCHAR AS label, ?::VARCHAR AS failure_type, "
+              "?::VARCHAR AS explanation, ?::VARCHAR AS status, ?::BIGINT AS revision, ?::VARCHAR AS updated_by, "
+              "now()::TIMESTAMP AS updated_at)")
+    cur.execute(set_labels_sql(source), [qa_id, label, failure_type, explanation, status, revision, updated_by])  # type: ignore[attr-defined]

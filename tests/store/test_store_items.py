@@ -8,12 +8,13 @@ import pytest
 
 from store import QAFilter, QAItem, Store, StoreError, StoreLike
 from store.items import ITEM_SCHEMA
+from tests.store.conftest import put_label
 
 
 def _label(st: Store, qa_id: str, *, label: str, status: str, revision: int) -> None:
     with st.transaction() as cur:
-        cur.execute("INSERT INTO current_label VALUES (?, ?, 'slip', 'No, it slipped.', ?, ?, 't', now()::TIMESTAMP)",
-                    [qa_id, label, status, revision])
+        put_label(cur, qa_id, label=label, failure_type="slip", explanation="No, it slipped.", status=status,
+                  revision=revision, updated_by="t")
 
 
 def test_items_are_typed_ordered_and_leave_rejected_out(ingested: Store) -> None:

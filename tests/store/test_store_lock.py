@@ -70,6 +70,7 @@ def test_closed_store_refuses_requests(tmp_path: Path) -> None:
 def test_threads_share_one_store(ingested: Store) -> None:
     import threading
 
+    from annotations import corrections
     from store import QAFilter
 
     errors: list[BaseException] = []
@@ -80,11 +81,7 @@ def test_threads_share_one_store(ingested: Store) -> None:
             for i in range(10):
                 ingested.page(QAFilter(label="no"), after_qa_id=ids[i], limit=5)
                 ingested.facets(QAFilter(task="pick_cube"))
-                with ingested.transaction() as cur:
-                    cur.execute(
-                        "INSERT OR REPLACE INTO current_label (qa_id, status, revision) VALUES (?, 'accepted', ?)",
-                        [ids[n * 10 + i], n * 10 + i + 1],
-                    )
+                corrections.accept(ingested, ids[n * 10 + i], author=f"t{n}", base_revision=0)
         except BaseException as exc:  # collected and re-raised in the main thread
             errors.append(exc)
 

@@ -11,6 +11,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from store import QAFilter, Store
+from tests.store.conftest import put_label
 
 
 def _shard_rows(st: Store, name: str) -> list[dict[str, Any]]:
@@ -28,11 +29,10 @@ def curated(ingested: Store) -> Store:
         for i, row in enumerate(qa[:18]):
             status = "corrected" if i < 10 else "accepted" if i < 15 else "rejected"
             label = ("yes" if row["label"] == "no" else "no") if status == "corrected" else row["label"]
-            cur.execute(
-                "INSERT INTO current_label VALUES (?, ?, ?, ?, ?, ?, 'tester', now()::TIMESTAMP)",
-                [row["qa_id"], label, "slip" if status == "corrected" else row["failure_type"],
-                 "Corrected: 100%_sure" if status == "corrected" else row["explanation"], status, i + 1],
-            )
+            put_label(cur, row["qa_id"], label=label,
+                      failure_type="slip" if status == "corrected" else row["failure_type"],
+                      explanation="Corrected: 100%_sure" if status == "corrected" else row["explanation"],
+                      status=status, revision=i + 1)
         episodes = sorted({r["episode_id"] for r in qa})
         cur.execute("INSERT INTO split VALUES ('main', 1, now()::TIMESTAMP, '{}'), ('main', 2, now()::TIMESTAMP, '{}')")
         for version in (1, 2):
