@@ -43,6 +43,7 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 
 from annotations import corrections  # noqa: E402
 from store import QAFilter, Store  # noqa: E402
+from store.effective import set_labels_sql  # noqa: E402
 from store.ingest import recluster_qa  # noqa: E402
 from store.synthetic import TASKS, write_synthetic_dataset_json, write_synthetic_shard  # noqa: E402
 
@@ -118,12 +119,12 @@ def add_curation(st: Store) -> None:
                    CASE WHEN label = 'yes' THEN 'no' ELSE 'yes' END, 'corrected'
                FROM qa WHERE ('0x' || left(md5(qa_id), 8))::UBIGINT % 100 < 2"""
         )
-        cur.execute(
-            """INSERT INTO current_label
-               SELECT e.qa_id, e.new_label, q.failure_type, 'Corrected: ' || q.explanation,
-                   ['corrected', 'accepted', 'rejected'][1 + e.event_id % 3], e.event_id, 'bench', e.created_at
-               FROM annotation_event e JOIN qa q USING (qa_id)"""
-        )
+        cur.execute(set_labels_sql(
+            """(SELECT e.qa_id, e.new_label AS label, q.failure_type, 'Corrected: ' || q.explanation AS explanation,
+                   ['corrected', 'accepted', 'rejected'][1 + e.event_id % 3] AS status, e.event_id AS revision,
+                   'bench' AS updated_by, e.created_at AS updated_at
+               FROM annotation_event e JOIN qa q USING (qa_id))"""
+        ))
         cur.execute("INSERT INTO split VALUES ('main', 1, now()::TIMESTAMP, '{}')")
         cur.execute(
             """INSERT INTO split_assignment
