@@ -45,7 +45,7 @@ from store.effective import (
     set_one_label_sql,
 )
 from store.protocols import StoreLike
-from store.schema import qa_key
+from store.schema import point_condition
 
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
@@ -158,8 +158,7 @@ _STATE_COLUMNS = f"""q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanati
            {_EFF.revision}, {_EFF.updated_by}, {_EFF.updated_at}, q.label, q.failure_type, q.explanation"""
 _STATE_SQL = f"SELECT {_STATE_COLUMNS} FROM qa q"
 # One pair's state and the next event id in one statement: the single-save path reads both.
-_ONE_STATE_SQL = (f"SELECT {_STATE_COLUMNS}, (SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event) "
-                  "FROM qa q WHERE q.qa_key = ? AND q.qa_id = ?")
+_ONE_STATE_SQL = f"SELECT {_STATE_COLUMNS}, (SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event) FROM qa q"
 
 
 def _now() -> datetime:
@@ -176,7 +175,8 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
     if not unique:
         return {}
     if len(unique) == 1:
-        rows = cur.execute(f"{_STATE_SQL} WHERE q.qa_key = ? AND q.qa_id = ?", [qa_key(unique[0]), unique[0]]).fetchall()
+        where, params = point_condition(unique[0])
+        rows = cur.execute(f"{_STATE_SQL} WHERE {where}", params).fetchall()
     elif len(unique) <= 64:
         marks = ", ".join("?" * len(unique))
         rows = cur.execute(f"{_STATE_SQL} WHERE q.qa_id IN ({marks})", unique).fetchall()
@@ -289,8 +289,9 @@ def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) ->
             cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) VALUES ({marks})",
                         [getattr(e, c) for c in EVENT_COLUMNS])
         for e in final.values():
-            cur.execute(set_one_label_sql(), [e.new_label, e.new_failure_type, e.new_explanation, e.new_status,
-                                              e.event_id, e.author, e.created_at, qa_key(e.qa_id), e.qa_id])
+            where, params = point_condition(e.qa_id, alias="")
+            cur.execute(set_one_label_sql(where), [e.new_label, e.new_failure_type, e.new_explanation, e.new_status,
+                                                   e.event_id, e.author, e.created_at, *params])
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
@@ -343,7 +344,8 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
         next_id = 0
         if len(ids) == 1:  # the single-save path: state and next event id in one statement
             (qa_id,) = ids
-            rows = cur.execute(_ONE_STATE_SQL, [qa_key(qa_id), qa_id]).fetchall()
+            where, params = point_condition(qa_id)
+            rows = cur.execute(f"{_ONE_STATE_SQL} WHERE {where}", params).fetchall()
             states = {r[0]: _state(r) for r in rows}
             next_id = int(rows[0][-1]) if rows else 0
         else:

@@ -121,13 +121,16 @@ def current_label_view_sql() -> str:
     return f"CREATE OR REPLACE VIEW current_label AS SELECT qa_id, {cols} FROM qa WHERE cl_status IS NOT NULL"
 
 
-def set_one_label_sql() -> str:
+def set_one_label_sql(condition: str) -> str:
     """``UPDATE qa`` of one pair's current label.
 
-    Parameters: the :data:`LABEL_COLUMNS` values in order, then the pair's ``qa_key`` and ``qa_id``.
+    Args:
+        condition: selects the pair's row (``store.schema.point_condition`` without alias).
+
+    Parameters: the :data:`LABEL_COLUMNS` values in order, then the condition's.
     """
     sets = ", ".join(f"{qa_col} = ?" for qa_col, _, _ in LABEL_COLUMNS)
-    return f"UPDATE qa SET {sets} WHERE qa_key = ? AND qa_id = ?"
+    return f"UPDATE qa SET {sets} WHERE {condition}"
 
 
 def set_labels_sql(source: str) -> str:

@@ -10,7 +10,6 @@ transaction and one CHECKPOINT per step.
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -61,11 +60,20 @@ def qa_key_sql(column: str) -> str:
 _HEX_DIGITS = frozenset("0123456789abcdefABCDEF")
 
 
-def qa_key(qa_id: str) -> int:
-    """The integer key of one qa_id, equal to what :func:`qa_key_sql` computes in SQL (tested)."""
+def point_condition(qa_id: str, alias: str = "q") -> tuple[str, list[object]]:
+    """A condition selecting one qa row, and its parameters.
+
+    For a generator id (16 hex digits) the condition also names ``qa_key``, whose value is then
+    known here exactly (:func:`qa_key_sql`): an integer comparison the scan evaluates first.
+
+    Args:
+        qa_id: the pair.
+        alias: the alias of ``qa`` in the statement ("" for none).
+    """
+    prefix = f"{alias}." if alias else ""
     if len(qa_id) == 16 and set(qa_id) <= _HEX_DIGITS:
-        return int(qa_id, 16)
-    return int(hashlib.md5(qa_id.encode()).hexdigest()[:16], 16)
+        return f"{prefix}qa_key = ? AND {prefix}qa_id = ?", [int(qa_id, 16), qa_id]
+    return f"{prefix}qa_id = ?", [qa_id]
 
 
 def duckdb_type(arrow: pa.DataType) -> str:

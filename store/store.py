@@ -29,7 +29,7 @@ from store.ingest import RECLUSTER_MIN_ROWS, IngestReport, ingest
 from store.lock import OwnerLock
 from store.paths import resolve_inside
 from store.queries import Page, QAFilter
-from store.schema import SCHEMA_VERSION, current_version, migrate, qa_key
+from store.schema import SCHEMA_VERSION, current_version, migrate, point_condition
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -335,12 +335,9 @@ class Store:
 
     def qa(self, qa_id: str) -> dict[str, Any] | None:
         """One QA row (same columns as a page row), or None when unknown."""
+        where, params = point_condition(qa_id)
         with self._request() as cur:
-            rows = queries.fetch_dicts(
-                cur,
-                f"SELECT {queries.ROW_COLUMNS} FROM qa q WHERE q.qa_key = ? AND q.qa_id = ?",
-                [qa_key(qa_id), qa_id],
-            )
+            rows = queries.fetch_dicts(cur, f"SELECT {queries.ROW_COLUMNS} FROM qa q WHERE {where}", params)
         return rows[0] if rows else None
 
     def predictions(self, qa_id: str) -> list[dict[str, Any]]:

@@ -13,7 +13,7 @@ from annotations import corrections as C
 from annotations.exports import ExportOptions, export
 from annotations.splits import create_split
 from store import Store
-from store.effective import REJECTED, REVIEW_STATUSES, view_sql
+from store.effective import REJECTED, REVIEW_STATUSES, current_label_view_sql, view_sql
 from tests.annotations.curation_factory import Dataset
 
 
@@ -151,13 +151,14 @@ def test_every_reader_agrees_on_every_pair(store: Store, dataset: Dataset, tmp_p
     assert store.facets()["review_status"] == {k: v for k, v in counted.items() if v}
 
 
-def test_the_view_is_the_one_definition(store: Store) -> None:
-    """The stored qa_effective view is exactly what store.effective builds today."""
+def test_the_views_are_the_one_definition(store: Store) -> None:
+    """The stored qa_effective and current_label views are exactly what store.effective builds today."""
     sql = "SELECT sql FROM duckdb_views() WHERE view_name = ?"
-    with store.cursor() as cur:
-        stored = cur.execute(sql, ["qa_effective"]).fetchall()[0][0]
-        cur.execute("BEGIN TRANSACTION")
-        cur.execute(view_sql().replace("VIEW qa_effective", "VIEW qa_effective_now"))
-        fresh = cur.execute(sql, ["qa_effective_now"]).fetchall()[0][0]
-        cur.execute("ROLLBACK")
-    assert stored == fresh.replace("qa_effective_now", "qa_effective")
+    for name, make in (("qa_effective", view_sql), ("current_label", current_label_view_sql)):
+        with store.cursor() as cur:
+            stored = cur.execute(sql, [name]).fetchall()[0][0]
+            cur.execute("BEGIN TRANSACTION")
+            cur.execute(make().replace(f"VIEW {name}", f"VIEW {name}_now"))
+            fresh = cur.execute(sql, [f"{name}_now"]).fetchall()[0][0]
+            cur.execute("ROLLBACK")
+        assert stored == fresh.replace(f"{name}_now", name)

@@ -154,3 +154,77 @@ def test_a_store_and_shards_from_before_measured_outcomes(make_root: MakeRoot) -
         assert nulls == total and total[0] == 5
         names = {c[0] for c in _columns(st, "keyframe")}
     assert {"expected_pos", "expected_quat"} <= names
+
+
+def test_store_of_the_previous_version_with_labels_migrates_to_identical_results(make_root: MakeRoot) -> None:
+    """A store at migration 6 (current_label a table) keeps every effective value through migration 7."""
+    from annotations import corrections
+    from store.lock import OwnerLock
+    from store.store import _connect
+
+    root = make_root(shards=2, episodes=6)
+    path = root / "store.duckdb"
+    conn = _connect(path)
+    migrate(conn, path=str(path), target=6)
+    lock = OwnerLock(path)
+    lock.acquire()
+    old = Store(conn, lock, path, root, 0)
+    try:
+        assert old.ingest().rows == 48
+        with old.transaction() as cur:
+            ids = [r[0] for r in cur.execute("SELECT qa_id FROM qa ORDER BY qa_id").fetchall()]
+            rows = [  # (qa_id, label, failure_type, explanation, status, revision): as migration 6's writers left them
+                (ids[0], "no", "slip", "No, it slipped.", "corrected", 3),
+                (ids[1], None, None, None, "accepted", 4),  # a partial row: values fall back to the generator's
+                (ids[2], "no", "grasp", "No, never closed.", "rejected", 5),
+                (ids[3], None, None, None, "unreviewed", 6),  # undone back to unreviewed
+                (ids[40], "yes", "none", "Yes.", "corrected", 7),
+            ]
+            for qa_id, *values in rows:
+                cur.execute("INSERT INTO current_label VALUES (?, ?, ?, ?, ?, ?, 'old', now()::TIMESTAMP)",
+                            [qa_id, *values])
+                cur.execute("INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action, "
+                            "new_label, new_failure_type, new_explanation, new_status) "
+                            "VALUES (?, ?, 'old', now()::TIMESTAMP, 0, 'edit', ?, ?, ?, ?)", [values[4], qa_id, *values[:4]])
+        view_before = old.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows
+        labels_before = old.sql("SELECT * FROM current_label ORDER BY qa_id").rows
+    finally:
+        old.close()
+    with Store.open(path) as st:
+        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 7
+        assert st.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows == view_before
+        assert st.sql("SELECT * FROM current_label ORDER BY qa_id").rows == labels_before
+        assert st.sql("SELECT count(*) FROM duckdb_tables() WHERE table_name = 'current_label'").rows == [(0,)]
+        effective = st.sql("SELECT * FROM qa_effective ORDER BY qa_id").dicts()
+        paged = st.page(limit=100).rows
+        states = corrections.get_labels(st, ids)
+        assert [r["qa_id"] for r in paged] == ids
+        for want, got in zip(effective, paged, strict=True):
+            assert st.qa(want["qa_id"]) == got
+            assert (got["label"], got["failure_type"], got["explanation"], got["failure_mode"], got["review_status"],
+                    got["label_revision"]) == (want["label"], want["failure_type"], want["explanation"],
+                                               want["failure_mode"], want["review_status"], want["revision"])
+            state = states[want["qa_id"]]
+            assert (*state.values, state.status, state.revision) == (
+                want["label"], want["failure_type"], want["explanation"], want["review_status"], want["revision"])
+        assert st.facets()["review_status"] == {"unreviewed": 44, "corrected": 2, "accepted": 1, "rejected": 1}
+        # The migrated store keeps working: an edit lands in qa and in the current_label view.
+        state = corrections.edit(st, ids[0], author="new", base_revision=3, explanation="No, it slid.")
+        assert state.revision == 8
+        assert st.sql("SELECT explanation, revision FROM current_label WHERE qa_id = ?", [ids[0]]).rows == [
+            ("No, it slid.", 8)]
+
+
+def test_point_conditions_find_every_kind_of_id(tmp_path: Path) -> None:
+    """The qa_key a point look-up computes in Python for generator ids equals qa_key_sql's; other ids go by qa_id."""
+    from store.schema import point_condition, qa_key_sql
+
+    ids = ["0123456789abcdef", "FFFFFFFFFFFFFFFF", "0000000000000000", "0123456789abcdeg", "+123456789abcdef",
+           "0x23456789abcdef", "short", "ünïcode-id-16chr", "a" * 40, "1_23456789abcdef", " 123456789abcdef"]
+    with Store.open(tmp_path / "s.duckdb") as st, st.cursor() as cur:
+        cur.execute("CREATE TEMP TABLE t AS SELECT unnest(?::VARCHAR[]) AS qa_id", [ids])
+        cur.execute("ALTER TABLE t ADD COLUMN qa_key UBIGINT")
+        cur.execute(f"UPDATE t SET qa_key = {qa_key_sql('qa_id')}")
+        for qa_id in ids:
+            where, params = point_condition(qa_id, alias="t")
+            assert cur.execute(f"SELECT qa_id FROM t WHERE {where}", params).fetchall() == [(qa_id,)], qa_id
