@@ -158,7 +158,6 @@ _STATE_COLUMNS = f"""q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanati
            {_EFF.revision}, {_EFF.updated_by}, {_EFF.updated_at}, q.label, q.failure_type, q.explanation"""
 _STATE_SQL = f"SELECT {_STATE_COLUMNS} FROM qa q"
 # One pair's state and the next event id in one statement: the single-save path reads both.
-_ONE_STATE_SQL = f"SELECT {_STATE_COLUMNS}, (SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event) FROM qa q"
 
 
 def _now() -> datetime:
@@ -281,17 +280,25 @@ def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) ->
     per pair for a few events, one ``UPDATE ... FROM`` for many.
     """
     if len(events) <= 8:
+        first: dict[str, AnnotationEvent] = {}
         final: dict[str, AnnotationEvent] = {}
         for e in events:
+            first.setdefault(e.qa_id, e)
             final[e.qa_id] = e
         marks = ", ".join("?" * len(EVENT_COLUMNS))
         for e in events:
             cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) VALUES ({marks})",
                         [getattr(e, c) for c in EVENT_COLUMNS])
-        for e in final.values():
-            where, params = point_condition(e.qa_id, alias="")
-            cur.execute(set_one_label_sql(where), [e.new_label, e.new_failure_type, e.new_explanation, e.new_status,
-                                                   e.event_id, e.author, e.created_at, *params])
+        for qa_id, e in final.items():
+            new = {"label": e.new_label, "failure_type": e.new_failure_type, "explanation": e.new_explanation,
+                   "status": e.new_status, "revision": e.event_id, "updated_by": e.author, "updated_at": e.created_at}
+            before = first[qa_id]
+            if before.base_revision:  # the pair has a stored label: write only what changed
+                old = {"label": before.old_label, "failure_type": before.old_failure_type,
+                       "explanation": before.old_explanation, "status": before.old_status}
+                new = {k: v for k, v in new.items() if k not in old or old[k] != v}
+            where, params = point_condition(qa_id, alias="")
+            cur.execute(set_one_label_sql(where, tuple(new)), [*new.values(), *params])
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
@@ -340,16 +347,7 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
     with _WRITE_LOCK, store.transaction() as cur:
-        ids = {c.qa_id for c in changes}
-        next_id = 0
-        if len(ids) == 1:  # the single-save path: state and next event id in one statement
-            (qa_id,) = ids
-            where, params = point_condition(qa_id)
-            rows = cur.execute(f"{_ONE_STATE_SQL} WHERE {where}", params).fetchall()
-            states = {r[0]: _state(r) for r in rows}
-            next_id = int(rows[0][-1]) if rows else 0
-        else:
-            states = _states(cur, list(ids))
+        states = _states(cur, [c.qa_id for c in changes])
         missing = sorted({c.qa_id for c in changes} - set(states))
         if missing:
             more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
@@ -364,8 +362,7 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
             ).fetchall()
             for r in rows:
                 events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
-        if not next_id:
-            next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
+        next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
         written: list[AnnotationEvent] = []
         for index, change in enumerate(changes):
             state = states[change.qa_id]

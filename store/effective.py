@@ -121,16 +121,19 @@ def current_label_view_sql() -> str:
     return f"CREATE OR REPLACE VIEW current_label AS SELECT qa_id, {cols} FROM qa WHERE cl_status IS NOT NULL"
 
 
-def set_one_label_sql(condition: str) -> str:
-    """``UPDATE qa`` of one pair's current label.
+def set_one_label_sql(condition: str, columns: tuple[str, ...] | None = None) -> str:
+    """``UPDATE qa`` of one pair's current label (or of some of its columns).
 
     Args:
         condition: selects the pair's row (``store.schema.point_condition`` without alias).
+        columns: the ``current_label`` names of the columns to set (default: all, in
+            :data:`LABEL_COLUMNS` order); a save writes only what changed.
 
-    Parameters: the :data:`LABEL_COLUMNS` values in order, then the condition's.
+    Parameters: the values of ``columns`` in order, then the condition's.
     """
-    sets = ", ".join(f"{qa_col} = ?" for qa_col, _, _ in LABEL_COLUMNS)
-    return f"UPDATE qa SET {sets} WHERE {condition}"
+    names = columns or tuple(name for _, name, _ in LABEL_COLUMNS)
+    by_name = {name: qa_col for qa_col, name, _ in LABEL_COLUMNS}
+    return f"UPDATE qa SET {', '.join(f'{by_name[n]} = ?' for n in names)} WHERE {condition}"
 
 
 def set_labels_sql(source: str) -> str:
