@@ -24,12 +24,6 @@ def row_label(index: int, row: dict[str, Any]) -> str:
     return f"{index}. {row['task']} k{row['subtask']} {row['label']} {ftype}{mark} · {short_id(row['qa_id'])}"
 
 
-def empty_counts() -> dict[str, Any]:
-    """The facet counts of a filter that matches nothing."""
-    return {"total": 0, "task": {}, "failure_type": {}, "failure_mode": {}, "keyframe": {}, "label": {},
-            "review_status": {}, "split": {}, "correct": {}}
-
-
 class BrowsePanel:
     """Filters, results and gallery of one tab. Call :meth:`refresh` after the filter changed."""
 
@@ -153,12 +147,7 @@ class BrowsePanel:
             after, size = self.state.page_starts[-1], self.state.page_size
         store = self.ctx.store
         page = store.page(flt, after_qa_id=after, limit=size)
-        counts = None
-        if facets:
-            if not page.rows and after is None:
-                counts = empty_counts()  # nothing matches (and store.facets needs a match)
-            else:
-                counts = store.facets(flt)
+        counts = store.facets(flt) if facets else None
         with self.state.lock:
             self.state.page_rows = page.rows
             self.state.next_after = page.next_after
