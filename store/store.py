@@ -48,12 +48,9 @@ CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensi
 DATABASE_ALIAS = "store"
 
 # Rows per row group. DuckDB's default (122,880) makes every keyset page and point lookup
-# decompress a large slice of the clustered qa table: a page pays per string column and row group
-# it touches, whatever the rows it keeps. 16k rows made pages about 2x faster than the default;
-# 8k rows made first pages (filtered and text search, 200k QA rows) 10-15% faster again and left
-# full-table facets and ingest as they were. ATTACH is the only way to set it; tables written
-# before keep their row groups until rewritten (qa is, by the next re-clustering).
-ROW_GROUP_SIZE = 8_192
+# decompress a large slice of the clustered qa table; 16k rows made pages about 2x faster and
+# full-table facets no slower at 1M rows (benchmarks/store.py). ATTACH is the only way to set it.
+ROW_GROUP_SIZE = 16_384
 
 
 def _connect(path: Path) -> duckdb.DuckDBPyConnection:

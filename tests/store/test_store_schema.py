@@ -159,37 +159,36 @@ def test_a_store_and_shards_from_before_measured_outcomes(make_root: MakeRoot) -
 def test_store_of_the_previous_version_with_labels_migrates_to_identical_results(make_root: MakeRoot) -> None:
     """A store at migration 6 (current_label a table) keeps every effective value through migration 7."""
     from annotations import corrections
-    from store.lock import OwnerLock
-    from store.store import _connect
+    from store.schema import qa_key_sql
 
     root = make_root(shards=2, episodes=6)
     path = root / "store.duckdb"
-    conn = _connect(path)
+    conn = duckdb.connect(str(path), config=dict(CONNECT_CONFIG))
     migrate(conn, path=str(path), target=6)
-    lock = OwnerLock(path)
-    lock.acquire()
-    old = Store(conn, lock, path, root, 0)
-    try:
-        assert old.ingest().rows == 48
-        with old.transaction() as cur:
-            ids = [r[0] for r in cur.execute("SELECT qa_id FROM qa ORDER BY qa_id").fetchall()]
-            rows = [  # (qa_id, label, failure_type, explanation, status, revision): as migration 6's writers left them
-                (ids[0], "no", "slip", "No, it slipped.", "corrected", 3),
-                (ids[1], None, None, None, "accepted", 4),  # a partial row: values fall back to the generator's
-                (ids[2], "no", "grasp", "No, never closed.", "rejected", 5),
-                (ids[3], None, None, None, "unreviewed", 6),  # undone back to unreviewed
-                (ids[40], "yes", "none", "Yes.", "corrected", 7),
-            ]
-            for qa_id, *values in rows:
-                cur.execute("INSERT INTO current_label VALUES (?, ?, ?, ?, ?, ?, 'old', now()::TIMESTAMP)",
-                            [qa_id, *values])
-                cur.execute("INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action, "
-                            "new_label, new_failure_type, new_explanation, new_status) "
-                            "VALUES (?, ?, 'old', now()::TIMESTAMP, 0, 'edit', ?, ?, ?, ?)", [values[4], qa_id, *values[:4]])
-        view_before = old.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows
-        labels_before = old.sql("SELECT * FROM current_label ORDER BY qa_id").rows
-    finally:
-        old.close()
+    conn.execute("INSERT INTO dataset VALUES (?, NULL, now()::TIMESTAMP)", [str(root)])
+    for shard in ("shard-000", "shard-001"):  # rows as migration 6's ingest wrote them
+        conn.execute("INSERT INTO qa SELECT *, NULL, NULL FROM read_parquet(?)", [str(root / "shards" / shard / "qa.parquet")])
+    conn.execute(f"UPDATE qa SET qa_key = {qa_key_sql('qa_id')}")
+    ids = [r[0] for r in conn.execute("SELECT qa_id FROM qa ORDER BY qa_id").fetchall()]
+    assert len(ids) == 48
+    rows = [  # (qa_id, label, failure_type, explanation, status, revision): as migration 6's writers left them
+        (ids[0], "no", "slip", "No, it slipped.", "corrected", 3),
+        (ids[1], None, None, None, "accepted", 4),  # a partial row: values fall back to the generator's
+        (ids[2], "no", "grasp", "No, never closed.", "rejected", 5),
+        (ids[3], None, None, None, "unreviewed", 6),  # undone back to unreviewed
+        (ids[40], "yes", "none", "Yes.", "corrected", 7),
+    ]
+    for qa_id, *values in rows:
+        conn.execute("INSERT INTO current_label VALUES (?, ?, ?, ?, ?, ?, 'old', now()::TIMESTAMP)", [qa_id, *values])
+        conn.execute("INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action, "
+                     "new_label, new_failure_type, new_explanation, new_status) "
+                     "VALUES (?, ?, 'old', now()::TIMESTAMP, 0, 'edit', ?, ?, ?, ?)", [values[4], qa_id, *values[:4]])
+    view_before = conn.execute("SELECT * FROM qa_effective ORDER BY qa_id").fetchall()
+    # A NULL explanation meant "the generator's"; migration 7 stores that explanation itself.
+    labels_before = conn.execute(
+        "SELECT c.qa_id, c.label, c.failure_type, coalesce(c.explanation, q.explanation), c.status, c.revision, "
+        "c.updated_by, c.updated_at FROM current_label c JOIN qa q USING (qa_id) ORDER BY c.qa_id").fetchall()
+    conn.close()
     with Store.open(path) as st:
         assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 7
         assert st.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows == view_before
