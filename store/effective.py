@@ -6,12 +6,10 @@ builds its SQL from :func:`effective_sql`; every writer (``annotations.correctio
 schema migration) goes through :func:`set_one_label_sql`, :func:`set_labels_sql` or
 :func:`restore_from_events_sql`.
 
-Storage (migration 7): a pair's current label lives in its own ``qa`` row, in the columns
-:data:`LABEL_COLUMNS` (``cl_label``, ``cl_failure_type``, ``cl_explanation``, ``cl_status``,
-``cl_revision``, ``cl_updated_by``, ``cl_updated_at``), NULL while the pair has never been touched
-(``cl_status`` NULL), except ``cl_explanation``: it always holds the effective explanation (the
-generator's until a label changes it; ingest and the migration fill it), so that a text search is
-a filter on one column, which the scan evaluates before reading any other column. ``current_label`` is a view of the rows whose ``cl_status`` is set (the same
+Storage (migration 7): a pair's current label lives in its own ``qa`` row, in the nullable
+columns :data:`LABEL_COLUMNS` (``cl_label``, ``cl_failure_type``, ``cl_explanation``,
+``cl_status``, ``cl_revision``, ``cl_updated_by``, ``cl_updated_at``), all NULL while the pair has
+never been touched. ``current_label`` is a view of the rows whose ``cl_status`` is set (the same
 columns as the table it replaced) and ``qa_effective`` a view of every pair's effective values.
 There is no second copy to keep in step: a browse page is one statement on ``qa`` with no join.
 The append-only ``annotation_event`` log stays the history; a pair's stored label is always its
@@ -20,8 +18,8 @@ latest event's new values (ingest restores it from the log for re-ingested pairs
 The rule:
 
 * A pair without a current label (``cl_status`` NULL) is ``unreviewed`` and shows the generator's values.
-* A pair with one shows its label / failure type / explanation (a NULL label or failure type
-  shows the generator's; a NULL explanation is stored as the generator's), *whatever its status*. ``accepted`` labels hold the generator's values
+* A pair with one shows its label / failure type / explanation (each column falls back to the
+  generator's when NULL), *whatever its status*. ``accepted`` labels hold the generator's values
   by construction (``annotations.corrections`` derives the status), so only ``corrected`` and
   ``rejected`` pairs can differ from the generator.
 * A ``rejected`` pair keeps its (possibly corrected) values for display and history, and is
@@ -93,7 +91,7 @@ def effective_sql(qa: str = "q", cl: str = "cl") -> EffectiveSql:
         # Only a corrected failure type can change the mode: no CASE over rows without a label.
         failure_mode=f"CASE WHEN {qa}.cl_failure_type IS NULL THEN {qa}.failure_mode "
         f"ELSE coalesce(CASE {qa}.cl_failure_type {modes} END, {qa}.failure_mode) END",
-        explanation=f"{qa}.cl_explanation",  # never NULL (see the module docstring)
+        explanation=f"coalesce({qa}.cl_explanation, {qa}.explanation)",
         review_status=status,
         revision=f"coalesce({qa}.cl_revision, 0)",
         updated_by=f"{qa}.cl_updated_by",
@@ -147,8 +145,7 @@ def set_labels_sql(source: str) -> str:
             (label, failure_type, explanation, status, revision, updated_by, updated_at), at most
             one row per qa_id.
     """
-    sets = ", ".join(f"{qa_col} = s.{name}" if qa_col != "cl_explanation" else
-                     f"{qa_col} = coalesce(s.{name}, qa.explanation)" for qa_col, name, _ in LABEL_COLUMNS)
+    sets = ", ".join(f"{qa_col} = s.{name}" for qa_col, name, _ in LABEL_COLUMNS)
     return f"UPDATE qa SET {sets} FROM {source} s WHERE qa.qa_id = s.qa_id"
 
 

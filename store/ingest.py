@@ -166,9 +166,8 @@ def _ingest_shard(store: StoreLike, folder: Path, rel: str) -> ShardResult:
             counts[table] = int(row[0]) if row else 0
         qa_cols = [c.name for c in record_columns("qa") if c.from_record]
         row = cur.execute(
-            # cl_explanation starts as the generator's explanation (store.effective).
-            f"INSERT INTO qa ({', '.join(qa_cols)}, failure_keyframe, qa_key, cl_explanation) "
-            f"SELECT {', '.join('q.' + c for c in qa_cols)}, e.failure_keyframe, {qa_key_sql('q.qa_id')}, q.explanation "
+            f"INSERT INTO qa ({', '.join(qa_cols)}, failure_keyframe, qa_key) "
+            f"SELECT {', '.join('q.' + c for c in qa_cols)}, e.failure_keyframe, {qa_key_sql('q.qa_id')} "
             "FROM read_parquet(?) q "
             "LEFT JOIN (SELECT episode_id, failure_keyframe FROM read_parquet(?)) e ON e.episode_id = q.episode_id",
             [files["qa"], files["episode"]],

@@ -276,7 +276,6 @@ def _v7_labels_in_qa(cur: duckdb.DuckDBPyConnection) -> None:
     for column, _, sql_type in LABEL_COLUMNS:
         cur.execute(f"ALTER TABLE qa ADD COLUMN {column} {sql_type}")
     cur.execute(set_labels_sql("current_label"))
-    cur.execute("UPDATE qa SET cl_explanation = explanation WHERE cl_explanation IS NULL")  # see store.effective
     cur.execute(view_sql())  # no longer reads the current_label table
     cur.execute("DROP TABLE current_label")
     cur.execute(current_label_view_sql())

@@ -184,10 +184,7 @@ def test_store_of_the_previous_version_with_labels_migrates_to_identical_results
                      "new_label, new_failure_type, new_explanation, new_status) "
                      "VALUES (?, ?, 'old', now()::TIMESTAMP, 0, 'edit', ?, ?, ?, ?)", [values[4], qa_id, *values[:4]])
     view_before = conn.execute("SELECT * FROM qa_effective ORDER BY qa_id").fetchall()
-    # A NULL explanation meant "the generator's"; migration 7 stores that explanation itself.
-    labels_before = conn.execute(
-        "SELECT c.qa_id, c.label, c.failure_type, coalesce(c.explanation, q.explanation), c.status, c.revision, "
-        "c.updated_by, c.updated_at FROM current_label c JOIN qa q USING (qa_id) ORDER BY c.qa_id").fetchall()
+    labels_before = conn.execute("SELECT * FROM current_label ORDER BY qa_id").fetchall()
     conn.close()
     with Store.open(path) as st:
         assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 7
