@@ -69,6 +69,7 @@ class EffectiveSql:
     updated_by: str  # who made the last event (NULL when never touched)
     updated_at: str  # when (NULL when never touched)
     included: str  # true when the pair may be exported / checked (not rejected)
+    untouched: str  # true for a pair never touched: its effective values are the generator's columns
     join: str  # empty: the label lives in qa (kept so that readers written for a join keep working)
 
 
@@ -97,6 +98,7 @@ def effective_sql(qa: str = "q", cl: str = "cl") -> EffectiveSql:
         updated_by=f"{qa}.cl_updated_by",
         updated_at=f"{qa}.cl_updated_at",
         included=f"{status} <> '{REJECTED}'",
+        untouched=f"{qa}.cl_status IS NULL",
         join="",
     )
 

@@ -19,7 +19,7 @@ from typing import Any
 
 import duckdb
 
-from store.effective import REVIEW_STATUSES, effective_sql
+from store.effective import REVIEW_STATUSES, UNREVIEWED, effective_sql
 from store.errors import FilterError
 
 _EFF = effective_sql("q")
@@ -315,7 +315,11 @@ FACET_DIMENSIONS = ("task", "failure_type", "failure_mode", "keyframe", "label",
 
 
 def facets(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> dict[str, Any]:
-    """Counts of the QA pairs matching ``flt`` per value of each dimension (one scan of ``qa``).
+    """Counts of the QA pairs matching ``flt`` per value of each dimension.
+
+    One scan of ``qa`` computing the effective values; with no condition at all, two (the pairs
+    never touched, whose values are plain generator columns, and the others), which is about a
+    fifth cheaper over every row and dearer under a condition.
 
     Returns:
         ``{"total": n, "task": {..}, "failure_type": {..}, "failure_mode": {..}, "keyframe": {..},
@@ -338,11 +342,19 @@ def facets(cur: duckdb.DuckDBPyConnection, flt: QAFilter) -> dict[str, Any]:
     # Each grouping set is one more aggregation over every matching row: only the ones asked for.
     grouped = list(cols)
     select = ", ".join(f"{expr} AS {name}" for name, expr in cols.items())
+    params = parts.params
+    rows_sql = f"SELECT {select} {parts.from_sql} {parts.where_sql}"
+    if not parts.where:
+        generator = {**cols, "failure_type": "q.failure_type", "failure_mode": "q.failure_mode", "label": "q.label",
+                     "review_status": f"'{UNREVIEWED}'"}
+        rows_sql = (f"SELECT {', '.join(f'{expr} AS {name}' for name, expr in generator.items())} {parts.from_sql} "
+                    f"WHERE {_EFF.untouched} UNION ALL SELECT {select} {parts.from_sql} WHERE NOT {_EFF.untouched}")
+        params = [*parts.params, *parts.params]
     sql = f"""
-WITH m AS (SELECT {select} {parts.from_sql} {parts.where_sql})
+WITH m AS ({rows_sql})
 SELECT {", ".join(f"GROUPING({d}) = 0" for d in grouped)}, {", ".join(grouped)}, count(*) AS n
 FROM m GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in grouped)}, ())"""
-    cur.execute(sql, parts.params)
+    cur.execute(sql, params)
     out: dict[str, Any] = {d: {} for d in FACET_DIMENSIONS}
     out.update(total=0, split={}, correct={})
     ndim = len(grouped)

@@ -281,6 +281,7 @@ def _effective_rows(st: Store) -> list[dict[str, Any]]:
         (QAFilter(text="corrected"), lambda r: "corrected" in r["explanation"].lower()),
         (QAFilter(failure_mode="rotation", label="yes"), lambda r: r["failure_mode"] == "rotation" and r["label"] == "yes"),
         (QAFilter(split="main", split_part=("val", "test")), lambda r: r["split_part"] in ("val", "test")),
+        (QAFilter(split="main"), lambda r: r["split_part"] is not None),  # a join and no condition
         (QAFilter(prediction_run="run1", label="no"), lambda r: r["correct"] != "missing" and r["label"] == "no"),
     ],
 )
