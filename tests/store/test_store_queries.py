@@ -279,6 +279,7 @@ def _effective_rows(st: Store) -> list[dict[str, Any]]:
         (QAFilter(review_status="corrected"), lambda r: r["review_status"] == "corrected"),
         (QAFilter(review_status=("unreviewed", "accepted")), lambda r: r["review_status"] in ("unreviewed", "accepted")),
         (QAFilter(text="corrected"), lambda r: "corrected" in r["explanation"].lower()),
+        (QAFilter(text="0%_S"), lambda r: "0%_s" in r["explanation"].lower()),  # % and _ match literally
         (QAFilter(failure_mode="rotation", label="yes"), lambda r: r["failure_mode"] == "rotation" and r["label"] == "yes"),
         (QAFilter(split="main", split_part=("val", "test")), lambda r: r["split_part"] in ("val", "test")),
         (QAFilter(split="main"), lambda r: r["split_part"] is not None),  # a join and no condition
