@@ -1,4 +1,4 @@
-"""Benchmark of the DuckDB store at 50k and 1M QA rows; prints JSON lines.
+"""Benchmark of the DuckDB store at 200k and 1M QA rows; prints JSON lines.
 
 Builds synthetic dataset folders (rows of the real record schemas, written fast with pyarrow by
 :mod:`store.synthetic`), ingests them, adds curation data (current labels for 2% of the QA pairs, a
@@ -18,7 +18,7 @@ Each size prints the 1-minute load average: other work on the machine slows ever
 
 Usage::
 
-    .venv/bin/python benchmarks/store.py                  # 50k and 1M rows
+    .venv/bin/python benchmarks/store.py                  # 200k and 1M rows
     .venv/bin/python benchmarks/store.py --sizes 50000 --reps 20
 """
 
@@ -110,7 +110,8 @@ def build_root(root: Path, rows: int, shard_qa: int) -> dict[str, Any]:
 
 
 def add_curation(st: Store) -> None:
-    """Current labels for 2% of the QA pairs, split 'main' (70/15/15), a prediction run on test, findings."""
+    """Current labels for 2% of the QA pairs (stored through store.effective), split 'main' (70/15/15), a prediction
+    run on test, findings."""
     with st.transaction() as cur:
         cur.execute(
             """INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action,
@@ -264,7 +265,7 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         first_page, first_page_cpu = timed_cpu(
             lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50), reps)
         first_search, first_search_cpu = timed_cpu(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
-        # Edits cycle over pairs: the first round creates their current_label rows, later ones update them.
+        # Edits cycle over pairs: the first round gives them a current label, later ones change it.
         edits, edits_cpu = timed_cpu(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
         index_variant = compare_index_scans(st, all_ids, max(10, reps // 2))
         emit(bench="store", rows=rows, step="variant_index_scans", **index_variant)
