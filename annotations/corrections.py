@@ -1,8 +1,9 @@
 """Label corrections and review: append-only events plus the current label, one transaction each.
 
 Every change of a QA pair (edit, accept, reject, undo, import) appends one ``annotation_event``
-row with the old and new values and upserts the pair's ``current_label`` row in the same
-transaction (DESIGN.md section 5). A pair's *revision* is the id of its last event (0 while it
+row with the old and new values and stores the pair's new current label (in its ``qa`` row,
+:mod:`store.effective`; the ``current_label`` view shows it) in the same transaction (DESIGN.md
+section 5). A pair's *revision* is the id of its last event (0 while it
 has none); every single-item save carries the revision it was based on and a stale one is refused
 with a :class:`ConflictError` that names who changed the pair and when.
 
@@ -33,8 +34,18 @@ from annotations.text import (
     clean_note,
 )
 from failgen_core.errors import FailAtlasError
-from store.effective import ACCEPTED, CORRECTED, REJECTED, REVIEW_STATUSES, UNREVIEWED, effective_sql
+from store.effective import (
+    ACCEPTED,
+    CORRECTED,
+    REJECTED,
+    REVIEW_STATUSES,
+    UNREVIEWED,
+    effective_sql,
+    set_labels_sql,
+    set_one_label_sql,
+)
 from store.protocols import StoreLike
+from store.schema import point_condition
 
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
@@ -142,16 +153,19 @@ _EVENT_SCHEMA = pa.schema([
     *[(name, pa.string()) for name in EVENT_COLUMNS[6:]],
 ])
 
-_EFF = effective_sql("q", "c")
-_STATE_SQL = f"""
-    SELECT q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
-           {_EFF.revision}, c.updated_by, c.updated_at, q.label, q.failure_type, q.explanation
-    FROM qa q {_EFF.join}
-"""
+_EFF = effective_sql("q")
+_STATE_COLUMNS = f"""q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
+           {_EFF.revision}, {_EFF.updated_by}, {_EFF.updated_at}, q.label, q.failure_type, q.explanation"""
+_STATE_SQL = f"SELECT {_STATE_COLUMNS} FROM qa q"
+# One pair's state and the next event id in one statement: the single-save path reads both.
 
 
 def _now() -> datetime:
     return datetime.now(UTC).replace(tzinfo=None)
+
+
+def _state(r: tuple) -> LabelState:
+    return LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10])
 
 
 def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, LabelState]:
@@ -159,7 +173,10 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
     unique = sorted(set(qa_ids))
     if not unique:
         return {}
-    if len(unique) <= 64:
+    if len(unique) == 1:
+        where, params = point_condition(unique[0])
+        rows = cur.execute(f"{_STATE_SQL} WHERE {where}", params).fetchall()
+    elif len(unique) <= 64:
         marks = ", ".join("?" * len(unique))
         rows = cur.execute(f"{_STATE_SQL} WHERE q.qa_id IN ({marks})", unique).fetchall()
     else:
@@ -169,7 +186,7 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
             rows = cur.execute(f"{_STATE_SQL} JOIN _wanted_ids w ON w.qa_id = q.qa_id").fetchall()
         finally:
             cur.unregister("_wanted_ids")
-    return {r[0]: LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10]) for r in rows}
+    return {r[0]: _state(r) for r in rows}
 
 
 def get_label(store: StoreLike, qa_id: str) -> LabelState:
@@ -257,44 +274,41 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
 
 
 def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) -> None:
-    """Append events and upsert the current labels they lead to (inside the caller's transaction)."""
-    final: dict[str, AnnotationEvent] = {}
-    for e in events:
-        final[e.qa_id] = e
+    """Append events and store the current labels they lead to (inside the caller's transaction).
+
+    The current label is stored in the pair's ``qa`` row (:mod:`store.effective`): one ``UPDATE``
+    per pair for a few events, one ``UPDATE ... FROM`` for many.
+    """
     if len(events) <= 8:
+        first: dict[str, AnnotationEvent] = {}
+        final: dict[str, AnnotationEvent] = {}
+        for e in events:
+            first.setdefault(e.qa_id, e)
+            final[e.qa_id] = e
         marks = ", ".join("?" * len(EVENT_COLUMNS))
         for e in events:
             cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) VALUES ({marks})",
                         [getattr(e, c) for c in EVENT_COLUMNS])
-        for e in final.values():
-            # UPDATE, then INSERT when no row was there: a third of the cost of INSERT OR REPLACE
-            # (which deletes and re-inserts) on a large store.
-            cur.execute(
-                "UPDATE current_label SET label = ?, failure_type = ?, explanation = ?, status = ?, revision = ?, "
-                "updated_by = ?, updated_at = ? WHERE qa_id = ? RETURNING qa_id",
-                [e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id, e.author,
-                 e.created_at, e.qa_id],
-            )
-            if not cur.fetchall():
-                cur.execute(
-                    "INSERT INTO current_label (qa_id, label, failure_type, explanation, status, revision, "
-                    "updated_by, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                    [e.qa_id, e.new_label, e.new_failure_type, e.new_explanation, e.new_status, e.event_id,
-                     e.author, e.created_at],
-                )
+        for qa_id, e in final.items():
+            new = {"label": e.new_label, "failure_type": e.new_failure_type, "explanation": e.new_explanation,
+                   "status": e.new_status, "revision": e.event_id, "updated_by": e.author, "updated_at": e.created_at}
+            before = first[qa_id]
+            if before.base_revision:  # the pair has a stored label: write only what changed
+                old = {"label": before.old_label, "failure_type": before.old_failure_type,
+                       "explanation": before.old_explanation, "status": before.old_status}
+                new = {k: v for k, v in new.items() if k not in old or old[k] != v}
+            where, params = point_condition(qa_id, alias="")
+            cur.execute(set_one_label_sql(where, tuple(new)), [*new.values(), *params])
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
     try:
         cur.execute(f"INSERT INTO annotation_event ({', '.join(EVENT_COLUMNS)}) SELECT * FROM _new_events")
-        cur.execute(
-            """
-            INSERT OR REPLACE INTO current_label (qa_id, label, failure_type, explanation, status, revision,
-                                                  updated_by, updated_at)
-            SELECT qa_id, new_label, new_failure_type, new_explanation, new_status, event_id, author, created_at
-            FROM _new_events QUALIFY row_number() OVER (PARTITION BY qa_id ORDER BY event_id DESC) = 1
-            """
-        )
+        cur.execute(set_labels_sql(
+            "(SELECT qa_id, new_label AS label, new_failure_type AS failure_type, new_explanation AS explanation, "
+            "new_status AS status, event_id AS revision, author AS updated_by, created_at AS updated_at "
+            "FROM _new_events QUALIFY row_number() OVER (PARTITION BY qa_id ORDER BY event_id DESC) = 1)"
+        ))
     finally:
         cur.unregister("_new_events")
 
@@ -480,7 +494,7 @@ def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author:
 def status_counts(store: StoreLike) -> dict[str, int]:
     """Number of QA pairs per review status (every status present, zero included)."""
     with store.cursor() as cur:
-        rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q {_EFF.join} GROUP BY 1").fetchall()
+        rows = cur.execute(f"SELECT {_EFF.review_status}, count(*) FROM qa q GROUP BY 1").fetchall()
     out = dict.fromkeys(REVIEW_STATUSES, 0)
     out.update({str(s): int(n) for s, n in rows})
     return out

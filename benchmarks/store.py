@@ -1,4 +1,4 @@
-"""Benchmark of the DuckDB store at 50k and 1M QA rows; prints JSON lines.
+"""Benchmark of the DuckDB store at 200k and 1M QA rows; prints JSON lines.
 
 Builds synthetic dataset folders (rows of the real record schemas, written fast with pyarrow by
 :mod:`store.synthetic`), ingests them, adds curation data (current labels for 2% of the QA pairs, a
@@ -18,7 +18,7 @@ Each size prints the 1-minute load average: other work on the machine slows ever
 
 Usage::
 
-    .venv/bin/python benchmarks/store.py                  # 50k and 1M rows
+    .venv/bin/python benchmarks/store.py                  # 200k and 1M rows
     .venv/bin/python benchmarks/store.py --sizes 50000 --reps 20
 """
 
@@ -43,6 +43,7 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 
 from annotations import corrections  # noqa: E402
 from store import QAFilter, Store  # noqa: E402
+from store.effective import set_labels_sql  # noqa: E402
 from store.ingest import recluster_qa  # noqa: E402
 from store.synthetic import TASKS, write_synthetic_dataset_json, write_synthetic_shard  # noqa: E402
 
@@ -109,7 +110,8 @@ def build_root(root: Path, rows: int, shard_qa: int) -> dict[str, Any]:
 
 
 def add_curation(st: Store) -> None:
-    """Current labels for 2% of the QA pairs, split 'main' (70/15/15), a prediction run on test, findings."""
+    """Current labels for 2% of the QA pairs (stored through store.effective), split 'main' (70/15/15), a prediction
+    run on test, findings."""
     with st.transaction() as cur:
         cur.execute(
             """INSERT INTO annotation_event (event_id, qa_id, author, created_at, base_revision, action,
@@ -118,12 +120,12 @@ def add_curation(st: Store) -> None:
                    CASE WHEN label = 'yes' THEN 'no' ELSE 'yes' END, 'corrected'
                FROM qa WHERE ('0x' || left(md5(qa_id), 8))::UBIGINT % 100 < 2"""
         )
-        cur.execute(
-            """INSERT INTO current_label
-               SELECT e.qa_id, e.new_label, q.failure_type, 'Corrected: ' || q.explanation,
-                   ['corrected', 'accepted', 'rejected'][1 + e.event_id % 3], e.event_id, 'bench', e.created_at
-               FROM annotation_event e JOIN qa q USING (qa_id)"""
-        )
+        cur.execute(set_labels_sql(
+            """(SELECT e.qa_id, e.new_label AS label, q.failure_type, 'Corrected: ' || q.explanation AS explanation,
+                   ['corrected', 'accepted', 'rejected'][1 + e.event_id % 3] AS status, e.event_id AS revision,
+                   'bench' AS updated_by, e.created_at AS updated_at
+               FROM annotation_event e JOIN qa q USING (qa_id))"""
+        ))
         cur.execute("INSERT INTO split VALUES ('main', 1, now()::TIMESTAMP, '{}')")
         cur.execute(
             """INSERT INTO split_assignment
@@ -263,7 +265,7 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         first_page, first_page_cpu = timed_cpu(
             lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50), reps)
         first_search, first_search_cpu = timed_cpu(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
-        # Edits cycle over pairs: the first round creates their current_label rows, later ones update them.
+        # Edits cycle over pairs: the first round gives them a current label, later ones change it.
         edits, edits_cpu = timed_cpu(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
         index_variant = compare_index_scans(st, all_ids, max(10, reps // 2))
         emit(bench="store", rows=rows, step="variant_index_scans", **index_variant)

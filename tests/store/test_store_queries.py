@@ -11,6 +11,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from store import QAFilter, Store
+from tests.store.conftest import put_label
 
 
 def _shard_rows(st: Store, name: str) -> list[dict[str, Any]]:
@@ -28,11 +29,10 @@ def curated(ingested: Store) -> Store:
         for i, row in enumerate(qa[:18]):
             status = "corrected" if i < 10 else "accepted" if i < 15 else "rejected"
             label = ("yes" if row["label"] == "no" else "no") if status == "corrected" else row["label"]
-            cur.execute(
-                "INSERT INTO current_label VALUES (?, ?, ?, ?, ?, ?, 'tester', now()::TIMESTAMP)",
-                [row["qa_id"], label, "slip" if status == "corrected" else row["failure_type"],
-                 "Corrected: 100%_sure" if status == "corrected" else row["explanation"], status, i + 1],
-            )
+            put_label(cur, row["qa_id"], label=label,
+                      failure_type="slip" if status == "corrected" else row["failure_type"],
+                      explanation="Corrected: 100%_sure" if status == "corrected" else row["explanation"],
+                      status=status, revision=i + 1)
         episodes = sorted({r["episode_id"] for r in qa})
         cur.execute("INSERT INTO split VALUES ('main', 1, now()::TIMESTAMP, '{}'), ('main', 2, now()::TIMESTAMP, '{}')")
         for version in (1, 2):
@@ -279,8 +279,10 @@ def _effective_rows(st: Store) -> list[dict[str, Any]]:
         (QAFilter(review_status="corrected"), lambda r: r["review_status"] == "corrected"),
         (QAFilter(review_status=("unreviewed", "accepted")), lambda r: r["review_status"] in ("unreviewed", "accepted")),
         (QAFilter(text="corrected"), lambda r: "corrected" in r["explanation"].lower()),
+        (QAFilter(text="0%_S"), lambda r: "0%_s" in r["explanation"].lower()),  # % and _ match literally
         (QAFilter(failure_mode="rotation", label="yes"), lambda r: r["failure_mode"] == "rotation" and r["label"] == "yes"),
         (QAFilter(split="main", split_part=("val", "test")), lambda r: r["split_part"] in ("val", "test")),
+        (QAFilter(split="main"), lambda r: r["split_part"] is not None),  # a join and no condition
         (QAFilter(prediction_run="run1", label="no"), lambda r: r["correct"] != "missing" and r["label"] == "no"),
     ],
 )
