@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import getpass
 import os
+import signal
 import sys
 import threading
 from pathlib import Path
@@ -42,6 +43,24 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     d.set_defaults(func=cmd_demo)
 
 
+def _listen_for_ctrl_c() -> None:
+    """Make Ctrl-C (SIGINT) and SIGTERM stop the server, whatever this process inherited.
+
+    A parent that ignores or blocks SIGINT (a test runner, a job wrapper, ``nohup``-like launchers)
+    passes that on to its children, and Python then never raises KeyboardInterrupt: the server
+    would run until killed. Only the main thread may install handlers; elsewhere this does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    def _terminate(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, _terminate)
+
+
 def serve_store(st: Store, *, host: str, port: int, user: str, light_robot: bool = False,
                 stop: threading.Event | None = None) -> int:
     """Run the explorer over an open store until Ctrl-C (or ``stop`` is set); returns the exit code."""
@@ -50,6 +69,7 @@ def serve_store(st: Store, *, host: str, port: int, user: str, light_robot: bool
     if host not in LOOPBACK:
         print(f"failatlas: warning: serving on {host}: anyone who can reach this address can read and "
               "change labels (there is no authentication)", file=sys.stderr)
+    _listen_for_ctrl_c()
     app = ExplorerApp(st, host=host, port=port, user=user, robot_kind="collision" if light_robot else "visual")
     try:
         if app.port != port and port != 0:

@@ -8,6 +8,7 @@ import socket
 import subprocess
 import sys
 import urllib.request
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -47,12 +48,12 @@ def _stop_with_ctrl_c(proc: subprocess.Popen, err_path: Path) -> None:
     assert code == 0, err_path.read_text()[-4000:]
 
 
-def _serve(args: list[str], err_path: Path) -> subprocess.Popen:
+def _serve(args: list[str], err_path: Path, preexec_fn: Callable[[], None] | None = None) -> subprocess.Popen:
     """Start ``failatlas serve`` with stderr in a file (a pipe nobody reads can fill up and block the child)."""
     env = {**os.environ, "PYTHONFAULTHANDLER": "1"}
     with err_path.open("w") as err:
         return subprocess.Popen([sys.executable, "-m", "explorer", "serve", *args], stdout=subprocess.PIPE,
-                                stderr=err, text=True, env=env)
+                                stderr=err, text=True, env=env, preexec_fn=preexec_fn)
 
 
 def _ingested(root: Path) -> Path:
@@ -80,6 +81,31 @@ def test_serve_answers_on_loopback_and_stops_on_ctrl_c(dataset_copy: Path, tmp_p
                                timeout=60)
         assert other.returncode != 0 and str(proc.pid) in other.stderr
         _stop_with_ctrl_c(proc, err_path)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
+def _ignore_and_block_sigint() -> None:
+    """What some parents hand down: SIGINT ignored and blocked (Python then never sees Ctrl-C)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_serve_stops_even_when_its_parent_ignored_ctrl_c(dataset_copy: Path, tmp_path: Path, sig: int) -> None:
+    root = _ingested(dataset_copy)
+    err_path = tmp_path / "serve.err"
+    proc = _serve([str(root), "--port", str(_free_port()), "--light-robot"], err_path, _ignore_and_block_sigint)
+    try:
+        assert "http://" in proc.stdout.readline(), err_path.read_text()
+        if sig == signal.SIGINT:
+            _stop_with_ctrl_c(proc, err_path)
+        else:
+            proc.send_signal(sig)
+            assert proc.wait(timeout=30) == 0, err_path.read_text()[-4000:]
+        assert "stopping the explorer" in err_path.read_text()
     finally:
         if proc.poll() is None:
             proc.kill()
