@@ -121,6 +121,23 @@ def _link(name: str, body: str, mass: float, extent: float = 0.1,
     return f'<link name="{name}">{_inertial(mass, extent, com)}{body}</link>'
 
 
+def _jointed_urdf(robot: str, parent: str, child: str, *, joint: str, kind: str, parent_name: str, child_name: str,
+                  origin: str, axis: str, lower: float | str, upper: float | str, effort: float, velocity: float,
+                  damping: float) -> str:
+    """URDF of a fixture made of two links (already written by :func:`_link`) and the joint between them."""
+    return f"""<?xml version="1.0"?>
+<robot name="{robot}">
+  {parent}
+  {child}
+  <joint name="{joint}" type="{kind}">
+    <parent link="{parent_name}"/><child link="{child_name}"/>
+    <origin xyz="{origin}" rpy="0 0 0"/><axis xyz="{axis}"/>
+    <limit lower="{lower}" upper="{upper}" effort="{effort}" velocity="{velocity}"/>
+    <dynamics damping="{damping}" friction="0.0"/>
+  </joint>
+</robot>"""
+
+
 @dataclass(frozen=True)
 class DrawerGeometry:
     """Dimensions of the generated drawer cabinet (cavity faces -x, towards the robot)."""
@@ -173,17 +190,10 @@ def drawer_urdf(color: tuple[float, ...], geom: DrawerGeometry = DrawerGeometry(
             _box((gap, 0.014, 0.014), (-dd / 2 - gap / 2, 0, handle_z - 0.015), rgba("grey")),
         ]
     )
-    text = f"""<?xml version="1.0"?>
-<robot name="drawer">
-  {_link("cabinet", body, 5.0, 0.2)}
-  {_link("drawer", drawer + handle, 0.4, 0.15)}
-  <joint name="slide" type="prismatic">
-    <parent link="cabinet"/><child link="drawer"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="-1 0 0"/>
-    <limit lower="0" upper="{_f(geom.travel_m)}" effort="100" velocity="1.0"/>
-    <dynamics damping="2.0" friction="0.0"/>
-  </joint>
-</robot>"""
+    text = _jointed_urdf(
+        "drawer", _link("cabinet", body, 5.0, 0.2), _link("drawer", drawer + handle, 0.4, 0.15),
+        joint="slide", kind="prismatic", parent_name="cabinet", child_name="drawer",
+        origin="0 0 0", axis="-1 0 0", lower=0, upper=_f(geom.travel_m), effort=100, velocity=1.0, damping=2.0)
     points = {"handle_x": handle_x, "handle_z": handle_z, "floor_z": z0 + t, "front_x": front_x - dd / 2}
     return text, points
 
@@ -204,17 +214,10 @@ def lidbox_urdf(
     # The lid link frame sits on the hinge line; the lid extends towards -x.
     lid = _box((lid_len, s + 0.004, lid_t), (-lid_len / 2, 0, lid_t / 2), rgba("white"))
     knob = _box((0.016, 0.095, knob_h), (-lid_len + 0.02, 0, lid_t + knob_h / 2), rgba("grey"))
-    text = f"""<?xml version="1.0"?>
-<robot name="lidbox">
-  {_link("box", walls, 3.0, 0.15)}
-  {_link("lid", lid + knob, 0.15, 0.12, com=(-lid_len / 2, 0.0, lid_t / 2))}
-  <joint name="hinge" type="revolute">
-    <parent link="box"/><child link="lid"/>
-    <origin xyz="{_f(s / 2)} 0 {_f(h)}" rpy="0 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="0" upper="1.9" effort="50" velocity="2.0"/>
-    <dynamics damping="0.02" friction="0.0"/>
-  </joint>
-</robot>"""
+    text = _jointed_urdf(
+        "lidbox", _link("box", walls, 3.0, 0.15), _link("lid", lid + knob, 0.15, 0.12, com=(-lid_len / 2, 0.0, lid_t / 2)),
+        joint="hinge", kind="revolute", parent_name="box", child_name="lid",
+        origin=f"{_f(s / 2)} 0 {_f(h)}", axis="0 1 0", lower=0, upper=1.9, effort=50, velocity=2.0, damping=0.02)
     return text, {"hinge_x": s / 2, "hinge_z": h, "lid_length": lid_len, "knob_height": lid_t + knob_h,
                   "knob_offset": lid_len - 0.02, "size": s}
 
@@ -230,17 +233,10 @@ def button_urdf(color: tuple[float, ...]) -> tuple[str, dict[str, float]]:
     travel = 0.012
     base = _box((0.08, 0.08, base_h), (0, 0, base_h / 2), rgba("grey"))
     cap = _cyl(0.022, cap_h, (0, 0, cap_h / 2), color)
-    text = f"""<?xml version="1.0"?>
-<robot name="button">
-  {_link("base", base, 2.0, 0.08)}
-  {_link("cap", cap, 0.05, 0.04)}
-  <joint name="press" type="prismatic">
-    <parent link="base"/><child link="cap"/>
-    <origin xyz="0 0 {_f(base_h - 0.004)}" rpy="0 0 0"/><axis xyz="0 0 -1"/>
-    <limit lower="0" upper="{_f(travel)}" effort="50" velocity="1.0"/>
-    <dynamics damping="0.2" friction="0.0"/>
-  </joint>
-</robot>"""
+    text = _jointed_urdf(
+        "button", _link("base", base, 2.0, 0.08), _link("cap", cap, 0.05, 0.04),
+        joint="press", kind="prismatic", parent_name="base", child_name="cap",
+        origin=f"0 0 {_f(base_h - 0.004)}", axis="0 0 -1", lower=0, upper=_f(travel), effort=50, velocity=1.0, damping=0.2)
     return text, {"top_z": base_h - 0.004 + cap_h, "travel": travel}
 
 
@@ -348,17 +344,10 @@ def door_urdf(color: tuple[float, ...], *, depth_m: float = 0.14, width_m: float
         _box((gap, 0.012, 0.012), (-thick / 2 - gap / 2, -handle_r, handle_z + 0.025), rgba("grey")),
         _box((gap, 0.012, 0.012), (-thick / 2 - gap / 2, -handle_r, handle_z - 0.025), rgba("grey")),
     ])
-    text = f"""<?xml version="1.0"?>
-<robot name="door">
-  {_link("crate", body, 5.0, 0.2)}
-  {_link("door", panel + handle, 0.3, 0.12, com=(0.0, -door_w / 2, h / 2))}
-  <joint name="hinge" type="revolute">
-    <parent link="crate"/><child link="door"/>
-    <origin xyz="{_f(hinge_x)} {_f(hinge_y)} 0" rpy="0 0 0"/><axis xyz="0 0 -1"/>
-    <limit lower="0" upper="1.7" effort="50" velocity="2.0"/>
-    <dynamics damping="0.05" friction="0.0"/>
-  </joint>
-</robot>"""
+    text = _jointed_urdf(
+        "door", _link("crate", body, 5.0, 0.2), _link("door", panel + handle, 0.3, 0.12, com=(0.0, -door_w / 2, h / 2)),
+        joint="hinge", kind="revolute", parent_name="crate", child_name="door",
+        origin=f"{_f(hinge_x)} {_f(hinge_y)} 0", axis="0 0 -1", lower=0, upper=1.7, effort=50, velocity=2.0, damping=0.05)
     return text, {"hinge_x": hinge_x, "hinge_y": hinge_y, "handle_r": handle_r, "handle_gap": thick / 2 + gap,
                   "handle_z": handle_z, "width": door_w, "height": door_h, "thick": thick, "floor_z": t}
 
@@ -382,17 +371,10 @@ def knob_urdf(color: tuple[float, ...], *, base_m: float = 0.09, base_h_m: float
         _box((0.06, 0.014, bar_h), (0, 0, cap_h + bar_h / 2), color),
         _box((0.012, 0.016, 0.004), (-0.024, 0, cap_h + bar_h + 0.002), rgba("white")),  # pointer
     ])
-    text = f"""<?xml version="1.0"?>
-<robot name="knob">
-  {_link("base", base, 2.0, 0.09)}
-  {_link("knob", knob, 0.05, 0.04)}
-  <joint name="turn" type="revolute">
-    <parent link="base"/><child link="knob"/>
-    <origin xyz="0 0 {_f(base_h_m)}" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.0" upper="3.0" effort="20" velocity="3.0"/>
-    <dynamics damping="0.01" friction="0.0"/>
-  </joint>
-</robot>"""
+    text = _jointed_urdf(
+        "knob", _link("base", base, 2.0, 0.09), _link("knob", knob, 0.05, 0.04),
+        joint="turn", kind="revolute", parent_name="base", child_name="knob",
+        origin=f"0 0 {_f(base_h_m)}", axis="0 0 1", lower=-3.0, upper=3.0, effort=20, velocity=3.0, damping=0.01)
     return text, {"top_z": base_h_m + cap_h + bar_h, "grip_z": base_h_m + cap_h + bar_h * 0.55}
 
 
