@@ -48,8 +48,9 @@ def test_a_composed_task_runs_nominally(tmp_path: Path, world: World) -> None:
     assert len(rollout.keyframes) == 12
 
 
-def _broken(tmp_path: Path, change: Any) -> str:
-    data = copy.deepcopy(SPEC)
+def broken_spec_message(tmp_path: Path, change: Any, spec: dict[str, Any] | None = None) -> str:
+    """The error of loading ``spec`` (default: this file's SPEC) after ``change``; it must name the file."""
+    data = copy.deepcopy(SPEC if spec is None else spec)
     change(data)
     path = tmp_path / "broken.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -77,7 +78,7 @@ def _broken(tmp_path: Path, change: Any) -> str:
     (lambda d: d["tasks"].append(copy.deepcopy(d["tasks"][0])), "tasks[1].name: duplicate task name"),
 ])
 def test_a_broken_spec_names_its_file_and_key(tmp_path: Path, change: Any, expected: str) -> None:
-    assert expected in _broken(tmp_path, change)
+    assert expected in broken_spec_message(tmp_path, change)
 
 
 def test_the_cli_composes_and_reports_a_broken_spec(tmp_path: Path) -> None:

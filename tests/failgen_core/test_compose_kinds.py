@@ -4,7 +4,6 @@ model carry the meshes, and broken specs name their file and key."""
 
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 from typing import Any
 
@@ -16,9 +15,10 @@ from failgen_core.episode import build_scene, run_episode
 from failgen_core.outcomes import measure, recording_from_rollout
 from failgen_core.sim import assets, shapes
 from failgen_core.sim.world import World
-from failgen_core.tasks.compose import ComposeError, dump_failures, dump_task, load_spec, write_tasks
+from failgen_core.tasks.compose import dump_failures, dump_task, load_spec, write_tasks
 from failgen_core.tasks.library import get_task
 from failgen_core.tasks.schema import TaskFileError, load_task
+from tests.failgen_core.test_compose import broken_spec_message
 
 DATA = Path(__file__).with_name("data") / "compose"
 SPEC = DATA / "spec_new_kinds.yaml"
@@ -112,18 +112,6 @@ def test_mesh_sizes_and_new_recipes_are_checked(tmp_path: Path) -> None:
         load_task(bad)
 
 
-def _broken(tmp_path: Path, change: Any) -> str:
-    data = copy.deepcopy(yaml.safe_load(SPEC.read_text()))
-    change(data)
-    path = tmp_path / "broken.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    with pytest.raises(ComposeError) as info:
-        load_spec(path)
-    message = str(info.value)
-    assert message.startswith(f"{path}: "), message
-    return message
-
-
 @pytest.mark.parametrize(("change", "expected"), [
     (lambda d: d["tasks"][0]["steps"][0]["turn_knob"].update(turn_rad=0.1),
      "tasks[0].steps[0].turn_knob.turn_rad: expected a turn of at least 0.5 rad"),
@@ -135,7 +123,7 @@ def _broken(tmp_path: Path, change: Any) -> str:
      "tasks[0].steps[1].pick_place_on.object: 'green_mug' is a teapot; expected one of box, cylinder, sphere, mug"),
 ])
 def test_a_broken_spec_with_new_kinds_names_its_file_and_key(tmp_path: Path, change: Any, expected: str) -> None:
-    assert expected in _broken(tmp_path, change)
+    assert expected in broken_spec_message(tmp_path, change, yaml.safe_load(SPEC.read_text()))
 
 
 def test_the_library_uses_the_new_shapes_and_fixtures() -> None:
