@@ -55,7 +55,20 @@ def _open(browser, app, count: int):
     session = _newest_session(app, count)
     page.locator("canvas").first.wait_for(state="visible", timeout=60_000)
     wait_until(lambda: session.state.qa_id is not None, what="the first pair to be shown")
+    _dismiss_notices(page)
     return context, page, session
+
+
+def _dismiss_notices(page) -> None:
+    """Close viser's "software WebGL" notice: while it is open, the page repaints ~1 CPU core (measured)."""
+    close = page.locator("[class*='Notification'] button")
+    for i in range(close.count()):
+        try:
+            close.nth(i).click(timeout=5_000)
+        except playwright_api.Error:
+            pass
+    if close.count():
+        page.wait_for_timeout(1_500)  # the notice fades out
 
 
 def _field(page, label: str, tag: str = "input"):
@@ -82,14 +95,7 @@ def _click(page, handle) -> None:
 
 def _shot(page, tmp_path: Path, name: str) -> Path:
     path = tmp_path / f"{name}.png"
-    close = page.locator("[class*='Notification'] button")  # viser's "software WebGL" notice
-    for i in range(close.count()):
-        try:
-            close.nth(i).click(timeout=5_000)
-        except playwright_api.Error:
-            pass
-    if close.count():
-        page.wait_for_timeout(1_500)  # the notice fades out
+    _dismiss_notices(page)  # viser's "software WebGL" notice
     page.screenshot(path=str(path), timeout=180_000)
     out = os.environ.get("FAILATLAS_SCREENSHOT_DIR")
     if out:  # the README's screenshots: 1440 px wide, 256 colours
@@ -138,6 +144,7 @@ def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path)
     alice2 = _newest_session(app, 1)
     page.locator("canvas").first.wait_for(state="visible", timeout=60_000)
     wait_until(lambda: alice2.state.qa_id is not None, what="the reloaded tab")
+    _dismiss_notices(page)
     assert alice2.state.annotator == "e2e"  # a reload is a new tab: its own state
     _fill(page, lambda: alice2.state.annotator, "Annotator", "alice")
     assert _filter_and_select(page, alice2, "translation_x") == qa_id
