@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -11,6 +12,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from store import QAFilter, Store
+from store.synthetic import write_synthetic_dataset_json, write_synthetic_shard
 from tests.store.conftest import put_label
 
 
@@ -19,10 +21,31 @@ def _shard_rows(st: Store, name: str) -> list[dict[str, Any]]:
     return pa.concat_tables(tables).to_pylist()
 
 
-@pytest.fixture
-def curated(ingested: Store) -> Store:
-    """The 240-row store plus current labels, a split, a prediction run and findings."""
-    st = ingested
+def _ingested_store(root: Path) -> Iterator[Store]:
+    """Write 3 synthetic shards x 20 episodes under ``root``; yield the ingested store (240 QA rows), as ``ingested``."""
+    write_synthetic_dataset_json(root)
+    for i in range(3):
+        write_synthetic_shard(root, f"shard-{i:03d}", n_episodes=20, seed=i)
+    with Store.open(root / "store.duckdb") as st:
+        report = st.ingest()
+        assert report.ok and report.rows == 240
+        yield st
+
+
+@pytest.fixture(scope="module")
+def ingested_ro(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Store]:
+    """The 240-row store, built once for this module's tests that only read it (~0.75 s per build)."""
+    yield from _ingested_store(tmp_path_factory.mktemp("queries") / "ds")
+
+
+@pytest.fixture(scope="module")
+def curated(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Store]:
+    """The 240-row store plus current labels, a split, a prediction run and findings; its tests only read it."""
+    for st in _ingested_store(tmp_path_factory.mktemp("curated") / "ds"):
+        yield _curate(st)
+
+
+def _curate(st: Store) -> Store:
     qa = sorted(_shard_rows(st, "qa.parquet"), key=lambda r: r["qa_id"])
     with st.transaction() as cur:
         # qa 0..9 corrected (label flipped, new explanation), 10..14 accepted, 15..17 rejected.
@@ -63,16 +86,16 @@ def _all(st: Store, flt: QAFilter, limit: int = 7) -> list[dict[str, Any]]:
         after = page.next_after
 
 
-def test_keyset_pages_cover_everything_once_in_order(ingested: Store) -> None:
-    rows = _all(ingested, QAFilter(), limit=13)
+def test_keyset_pages_cover_everything_once_in_order(ingested_ro: Store) -> None:
+    rows = _all(ingested_ro, QAFilter(), limit=13)
     ids = [r["qa_id"] for r in rows]
-    assert ids == sorted(r["qa_id"] for r in _shard_rows(ingested, "qa.parquet"))
+    assert ids == sorted(r["qa_id"] for r in _shard_rows(ingested_ro, "qa.parquet"))
     assert len(set(ids)) == 240
 
 
-def test_generator_filters_match_the_shards(ingested: Store) -> None:
-    qa = _shard_rows(ingested, "qa.parquet")
-    episodes = {r["episode_id"]: r for r in _shard_rows(ingested, "episodes.parquet")}
+def test_generator_filters_match_the_shards(ingested_ro: Store) -> None:
+    qa = _shard_rows(ingested_ro, "qa.parquet")
+    episodes = {r["episode_id"]: r for r in _shard_rows(ingested_ro, "episodes.parquet")}
     task = qa[0]["task"]
     cases = [
         (QAFilter(task=task), lambda r: r["task"] == task),
@@ -87,8 +110,8 @@ def test_generator_filters_match_the_shards(ingested: Store) -> None:
     ]
     for flt, keep in cases:
         expected = sorted(r["qa_id"] for r in qa if keep(r))
-        assert [r["qa_id"] for r in _all(ingested, flt)] == expected, flt
-        assert ingested.facets(flt)["total"] == len(expected), flt
+        assert [r["qa_id"] for r in _all(ingested_ro, flt)] == expected, flt
+        assert ingested_ro.facets(flt)["total"] == len(expected), flt
 
 
 def test_effective_values_and_review_status(curated: Store) -> None:
@@ -186,8 +209,8 @@ def test_next_unreviewed_skips_reviewed_and_wraps(curated: Store) -> None:
     assert curated.next_unreviewed(QAFilter(task="no-such-task")) is None
 
 
-def test_stats_shape(ingested: Store) -> None:
-    stats = ingested.stats()
+def test_stats_shape(ingested_ro: Store) -> None:
+    stats = ingested_ro.stats()
     assert stats["episodes"] == 60 and stats["qa"] == 240 and stats["shards"] == 3
     assert sum(stats["by_failure_type"].values()) == 240
     assert sum(stats["by_task"].values()) == 240
