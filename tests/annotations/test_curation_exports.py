@@ -148,9 +148,10 @@ import sys
 from pathlib import Path
 from annotations.exports import ExportOptions, export
 from store import Store
-root, fmt, out = Path(sys.argv[1]), sys.argv[2], Path(sys.argv[3])
+root, out = Path(sys.argv[1]), Path(sys.argv[2])
 with Store.open(root / "store.duckdb", root=root) as st:
-    export(st, ExportOptions(format=fmt, split="main", with_image_bytes=fmt == "parquet"), out)
+    for fmt in sys.argv[3:]:  # one process per hash seed exports every format (each into out-FMT)
+        export(st, ExportOptions(format=fmt, split="main", with_image_bytes=fmt == "parquet"), Path(f"{out}-{fmt}"))
 """
 
 
@@ -166,13 +167,12 @@ def test_an_export_in_another_process_with_another_hash_seed_is_byte_identical(
         export(store, ExportOptions(format=fmt, split="main", with_image_bytes=fmt == "parquet"), tmp_path / f"a-{fmt}")
     store.close()
     for seed in ("1", "2024"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        proc = subprocess.run([sys.executable, "-c", _SUBPROCESS_EXPORT, str(dataset.root), str(tmp_path / f"b-{seed}"),
+                               *fmts], env=env, capture_output=True, text=True, timeout=240)
+        assert proc.returncode == 0, proc.stderr
         for fmt in fmts:
-            env = {**os.environ, "PYTHONHASHSEED": seed}
-            proc = subprocess.run([sys.executable, "-c", _SUBPROCESS_EXPORT, str(dataset.root), fmt,
-                                   str(tmp_path / f"b-{fmt}-{seed}")], env=env, capture_output=True, text=True,
-                                  timeout=120)
-            assert proc.returncode == 0, proc.stderr
-            assert _tree(tmp_path / f"b-{fmt}-{seed}") == _tree(tmp_path / f"a-{fmt}"), (fmt, seed)
+            assert _tree(tmp_path / f"b-{seed}-{fmt}") == _tree(tmp_path / f"a-{fmt}"), (fmt, seed)
     rows = json.loads((tmp_path / "a-llava" / "train.json").read_text())
     assert [r["id"] for r in rows] == sorted(r["id"] for r in rows)  # the order is qa_id order
     table = pq.read_table(tmp_path / "a-parquet" / "train.parquet")
