@@ -298,7 +298,7 @@ def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) ->
                        "explanation": before.old_explanation, "status": before.old_status}
                 new = {k: v for k, v in new.items() if k not in old or old[k] != v}
             where, params = point_condition(qa_id, alias="")
-            cur.execute(set_one_label_sql(where, tuple(new)), [*new.values(), *params])
+            cur.execute(*set_one_label_sql(where, new, params))
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)

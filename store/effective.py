@@ -9,7 +9,9 @@ schema migration) goes through :func:`set_one_label_sql`, :func:`set_labels_sql`
 Storage (migration 7): a pair's current label lives in its own ``qa`` row, in the nullable
 columns :data:`LABEL_COLUMNS` (``cl_label``, ``cl_failure_type``, ``cl_explanation``,
 ``cl_status``, ``cl_revision``, ``cl_updated_by``, ``cl_updated_at``), all NULL while the pair has
-never been touched. ``current_label`` is a view of the rows whose ``cl_status`` is set (the same
+never been touched. Migration 8 adds :data:`MODE_COLUMN` (``cl_failure_mode``), the AHA mode of
+``cl_failure_type``, written with it (:func:`failure_mode_of`): reading a stored mode costs a
+browse query a column, where mapping the type in SQL cost it a 13-branch CASE to plan. ``current_label`` is a view of the rows whose ``cl_status`` is set (the same
 columns as the table it replaced) and ``qa_effective`` a view of every pair's effective values.
 There is no second copy to keep in step: a browse page is one statement on ``qa`` with no join.
 The append-only ``annotation_event`` log stays the history; a pair's stored label is always its
@@ -28,7 +30,9 @@ The rule:
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
 
@@ -48,6 +52,22 @@ LABEL_COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("cl_updated_by", "updated_by", "VARCHAR"),
     ("cl_updated_at", "updated_at", "TIMESTAMP"),
 )
+# The mode of the stored failure type (migration 8): derived, set whenever cl_failure_type is.
+MODE_COLUMN = "cl_failure_mode"
+_MODES: dict[str, str] = {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}
+
+
+def failure_mode_of(failure_type: str | None) -> str | None:
+    """The AHA failure mode of a failure type (None for None or a type without one)."""
+    return None if failure_type is None else _MODES.get(failure_type)
+
+
+def failure_mode_case_sql(failure_type: str) -> str:
+    """SQL of :func:`failure_mode_of` applied to the expression ``failure_type`` (NULL when unmapped)."""
+    branches = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in _MODES.items())
+    return f"CASE {failure_type} {branches} END"
+
+
 # The same, as the values an annotation event sets: (qa column, annotation_event column).
 _EVENT_SOURCES: tuple[tuple[str, str], ...] = (
     ("cl_label", "new_label"), ("cl_failure_type", "new_failure_type"), ("cl_explanation", "new_explanation"),
@@ -73,25 +93,28 @@ class EffectiveSql:
     join: str  # empty: the label lives in qa (kept so that readers written for a join keep working)
 
 
-def effective_sql(qa: str = "q", cl: str = "cl") -> EffectiveSql:
+def effective_sql(qa: str = "q", cl: str = "cl", *, stored_mode: bool = True) -> EffectiveSql:
     """The effective-value expressions for the alias ``qa`` of table ``qa``.
 
     Args:
         qa: alias of the ``qa`` table in the caller's query.
         cl: unused; the alias of the ``current_label`` join readers used before the label moved into ``qa``.
+        stored_mode: read the mode from :data:`MODE_COLUMN`; False maps ``cl_failure_type`` in SQL
+            instead (the same values: what migration 7's views did, before the column existed).
 
     Returns:
         The expressions (they read ``qa``'s own columns only).
     """
     del cl
     status = f"coalesce({qa}.cl_status, '{UNREVIEWED}')"
-    modes = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}.items())
+    mode = (f"coalesce({qa}.{MODE_COLUMN}, {qa}.failure_mode)" if stored_mode else
+            f"CASE WHEN {qa}.cl_failure_type IS NULL THEN {qa}.failure_mode "
+            f"ELSE coalesce({failure_mode_case_sql(f'{qa}.cl_failure_type')}, {qa}.failure_mode) END")
     return EffectiveSql(
         label=f"coalesce({qa}.cl_label, {qa}.label)",
         failure_type=f"coalesce({qa}.cl_failure_type, {qa}.failure_type)",
-        # Only a corrected failure type can change the mode: no CASE over rows without a label.
-        failure_mode=f"CASE WHEN {qa}.cl_failure_type IS NULL THEN {qa}.failure_mode "
-        f"ELSE coalesce(CASE {qa}.cl_failure_type {modes} END, {qa}.failure_mode) END",
+        # A pair's mode changes only with a corrected failure type (a mode is stored with it).
+        failure_mode=mode,
         explanation=f"coalesce({qa}.cl_explanation, {qa}.explanation)",
         review_status=status,
         revision=f"coalesce({qa}.cl_revision, 0)",
@@ -103,9 +126,13 @@ def effective_sql(qa: str = "q", cl: str = "cl") -> EffectiveSql:
     )
 
 
-def view_sql() -> str:
-    """``CREATE VIEW qa_effective``: every QA pair with its effective values (see the module rule)."""
-    e = effective_sql("q")
+def view_sql(*, stored_mode: bool = True) -> str:
+    """``CREATE VIEW qa_effective``: every QA pair with its effective values (see the module rule).
+
+    Args:
+        stored_mode: see :func:`effective_sql` (False: the view as migration 7 made it).
+    """
+    e = effective_sql("q", stored_mode=stored_mode)
     return f"""CREATE OR REPLACE VIEW qa_effective AS
 SELECT q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {e.label} AS label, {e.failure_type} AS failure_type, {e.explanation} AS explanation,
@@ -123,22 +150,28 @@ def current_label_view_sql() -> str:
     return f"CREATE OR REPLACE VIEW current_label AS SELECT qa_id, {cols} FROM qa WHERE cl_status IS NOT NULL"
 
 
-def set_one_label_sql(condition: str, columns: tuple[str, ...] | None = None) -> str:
-    """``UPDATE qa`` of one pair's current label (or of some of its columns).
+def set_one_label_sql(condition: str, values: Mapping[str, Any], params: Sequence[Any] = ()) -> tuple[str, list[Any]]:
+    """``UPDATE qa`` of one pair's current label (or of some of its columns), and its parameters.
 
     Args:
         condition: selects the pair's row (``store.schema.point_condition`` without alias).
-        columns: the ``current_label`` names of the columns to set (default: all, in
-            :data:`LABEL_COLUMNS` order); a save writes only what changed.
+        values: new values keyed by ``current_label`` name (label, failure_type, explanation,
+            status, revision, updated_by, updated_at); a save passes only what changed. A new
+            failure type also sets its mode (:data:`MODE_COLUMN`).
+        params: the condition's parameters.
 
-    Parameters: the values of ``columns`` in order, then the condition's.
+    Returns:
+        The statement and its parameters.
     """
-    names = columns or tuple(name for _, name, _ in LABEL_COLUMNS)
     by_name = {name: qa_col for qa_col, name, _ in LABEL_COLUMNS}
-    return f"UPDATE qa SET {', '.join(f'{by_name[n]} = ?' for n in names)} WHERE {condition}"
+    sets = {by_name[name]: value for name, value in values.items()}
+    if "failure_type" in values:
+        sets[MODE_COLUMN] = failure_mode_of(values["failure_type"])
+    sql = f"UPDATE qa SET {', '.join(f'{col} = ?' for col in sets)} WHERE {condition}"
+    return sql, [*sets.values(), *params]
 
 
-def set_labels_sql(source: str) -> str:
+def set_labels_sql(source: str, *, stored_mode: bool = True) -> str:
     """``UPDATE qa`` of the current labels of the pairs in ``source``.
 
     Args:
@@ -146,9 +179,12 @@ def set_labels_sql(source: str) -> str:
             column per :data:`LABEL_COLUMNS` entry named as in ``current_label``
             (label, failure_type, explanation, status, revision, updated_by, updated_at), at most
             one row per qa_id.
+        stored_mode: also set :data:`MODE_COLUMN` (False: migration 7, before the column existed).
     """
-    sets = ", ".join(f"{qa_col} = s.{name}" for qa_col, name, _ in LABEL_COLUMNS)
-    return f"UPDATE qa SET {sets} FROM {source} s WHERE qa.qa_id = s.qa_id"
+    sets = [f"{qa_col} = s.{name}" for qa_col, name, _ in LABEL_COLUMNS]
+    if stored_mode:
+        sets.append(f"{MODE_COLUMN} = {failure_mode_case_sql('s.failure_type')}")
+    return f"UPDATE qa SET {', '.join(sets)} FROM {source} s WHERE qa.qa_id = s.qa_id"
 
 
 def latest_events_sql(where: str = "true") -> str:

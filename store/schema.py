@@ -18,7 +18,14 @@ import pyarrow as pa
 
 from failgen_core.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
 from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
-from store.effective import LABEL_COLUMNS, current_label_view_sql, set_labels_sql, view_sql
+from store.effective import (
+    LABEL_COLUMNS,
+    MODE_COLUMN,
+    current_label_view_sql,
+    failure_mode_case_sql,
+    set_labels_sql,
+    view_sql,
+)
 from store.errors import StoreVersionError
 
 # Tables that hold rows of a record type, keyed by table name.
@@ -30,11 +37,13 @@ TABLE_FILES: dict[str, str] = {"episode": "episodes.parquet", "keyframe": "keyfr
 # Columns the store adds to record tables: (name, DuckDB type); ingest fills them.
 # qa.failure_keyframe is denormalised from the episode so that keyframe filters need no join;
 # qa.qa_key is an integer image of qa_id (see qa_key_sql) for fast joins and point look-ups;
-# the cl_* columns hold the pair's current label (store.effective.LABEL_COLUMNS, migration 7).
+# the cl_* columns hold the pair's current label (store.effective.LABEL_COLUMNS, migration 7) and
+# the mode of its failure type (store.effective.MODE_COLUMN, migration 8).
 EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
     "episode": [],
     "keyframe": [],
-    "qa": [("failure_keyframe", "BIGINT"), ("qa_key", "UBIGINT"), *((c, t) for c, _, t in LABEL_COLUMNS)],
+    "qa": [("failure_keyframe", "BIGINT"), ("qa_key", "UBIGINT"), *((c, t) for c, _, t in LABEL_COLUMNS),
+           (MODE_COLUMN, "VARCHAR")],
 }
 # The extra columns as migration 1 created them (later ones are added by their migrations).
 _V1_EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
@@ -275,15 +284,23 @@ def _v7_labels_in_qa(cur: duckdb.DuckDBPyConnection) -> None:
     # that recreates the views (a test compares the stored views with store.effective's SQL).
     for column, _, sql_type in LABEL_COLUMNS:
         cur.execute(f"ALTER TABLE qa ADD COLUMN {column} {sql_type}")
-    cur.execute(set_labels_sql("current_label"))
-    cur.execute(view_sql())  # no longer reads the current_label table
+    cur.execute(set_labels_sql("current_label", stored_mode=False))
+    cur.execute(view_sql(stored_mode=False))  # no longer reads the current_label table
     cur.execute("DROP TABLE current_label")
     cur.execute(current_label_view_sql())
 
 
+def _v8_stored_mode(cur: duckdb.DuckDBPyConnection) -> None:
+    """qa.cl_failure_mode: the mode of the stored failure type, so that browse queries read it instead of mapping it."""
+    cur.execute(f"ALTER TABLE qa ADD COLUMN {MODE_COLUMN} VARCHAR")
+    cur.execute(f"UPDATE qa SET {MODE_COLUMN} = {failure_mode_case_sql('cl_failure_type')} "
+                "WHERE cl_failure_type IS NOT NULL")
+    cur.execute(view_sql())
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
 MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [
-    _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa,
+    _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa, _v8_stored_mode,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 

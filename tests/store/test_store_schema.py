@@ -9,7 +9,7 @@ import duckdb
 import pytest
 
 from failgen_core.records import arrow_schema
-from store import SCHEMA_VERSION, Store, StoreVersionError
+from store import SCHEMA_VERSION, QAFilter, Store, StoreVersionError
 from store.schema import EXTRA_COLUMNS, RECORD_TABLES, duckdb_type, migrate
 from store.store import CONNECT_CONFIG
 
@@ -157,7 +157,7 @@ def test_a_store_and_shards_from_before_measured_outcomes(make_root: MakeRoot) -
 
 
 def test_store_of_the_previous_version_with_labels_migrates_to_identical_results(make_root: MakeRoot) -> None:
-    """A store at migration 6 (current_label a table) keeps every effective value through migration 7."""
+    """A store at migration 6 (current_label a table) keeps every effective value through migrations 7 and 8."""
     from annotations import corrections
     from store.schema import qa_key_sql
 
@@ -187,7 +187,7 @@ def test_store_of_the_previous_version_with_labels_migrates_to_identical_results
     labels_before = conn.execute("SELECT * FROM current_label ORDER BY qa_id").fetchall()
     conn.close()
     with Store.open(path) as st:
-        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 7
+        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 8
         assert st.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows == view_before
         assert st.sql("SELECT * FROM current_label ORDER BY qa_id").rows == labels_before
         assert st.sql("SELECT count(*) FROM duckdb_tables() WHERE table_name = 'current_label'").rows == [(0,)]
@@ -209,6 +209,11 @@ def test_store_of_the_previous_version_with_labels_migrates_to_identical_results
         assert state.revision == 8
         assert st.sql("SELECT explanation, revision FROM current_label WHERE qa_id = ?", [ids[0]]).rows == [
             ("No, it slid.", 8)]
+        # A corrected failure type brings its mode (stored by migration 8's column) to every reader.
+        corrections.edit(st, ids[0], author="new", base_revision=8, failure_type="rotation_x")
+        assert st.qa(ids[0])["failure_mode"] == "rotation"
+        assert st.page(QAFilter(failure_mode="rotation", review_status="corrected")).rows[0]["qa_id"] == ids[0]
+        assert st.sql("SELECT failure_mode FROM qa_effective WHERE qa_id = ?", [ids[0]]).rows == [("rotation",)]
 
 
 def test_point_conditions_find_every_kind_of_id(tmp_path: Path) -> None:
