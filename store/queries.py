@@ -37,6 +37,13 @@ ROW_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   q.explanation AS original_explanation, q.failure_mode AS original_failure_mode,
   {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision, {_EFF.updated_by} AS updated_by,
   {_EFF.updated_at} AS updated_at"""
+# The columns of a results-list row (``fields="summary"``): what a list or gallery of pairs shows.
+# Every column a statement returns costs planning and a column scan, so a browser's page asks for
+# these and reads one pair's full row (``Store.qa``) when it is opened.
+SUMMARY_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask,
+  {EFF_LABEL} AS label, {EFF_FAILURE_TYPE} AS failure_type, {EFF_FAILURE_MODE} AS failure_mode,
+  q.failure_keyframe, q.grid_path, {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision"""
+PAGE_FIELDS: dict[str, str] = {"full": ROW_COLUMNS, "summary": SUMMARY_COLUMNS}
 
 Choice = str | tuple[str, ...] | None
 
@@ -87,7 +94,7 @@ class QAFilter:
 class Page:
     """One keyset page of QA rows."""
 
-    rows: list[dict[str, Any]]  # QA rows (ROW_COLUMNS, plus split_part / prediction_* when filtered)
+    rows: list[dict[str, Any]]  # QA rows (PAGE_FIELDS columns, plus split_part / prediction_* when filtered)
     next_after: str | None  # pass as ``after_qa_id`` for the next page; None on the last page
 
 
@@ -262,7 +269,7 @@ def _windows(after_qa_id: str | None, total_rows: int) -> list[tuple[str | None,
 
 
 def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | None, limit: int,
-         total_rows: int | None = None) -> Page:
+         total_rows: int | None = None, fields: str = "full") -> Page:
     """One page of QA rows matching ``flt`` with ``qa_id > after_qa_id``, ordered by qa_id.
 
     One statement on ``qa`` per key window (a first page usually needs one): the current label
@@ -275,9 +282,12 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
         after_qa_id: the previous page's ``next_after`` (None for the first page).
         limit: rows per page.
         total_rows: the number of rows of ``qa`` (sizes the windows; counted when None).
+        fields: ``"full"`` (:data:`ROW_COLUMNS`) or ``"summary"`` (:data:`SUMMARY_COLUMNS`).
     """
     if limit < 1:
         raise FilterError(f"limit must be >= 1, got {limit}")
+    if fields not in PAGE_FIELDS:
+        raise FilterError(f"fields must be one of {', '.join(PAGE_FIELDS)}, got {fields!r}")
     parts = build_filter(cur, flt)
     # The joined split part and prediction come along with the ids: no second look-up.
     extra = [
@@ -285,7 +295,7 @@ def page(cur: duckdb.DuckDBPyConnection, flt: QAFilter, *, after_qa_id: str | No
         *([("p.text", "_p_text"), ("p.label", "_p_label"), ("p.correct", "_p_correct")]
           if parts.prediction_run is not None else []),
     ]
-    out_cols = ", ".join([ROW_COLUMNS, *(f"{expr} AS {alias}" for expr, alias in extra)])
+    out_cols = ", ".join([PAGE_FIELDS[fields], *(f"{expr} AS {alias}" for expr, alias in extra)])
     if total_rows is None:
         total_rows = int(cur.execute("SELECT count(*) FROM qa").fetchall()[0][0])
     found: list[dict[str, Any]] = []

@@ -302,22 +302,30 @@ class Store:
 
     # ----------------------------------------------------------------- queries
 
-    def page(self, filter: QAFilter | None = None, after_qa_id: str | None = None, limit: int = 50) -> Page:
+    def page(self, filter: QAFilter | None = None, after_qa_id: str | None = None, limit: int = 50, *,
+             fields: str = "full") -> Page:
         """One keyset page of QA rows matching ``filter``, ordered by qa_id.
 
         Args:
             filter: the filter (None matches everything).
             after_qa_id: the previous page's ``next_after`` (None for the first page).
             limit: rows per page.
+            fields: ``"full"``: every column of a QA row (as :meth:`qa` returns it);
+                ``"summary"``: the columns a results list shows (id, episode, task, seed, sub-task,
+                effective label / failure type / mode, keyframe, grid path, review status and
+                revision), about a third cheaper to fetch.
 
         Returns:
             The rows (dicts with effective label / failure_type / explanation, the generator's
             ``original_*`` values, review_status, label_revision; split_* and prediction_* columns
             when the filter names a split or a prediction run) and the next cursor.
+
+        Raises:
+            FilterError: a bad limit, filter value or ``fields``.
         """
         with self._request() as cur:
             return queries.page(cur, filter or QAFilter(), after_qa_id=after_qa_id, limit=limit,
-                                total_rows=self._qa_count(cur))
+                                total_rows=self._qa_count(cur), fields=fields)
 
     def _qa_count(self, cur: duckdb.DuckDBPyConnection) -> int:
         """Rows of qa, cached between ingests (only sizes page windows: a stale value costs speed only)."""

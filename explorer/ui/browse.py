@@ -146,7 +146,7 @@ class BrowsePanel:
             flt = self.state.qa_filter()
             after, size = self.state.page_starts[-1], self.state.page_size
         store = self.ctx.store
-        page = store.page(flt, after_qa_id=after, limit=size)
+        page = store.page(flt, after_qa_id=after, limit=size, fields="summary")  # a pair's full row: on select
         counts = store.facets(flt) if facets else None
         with self.state.lock:
             self.state.page_rows = page.rows
