@@ -18,6 +18,7 @@ before the latest event not yet undone (undos stack: undo twice reverts two even
 from __future__ import annotations
 
 import threading
+import weakref
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields, replace
 from datetime import UTC, datetime
@@ -50,6 +51,11 @@ from store.schema import point_condition
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
 _WRITE_LOCK = threading.RLock()
+# The next event id of each open store, known after its first write (under _WRITE_LOCK): a save
+# then skips the max(event_id) scan of the log, a fifth of its time at 1M QA pairs. Events are
+# written only by this module; should anything else append one, annotation_event's primary key
+# refuses the stale id, and the save rolls back and runs again on an id read from the log.
+_NEXT_EVENT_ID: weakref.WeakKeyDictionary[StoreLike, int] = weakref.WeakKeyDictionary()
 CHECKPOINT_AFTER_EVENTS = 1000  # a bulk write of at least this many events is followed by CHECKPOINT
 
 
@@ -346,7 +352,43 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
     """See :func:`apply_changes`; also returns the new states of the touched pairs."""
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
-    with _WRITE_LOCK, store.transaction() as cur:
+    with _WRITE_LOCK:
+        known = _NEXT_EVENT_ID.pop(store, None)  # put back only after a commit
+        reported = len(conflicts) if conflicts is not None else 0
+        try:
+            written, states, next_id = _apply_locked(store, changes, author=author, strict=strict,
+                                                     created_at=created_at, conflicts=conflicts, next_id=known)
+        except duckdb.ConstraintException:
+            if known is None:
+                raise
+            # Someone else appended an event: the remembered id is taken. Read it from the log.
+            if conflicts is not None:
+                del conflicts[reported:]
+            written, states, next_id = _apply_locked(store, changes, author=author, strict=strict,
+                                                     created_at=created_at, conflicts=conflicts, next_id=None)
+        _remember_next_id(store, next_id)
+    if len(written) >= CHECKPOINT_AFTER_EVENTS:
+        # A large write left a large WAL; folding it in now keeps the next single saves fast.
+        store.checkpoint()
+    return written, states
+
+
+def _remember_next_id(store: StoreLike, next_id: int) -> None:
+    try:
+        _NEXT_EVENT_ID[store] = next_id
+    except TypeError:  # a store object that cannot be weakly referenced: read the id each time
+        pass
+
+
+def _apply_locked(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool, created_at: datetime,
+                  conflicts: list[tuple[int, ConflictError]] | None, next_id: int | None,
+                  ) -> tuple[list[AnnotationEvent], dict[str, LabelState], int]:
+    """One write transaction of :func:`_apply` (under ``_WRITE_LOCK``); also returns the next free event id.
+
+    Args:
+        next_id: the next event id when known, else None (read from the log).
+    """
+    with store.transaction() as cur:
         states = _states(cur, [c.qa_id for c in changes])
         missing = sorted({c.qa_id for c in changes} - set(states))
         if missing:
@@ -362,7 +404,8 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
             ).fetchall()
             for r in rows:
                 events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
-        next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
+        if next_id is None:
+            next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
         written: list[AnnotationEvent] = []
         for index, change in enumerate(changes):
             state = states[change.qa_id]
@@ -386,10 +429,7 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
             next_id += 1
         if written:
             _write(cur, written)
-    if len(written) >= CHECKPOINT_AFTER_EVENTS:
-        # A large write left a large WAL; folding it in now keeps the next single saves fast.
-        store.checkpoint()
-    return written, states
+    return written, states, next_id
 
 
 def _single(store: StoreLike, change: Change, author: str, now: datetime | None) -> LabelState:
