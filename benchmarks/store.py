@@ -8,10 +8,13 @@ split over every episode, a prediction run over the test part, findings), then m
 * filtered page p50/p95 (several filters, random keyset cursors),
 * facets p50, substring-search page p50, point lookups and episode detail,
 * the three calls a browsing user feels most, through the same public calls the UI makes:
-  the first filtered page (``Store.page`` with task and failure type, no cursor), the first page
-  of a text search (``Store.page(QAFilter(text="slipped"))``), and one durable edit of an
+  the first filtered page (``Store.page`` with task and failure type, no cursor, the summary
+  fields the explorer's results list asks for), the first page of a text search
+  (``Store.page(QAFilter(text="slipped"), fields="summary")``), and one durable edit of an
   explanation through ``annotations.corrections.edit`` (revision check, event, current label,
-  one COMMIT), based on the revision the previous edit returned, as the UI holds it.
+  one COMMIT), based on the revision the previous edit returned, as the UI holds it. The two
+  first pages are also timed with every column (``fields="full"``, what ``Store.page`` returns by
+  default), alternating with the summary calls.
 
 Also compares one variant as a ratio: pages on the qa table before and after clustering by qa_id.
 Each size prints the 1-minute load average: other work on the machine slows every figure.
@@ -70,13 +73,14 @@ def timed(fn: Callable[[], Any], reps: int) -> list[float]:
     return out
 
 
-def timed_cpu(fn: Callable[[], Any], reps: int) -> tuple[list[float], list[float]]:
-    """Wall and process-CPU milliseconds of ``reps`` calls (after one warm-up call).
+def timed_cpu(fn: Callable[[], Any], reps: int, *, warm_up: bool = True) -> tuple[list[float], list[float]]:
+    """Wall and process-CPU milliseconds of ``reps`` calls (after one warm-up call unless ``warm_up`` is False).
 
     On a shared machine the wall time of a small query mostly measures waiting for a core; the
     process CPU time (all threads) is the work the call did, close to its wall time on an idle core.
     """
-    fn()
+    if warm_up:
+        fn()
     wall, cpu = [], []
     for _ in range(reps):
         start, start_cpu = time.perf_counter(), time.process_time()
@@ -84,6 +88,22 @@ def timed_cpu(fn: Callable[[], Any], reps: int) -> tuple[list[float], list[float
         wall.append((time.perf_counter() - start) * 1000)
         cpu.append((time.process_time() - start_cpu) * 1000)
     return wall, cpu
+
+
+def alternating(calls: dict[Any, Callable[[], Any]], reps: int) -> dict[Any, tuple[list[float], list[float]]]:
+    """Wall and CPU milliseconds of each call, ``reps`` rounds of all calls in turn (one warm-up each).
+
+    Alternating puts every call under the same machine conditions, so their ratios hold on a busy machine.
+    """
+    out: dict[Any, tuple[list[float], list[float]]] = {key: ([], []) for key in calls}
+    for fn in calls.values():
+        fn()
+    for _ in range(reps):
+        for key, fn in calls.items():
+            wall, cpu = timed_cpu(fn, 1, warm_up=False)
+            out[key][0].extend(wall)
+            out[key][1].extend(cpu)
+    return out
 
 
 def pct(values: list[float], q: float) -> float:
@@ -193,8 +213,8 @@ def compare_index_scans(st: Store, ids: list[str], reps: int) -> dict[str, float
     Returns p50 wall / CPU milliseconds per call and setting, and the ratio default / ours.
     """
     calls = {
-        "first_page": lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50),
-        "first_search_page": lambda: st.page(QAFilter(text="slipped"), limit=50),
+        "first_page": lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50, fields="summary"),
+        "first_search_page": lambda: st.page(QAFilter(text="slipped"), limit=50, fields="summary"),
         "edit": Editor(st, ids[: reps + 1]),
     }
     settings = {"default": (2048, 0.001), "ours": (0, 0.0)}  # index_scan_max_count, index_scan_percentage
@@ -262,9 +282,14 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         episode_ids = [r["episode_id"] for r in st.page(limit=200).rows]
         detail = timed(lambda: st.episode_detail(rng.choice(episode_ids)), max(10, reps // 3))
         unreviewed = timed(lambda: st.next_unreviewed(QAFilter(task=TASKS[3]), after=rng.choice(all_ids)), reps)
-        first_page, first_page_cpu = timed_cpu(
-            lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50), reps)
-        first_search, first_search_cpu = timed_cpu(lambda: st.page(QAFilter(text="slipped"), limit=50), reps)
+        first_calls = {
+            (name, fields): (lambda flt=flt, fields=fields: st.page(flt, limit=50, fields=fields))
+            for name, flt in (("page", QAFilter(task=TASKS[0], failure_type="slip")), ("search", QAFilter(text="slipped")))
+            for fields in ("summary", "full")
+        }
+        first = alternating(first_calls, reps)
+        first_page, first_page_cpu = first["page", "summary"]
+        first_search, first_search_cpu = first["search", "summary"]
         # Edits cycle over pairs: the first round gives them a current label, later ones change it.
         edits, edits_cpu = timed_cpu(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
         index_variant = compare_index_scans(st, all_ids, max(10, reps // 2))
@@ -282,6 +307,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "first_page_p95_ms": round(pct(first_page, 0.95), 2),
             "first_search_page_p50_ms": round(pct(first_search, 0.5), 2),
             "first_search_page_p95_ms": round(pct(first_search, 0.95), 2),
+            "first_page_full_p50_ms": round(pct(first["page", "full"][0], 0.5), 2),
+            "first_search_page_full_p50_ms": round(pct(first["search", "full"][0], 0.5), 2),
             "edit_p50_ms": round(pct(edits, 0.5), 2),
             "edit_p95_ms": round(pct(edits, 0.95), 2),
             "first_page_cpu_p50_ms": round(pct(first_page_cpu, 0.5), 2),
