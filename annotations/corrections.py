@@ -162,8 +162,9 @@ _EVENT_SCHEMA = pa.schema([
 _EFF = effective_sql("q")
 _STATE_COLUMNS = f"""q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
            {_EFF.revision}, {_EFF.updated_by}, {_EFF.updated_at}, q.label, q.failure_type, q.explanation"""
-_STATE_SQL = f"SELECT {_STATE_COLUMNS} FROM qa q"
-# One pair's state and the next event id in one statement: the single-save path reads both.
+# The row id comes along (after the state's columns): a save updates the rows it read by row id,
+# which DuckDB fetches directly instead of scanning for the key again (same transaction, so stable).
+_STATE_SQL = f"SELECT {_STATE_COLUMNS}, q.rowid FROM qa q"
 
 
 def _now() -> datetime:
@@ -174,8 +175,9 @@ def _state(r: tuple) -> LabelState:
     return LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10])
 
 
-def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, LabelState]:
-    """Current states of ``qa_ids`` (unknown ids are absent from the result)."""
+def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str],
+            rowids: dict[str, int] | None = None) -> dict[str, LabelState]:
+    """Current states of ``qa_ids`` (unknown ids are absent from the result); their qa row ids go into ``rowids``."""
     unique = sorted(set(qa_ids))
     if not unique:
         return {}
@@ -192,6 +194,8 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
             rows = cur.execute(f"{_STATE_SQL} JOIN _wanted_ids w ON w.qa_id = q.qa_id").fetchall()
         finally:
             cur.unregister("_wanted_ids")
+    if rowids is not None:
+        rowids.update((r[0], int(r[11])) for r in rows)
     return {r[0]: _state(r) for r in rows}
 
 
@@ -279,11 +283,11 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
     )
 
 
-def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) -> None:
+def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent], rowids: dict[str, int]) -> None:
     """Append events and store the current labels they lead to (inside the caller's transaction).
 
     The current label is stored in the pair's ``qa`` row (:mod:`store.effective`): one ``UPDATE``
-    per pair for a few events, one ``UPDATE ... FROM`` for many.
+    per pair for a few events (by the row id read in this transaction), one ``UPDATE ... FROM`` for many.
     """
     if len(events) <= 8:
         first: dict[str, AnnotationEvent] = {}
@@ -303,8 +307,7 @@ def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) ->
                 old = {"label": before.old_label, "failure_type": before.old_failure_type,
                        "explanation": before.old_explanation, "status": before.old_status}
                 new = {k: v for k, v in new.items() if k not in old or old[k] != v}
-            where, params = point_condition(qa_id, alias="")
-            cur.execute(*set_one_label_sql(where, new, params))
+            cur.execute(*set_one_label_sql("rowid = ?", new, [rowids[qa_id]]))
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
@@ -389,7 +392,8 @@ def _apply_locked(store: StoreLike, changes: Sequence[Change], *, author: str, s
         next_id: the next event id when known, else None (read from the log).
     """
     with store.transaction() as cur:
-        states = _states(cur, [c.qa_id for c in changes])
+        rowids: dict[str, int] = {}
+        states = _states(cur, [c.qa_id for c in changes], rowids)
         missing = sorted({c.qa_id for c in changes} - set(states))
         if missing:
             more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
@@ -428,7 +432,7 @@ def _apply_locked(store: StoreLike, changes: Sequence[Change], *, author: str, s
             )
             next_id += 1
         if written:
-            _write(cur, written)
+            _write(cur, written, rowids)
     return written, states, next_id
 
 

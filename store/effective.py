@@ -154,7 +154,7 @@ def set_one_label_sql(condition: str, values: Mapping[str, Any], params: Sequenc
     """``UPDATE qa`` of one pair's current label (or of some of its columns), and its parameters.
 
     Args:
-        condition: selects the pair's row (``store.schema.point_condition`` without alias).
+        condition: selects the pair's row (``store.schema.point_condition`` without alias, or ``rowid = ?``).
         values: new values keyed by ``current_label`` name (label, failure_type, explanation,
             status, revision, updated_by, updated_at); a save passes only what changed. A new
             failure type also sets its mode (:data:`MODE_COLUMN`).
