@@ -19,19 +19,27 @@ split over every episode, a prediction run over the test part, findings), then m
 Also compares one variant as a ratio: pages on the qa table before and after clustering by qa_id.
 Each size prints the 1-minute load average: other work on the machine slows every figure.
 
+``--baseline-rev REV`` runs this script on the store code of git revision REV (checked out in a
+temporary worktree) and on this tree, alternating, each in a fresh interpreter, and prints per size
+the ratios of the medians: the comparison holds on a machine whose speed drifts. A tree whose
+``Store.page`` has no ``fields`` option is timed with the full rows its explorer asked for.
+
 Usage::
 
     .venv/bin/python benchmarks/store.py                  # 200k and 1M rows
     .venv/bin/python benchmarks/store.py --sizes 50000 --reps 20
+    .venv/bin/python benchmarks/store.py --baseline-rev 64b1456 --sizes 200000 --rounds 3
 """
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import random
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -44,6 +52,7 @@ from typing import Any
 _HERE = Path(__file__).resolve().parent
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 
+import store as store_pkg  # noqa: E402
 from annotations import corrections  # noqa: E402
 from store import QAFilter, Store  # noqa: E402
 from store.effective import set_labels_sql  # noqa: E402
@@ -55,6 +64,16 @@ BUDGETS_1M = {"ingest_rows_per_s": 100_000, "page_p50_ms": 20.0, "facets_p50_ms"
 # 14-16 ms and 2.8-3.2 ms): first pages at 200k QA rows, the edit at 1M.
 TARGETS = {"first_page_p50_ms": 8.0, "first_search_page_p50_ms": 8.0, "edit_p50_ms": 10.0}
 KEYFRAMES = 4
+
+
+# The explorer's results list asks for summary rows (Store.page(..., fields="summary")); a store
+# from before that option (a --baseline-rev tree) is timed with the full rows its explorer asked for.
+PAGE_HAS_FIELDS = "fields" in inspect.signature(Store.page).parameters
+
+
+def browse_page(st: Store, flt: QAFilter, *, fields: str = "summary", **kwargs: Any) -> Any:
+    """``Store.page`` as the explorer calls it (``fields`` ignored by stores without the option)."""
+    return st.page(flt, fields=fields, **kwargs) if PAGE_HAS_FIELDS else st.page(flt, **kwargs)
 
 
 def emit(**fields: Any) -> None:
@@ -213,8 +232,8 @@ def compare_index_scans(st: Store, ids: list[str], reps: int) -> dict[str, float
     Returns p50 wall / CPU milliseconds per call and setting, and the ratio default / ours.
     """
     calls = {
-        "first_page": lambda: st.page(QAFilter(task=TASKS[0], failure_type="slip"), limit=50, fields="summary"),
-        "first_search_page": lambda: st.page(QAFilter(text="slipped"), limit=50, fields="summary"),
+        "first_page": lambda: browse_page(st, QAFilter(task=TASKS[0], failure_type="slip"), limit=50),
+        "first_search_page": lambda: browse_page(st, QAFilter(text="slipped"), limit=50),
         "edit": Editor(st, ids[: reps + 1]),
     }
     settings = {"default": (2048, 0.001), "ours": (0, 0.0)}  # index_scan_max_count, index_scan_percentage
@@ -283,7 +302,7 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         detail = timed(lambda: st.episode_detail(rng.choice(episode_ids)), max(10, reps // 3))
         unreviewed = timed(lambda: st.next_unreviewed(QAFilter(task=TASKS[3]), after=rng.choice(all_ids)), reps)
         first_calls = {
-            (name, fields): (lambda flt=flt, fields=fields: st.page(flt, limit=50, fields=fields))
+            (name, fields): (lambda flt=flt, fields=fields: browse_page(st, flt, limit=50, fields=fields))
             for name, flt in (("page", QAFilter(task=TASKS[0], failure_type="slip")), ("search", QAFilter(text="slipped")))
             for fields in ("summary", "full")
         }
@@ -321,7 +340,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
         }
     size_mb = round((root / "store.duckdb").stat().st_size / 1e6, 1)
     summary: dict[str, Any] = {"bench": "store", "rows": rows, "step": "summary", "store_mb": size_mb,
-                               "loadavg_1m": round(os.getloadavg()[0], 2), **figures}
+                               "loadavg_1m": round(os.getloadavg()[0], 2), "package": str(Path(store_pkg.__file__).parent),
+                               "summary_fields": PAGE_HAS_FIELDS, **figures}
     if rows >= 1_000_000:
         summary["within_budget"] = {
             "ingest": figures["ingest_rows_per_s"] >= BUDGETS_1M["ingest_rows_per_s"],
@@ -336,6 +356,57 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
     return figures
 
 
+# The figures compared by --baseline-rev (p50 milliseconds, except ingest and size).
+COMPARED = ("first_page_p50_ms", "first_search_page_p50_ms", "edit_p50_ms", "first_page_full_p50_ms",
+            "first_search_page_full_p50_ms", "page_p50_ms", "facets_p50_ms", "search_page_p50_ms",
+            "qa_lookup_p50_ms", "ingest_rows_per_s", "store_mb")
+
+
+def _run_tree(tree: Path, size: int, *, shard_qa: int, reps: int) -> dict[str, Any]:
+    """This script, for one size, in a fresh interpreter with ``tree``'s packages first on PYTHONPATH."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tree), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--sizes", str(size), "--shard-qa", str(shard_qa),
+           "--reps", str(reps)]
+    done = subprocess.run(cmd, env=env, cwd=tree, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"store benchmark on {tree} failed:\n{done.stderr[-3000:]}")
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    if Path(summary["package"]).resolve() != (tree / "store").resolve():
+        raise SystemExit(f"the run for {tree} imported store from {summary['package']}")
+    return summary
+
+
+def compare_with(rev: str, sizes: list[int], *, shard_qa: int, reps: int, rounds: int) -> None:
+    """The store at git revision ``rev`` against this tree, measured by this script, alternating per size.
+
+    Prints each run's summary line and, per size, the ratios current / baseline of the medians over
+    the rounds (< 1: the current tree takes less time; for ingest rows/s, > 1 is faster).
+    """
+    here = Path(__file__).resolve().parents[1]
+    tmp = Path(tempfile.mkdtemp(prefix="failatlas-baseline-"))
+    tree = tmp / "tree"
+    added = subprocess.run(["git", "-C", str(here), "worktree", "add", "--detach", str(tree), rev],
+                           capture_output=True, text=True)
+    if added.returncode != 0:
+        raise SystemExit(f"cannot check out revision {rev!r}: {added.stderr.strip()}")
+    try:
+        for size in sizes:
+            runs: dict[str, list[dict[str, Any]]] = {"baseline": [], "current": []}
+            for r in range(rounds):
+                for name, root in (("baseline", tree), ("current", here)):
+                    summary = _run_tree(root, size, shard_qa=min(shard_qa, size), reps=reps)
+                    runs[name].append(summary)
+                    emit(bench="store_vs_baseline", tree=name, rev=rev if name == "baseline" else "HEAD", round=r,
+                         **{k: summary[k] for k in ("rows", "loadavg_1m", "summary_fields", *COMPARED)})
+            med = {name: {k: pct([run[k] for run in got], 0.5) for k in COMPARED} for name, got in runs.items()}
+            emit(bench="store_vs_baseline_ratio", rev=rev, rows=size, rounds=rounds,
+                 baseline=med["baseline"], current=med["current"],
+                 current_over_baseline={k: round(med["current"][k] / med["baseline"][k], 3) for k in COMPARED})
+    finally:
+        subprocess.run(["git", "-C", str(here), "worktree", "remove", "--force", str(tree)], capture_output=True)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def main() -> None:
     """Parse arguments and run the benchmark for each size."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -344,10 +415,16 @@ def main() -> None:
     parser.add_argument("--reps", type=int, default=60, help="repetitions per measured query")
     parser.add_argument("--workdir", type=Path, default=None, help="where to build the stores (default: a temp dir)")
     parser.add_argument("--keep", action="store_true", help="keep the built dataset folders")
+    parser.add_argument("--baseline-rev", default=None, help="compare with the store at this git revision")
+    parser.add_argument("--rounds", type=int, default=2, help="--baseline-rev: baseline/current pairs per size")
     args = parser.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+    if args.baseline_rev:
+        compare_with(args.baseline_rev, sizes, shard_qa=args.shard_qa, reps=args.reps, rounds=args.rounds)
+        return
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="failatlas-bench-store-"))
     workdir.mkdir(parents=True, exist_ok=True)
-    for size in (int(s) for s in args.sizes.split(",")):
+    for size in sizes:
         run_size(workdir, size, shard_qa=min(args.shard_qa, size), reps=args.reps, keep=args.keep)
     if args.workdir is None and not args.keep:
         shutil.rmtree(workdir, ignore_errors=True)
