@@ -18,6 +18,7 @@ before the latest event not yet undone (undos stack: undo twice reverts two even
 from __future__ import annotations
 
 import threading
+import weakref
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields, replace
 from datetime import UTC, datetime
@@ -50,6 +51,11 @@ from store.schema import point_condition
 # One writer at a time inside the owner process: DuckDB would otherwise raise "Conflict on
 # update" for two cursors touching one row, and event ids are allocated as max + 1.
 _WRITE_LOCK = threading.RLock()
+# The next event id of each open store, known after its first write (under _WRITE_LOCK): a save
+# then skips the max(event_id) scan of the log, a fifth of its time at 1M QA pairs. Events are
+# written only by this module; should anything else append one, annotation_event's primary key
+# refuses the stale id, and the save rolls back and runs again on an id read from the log.
+_NEXT_EVENT_ID: weakref.WeakKeyDictionary[StoreLike, int] = weakref.WeakKeyDictionary()
 CHECKPOINT_AFTER_EVENTS = 1000  # a bulk write of at least this many events is followed by CHECKPOINT
 
 
@@ -156,8 +162,9 @@ _EVENT_SCHEMA = pa.schema([
 _EFF = effective_sql("q")
 _STATE_COLUMNS = f"""q.qa_id, {_EFF.label}, {_EFF.failure_type}, {_EFF.explanation}, {_EFF.review_status},
            {_EFF.revision}, {_EFF.updated_by}, {_EFF.updated_at}, q.label, q.failure_type, q.explanation"""
-_STATE_SQL = f"SELECT {_STATE_COLUMNS} FROM qa q"
-# One pair's state and the next event id in one statement: the single-save path reads both.
+# The row id comes along (after the state's columns): a save updates the rows it read by row id,
+# which DuckDB fetches directly instead of scanning for the key again (same transaction, so stable).
+_STATE_SQL = f"SELECT {_STATE_COLUMNS}, q.rowid FROM qa q"
 
 
 def _now() -> datetime:
@@ -168,8 +175,9 @@ def _state(r: tuple) -> LabelState:
     return LabelState(r[0], r[1], r[2], r[3], r[4], int(r[5]), r[6], r[7], r[8], r[9], r[10])
 
 
-def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, LabelState]:
-    """Current states of ``qa_ids`` (unknown ids are absent from the result)."""
+def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str],
+            rowids: dict[str, int] | None = None) -> dict[str, LabelState]:
+    """Current states of ``qa_ids`` (unknown ids are absent from the result); their qa row ids go into ``rowids``."""
     unique = sorted(set(qa_ids))
     if not unique:
         return {}
@@ -186,6 +194,8 @@ def _states(cur: duckdb.DuckDBPyConnection, qa_ids: Sequence[str]) -> dict[str, 
             rows = cur.execute(f"{_STATE_SQL} JOIN _wanted_ids w ON w.qa_id = q.qa_id").fetchall()
         finally:
             cur.unregister("_wanted_ids")
+    if rowids is not None:
+        rowids.update((r[0], int(r[11])) for r in rows)
     return {r[0]: _state(r) for r in rows}
 
 
@@ -273,11 +283,11 @@ def _plan(change: Change, state: LabelState, *, event_id: int, author: str, crea
     )
 
 
-def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) -> None:
+def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent], rowids: dict[str, int]) -> None:
     """Append events and store the current labels they lead to (inside the caller's transaction).
 
     The current label is stored in the pair's ``qa`` row (:mod:`store.effective`): one ``UPDATE``
-    per pair for a few events, one ``UPDATE ... FROM`` for many.
+    per pair for a few events (by the row id read in this transaction), one ``UPDATE ... FROM`` for many.
     """
     if len(events) <= 8:
         first: dict[str, AnnotationEvent] = {}
@@ -297,8 +307,7 @@ def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent]) ->
                 old = {"label": before.old_label, "failure_type": before.old_failure_type,
                        "explanation": before.old_explanation, "status": before.old_status}
                 new = {k: v for k, v in new.items() if k not in old or old[k] != v}
-            where, params = point_condition(qa_id, alias="")
-            cur.execute(set_one_label_sql(where, tuple(new)), [*new.values(), *params])
+            cur.execute(*set_one_label_sql("rowid = ?", new, [rowids[qa_id]]))
         return
     table = pa.table({c: [getattr(e, c) for e in events] for c in EVENT_COLUMNS}, schema=_EVENT_SCHEMA)
     cur.register("_new_events", table)
@@ -346,8 +355,45 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
     """See :func:`apply_changes`; also returns the new states of the touched pairs."""
     author = clean_author(author)
     created_at = (now or _now()).replace(tzinfo=None)
-    with _WRITE_LOCK, store.transaction() as cur:
-        states = _states(cur, [c.qa_id for c in changes])
+    with _WRITE_LOCK:
+        known = _NEXT_EVENT_ID.pop(store, None)  # put back only after a commit
+        reported = len(conflicts) if conflicts is not None else 0
+        try:
+            written, states, next_id = _apply_locked(store, changes, author=author, strict=strict,
+                                                     created_at=created_at, conflicts=conflicts, next_id=known)
+        except duckdb.ConstraintException:
+            if known is None:
+                raise
+            # Someone else appended an event: the remembered id is taken. Read it from the log.
+            if conflicts is not None:
+                del conflicts[reported:]
+            written, states, next_id = _apply_locked(store, changes, author=author, strict=strict,
+                                                     created_at=created_at, conflicts=conflicts, next_id=None)
+        _remember_next_id(store, next_id)
+    if len(written) >= CHECKPOINT_AFTER_EVENTS:
+        # A large write left a large WAL; folding it in now keeps the next single saves fast.
+        store.checkpoint()
+    return written, states
+
+
+def _remember_next_id(store: StoreLike, next_id: int) -> None:
+    try:
+        _NEXT_EVENT_ID[store] = next_id
+    except TypeError:  # a store object that cannot be weakly referenced: read the id each time
+        pass
+
+
+def _apply_locked(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool, created_at: datetime,
+                  conflicts: list[tuple[int, ConflictError]] | None, next_id: int | None,
+                  ) -> tuple[list[AnnotationEvent], dict[str, LabelState], int]:
+    """One write transaction of :func:`_apply` (under ``_WRITE_LOCK``); also returns the next free event id.
+
+    Args:
+        next_id: the next event id when known, else None (read from the log).
+    """
+    with store.transaction() as cur:
+        rowids: dict[str, int] = {}
+        states = _states(cur, [c.qa_id for c in changes], rowids)
         missing = sorted({c.qa_id for c in changes} - set(states))
         if missing:
             more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
@@ -362,7 +408,8 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
             ).fetchall()
             for r in rows:
                 events_of.setdefault(r[1], []).append(AnnotationEvent(*r))
-        next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
+        if next_id is None:
+            next_id = int(cur.execute("SELECT coalesce(max(event_id), 0) + 1 FROM annotation_event").fetchall()[0][0])
         written: list[AnnotationEvent] = []
         for index, change in enumerate(changes):
             state = states[change.qa_id]
@@ -385,11 +432,8 @@ def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: 
             )
             next_id += 1
         if written:
-            _write(cur, written)
-    if len(written) >= CHECKPOINT_AFTER_EVENTS:
-        # A large write left a large WAL; folding it in now keeps the next single saves fast.
-        store.checkpoint()
-    return written, states
+            _write(cur, written, rowids)
+    return written, states, next_id
 
 
 def _single(store: StoreLike, change: Change, author: str, now: datetime | None) -> LabelState:
