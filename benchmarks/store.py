@@ -109,6 +109,15 @@ def timed_cpu(fn: Callable[[], Any], reps: int, *, warm_up: bool = True) -> tupl
     return wall, cpu
 
 
+def reference_work() -> int:
+    """A fixed pure-Python computation (about 1 ms on this machine when it runs at full speed).
+
+    Timed in turn with the headline calls: its p50 shows how fast the machine ran while they were
+    measured (the speed of a shared 2-core machine drifts by up to 2x within minutes).
+    """
+    return sum(i * i for i in range(10_000))
+
+
 def alternating(calls: dict[Any, Callable[[], Any]], reps: int) -> dict[Any, tuple[list[float], list[float]]]:
     """Wall and CPU milliseconds of each call, ``reps`` rounds of all calls in turn (one warm-up each).
 
@@ -306,11 +315,13 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             for name, flt in (("page", QAFilter(task=TASKS[0], failure_type="slip")), ("search", QAFilter(text="slipped")))
             for fields in ("summary", "full")
         }
-        first = alternating(first_calls, reps)
+        first = alternating({**first_calls, "reference": reference_work}, reps)
         first_page, first_page_cpu = first["page", "summary"]
         first_search, first_search_cpu = first["search", "summary"]
         # Edits cycle over pairs: the first round gives them a current label, later ones change it.
-        edits, edits_cpu = timed_cpu(Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1))), 2 * reps)
+        editor = Editor(st, rng.sample(all_ids, min(len(all_ids), reps // 2 + 1)))
+        edit_runs = alternating({"edit": editor, "reference": reference_work}, 2 * reps)
+        edits, edits_cpu = edit_runs["edit"]
         index_variant = compare_index_scans(st, all_ids, max(10, reps // 2))
         emit(bench="store", rows=rows, step="variant_index_scans", **index_variant)
         stats_ms = timed(st.stats, 3)
@@ -326,6 +337,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
             "first_page_p95_ms": round(pct(first_page, 0.95), 2),
             "first_search_page_p50_ms": round(pct(first_search, 0.5), 2),
             "first_search_page_p95_ms": round(pct(first_search, 0.95), 2),
+            "reference_first_pages_p50_ms": round(pct(first["reference"][0], 0.5), 2),
+            "reference_edits_p50_ms": round(pct(edit_runs["reference"][0], 0.5), 2),
             "first_page_full_p50_ms": round(pct(first["page", "full"][0], 0.5), 2),
             "first_search_page_full_p50_ms": round(pct(first["search", "full"][0], 0.5), 2),
             "edit_p50_ms": round(pct(edits, 0.5), 2),
@@ -357,7 +370,8 @@ def run_size(workdir: Path, rows: int, *, shard_qa: int, reps: int, keep: bool) 
 
 
 # The figures compared by --baseline-rev (p50 milliseconds, except ingest and size).
-COMPARED = ("first_page_p50_ms", "first_search_page_p50_ms", "edit_p50_ms", "first_page_full_p50_ms",
+COMPARED = ("first_page_p50_ms", "first_search_page_p50_ms", "edit_p50_ms", "reference_first_pages_p50_ms",
+            "reference_edits_p50_ms", "first_page_full_p50_ms",
             "first_search_page_full_p50_ms", "page_p50_ms", "facets_p50_ms", "search_page_p50_ms",
             "qa_lookup_p50_ms", "ingest_rows_per_s", "store_mb")
 
