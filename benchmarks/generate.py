@@ -36,6 +36,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _worktree import revision_tree
+
 from failgen_core.failures.types import FAILURE_TYPES
 from failgen_core.generate import GenerationOptions, run_generation
 
@@ -102,14 +104,8 @@ def _run_in(tree: Path, tasks: list[str], seeds: int, size: int, cameras: tuple[
 def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...], rounds: int) -> None:
     """Baseline (git revision ``rev``) against this tree, interleaved, one worker each."""
     here = Path(__file__).resolve().parents[1]
-    tmp = Path(tempfile.mkdtemp(prefix="failatlas-baseline-"))
-    tree = tmp / "tree"
-    added = subprocess.run(["git", "-C", str(here), "worktree", "add", "--detach", str(tree), rev],
-                           capture_output=True, text=True)
-    if added.returncode != 0:
-        raise SystemExit(f"cannot check out revision {rev!r}: {added.stderr.strip()}")
     totals: dict[str, dict[str, float]] = {"baseline": {}, "current": {}}
-    try:
+    with revision_tree(rev) as tree:
         for r in range(rounds):
             for name, root in (("baseline", tree), ("current", here)):
                 row = _run_in(root, tasks, seeds, size, cameras)
@@ -119,9 +115,6 @@ def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tup
                                   "round": r, "tasks": len(tasks), "seeds": seeds, "image_size": size,
                                   "cameras": len(cameras), **{k: (round(v, 4) if isinstance(v, float) else v)
                                                                for k, v in row.items() if k != "package"}}), flush=True)
-    finally:
-        subprocess.run(["git", "-C", str(here), "worktree", "remove", "--force", str(tree)], capture_output=True)
-        subprocess.run(["rm", "-rf", str(tmp)], check=False)
     b, c = totals["baseline"], totals["current"]
     print(json.dumps({
         "bench": "generate_vs_baseline_ratio", "rev": rev, "rounds": rounds,

@@ -50,6 +50,8 @@ from typing import Any
 # Run as `python benchmarks/store.py`, this file's folder comes first on sys.path and this module
 # would shadow the `store` package: drop that entry before importing it.
 _HERE = Path(__file__).resolve().parent
+from _worktree import revision_tree  # noqa: E402  (this folder's helper, imported before the folder is dropped)
+
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 
 import store as store_pkg  # noqa: E402
@@ -397,13 +399,7 @@ def compare_with(rev: str, sizes: list[int], *, shard_qa: int, reps: int, rounds
     the rounds (< 1: the current tree takes less time; for ingest rows/s, > 1 is faster).
     """
     here = Path(__file__).resolve().parents[1]
-    tmp = Path(tempfile.mkdtemp(prefix="failatlas-baseline-"))
-    tree = tmp / "tree"
-    added = subprocess.run(["git", "-C", str(here), "worktree", "add", "--detach", str(tree), rev],
-                           capture_output=True, text=True)
-    if added.returncode != 0:
-        raise SystemExit(f"cannot check out revision {rev!r}: {added.stderr.strip()}")
-    try:
+    with revision_tree(rev) as tree:
         for size in sizes:
             runs: dict[str, list[dict[str, Any]]] = {"baseline": [], "current": []}
             for r in range(rounds):
@@ -416,9 +412,6 @@ def compare_with(rev: str, sizes: list[int], *, shard_qa: int, reps: int, rounds
             emit(bench="store_vs_baseline_ratio", rev=rev, rows=size, rounds=rounds,
                  baseline=med["baseline"], current=med["current"],
                  current_over_baseline={k: round(med["current"][k] / med["baseline"][k], 3) for k in COMPARED})
-    finally:
-        subprocess.run(["git", "-C", str(here), "worktree", "remove", "--force", str(tree)], capture_output=True)
-        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def main() -> None:
