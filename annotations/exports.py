@@ -1,12 +1,14 @@
-"""Exports: materialise a split of the curated labels for trainers (DESIGN.md section 5).
+"""Exports: materialise a split of the curated labels for trainers.
 
 Formats (files under the output folder ``DIR``; ``<part>`` is ``train``, ``val`` or ``test``):
 
 * ``llava``: ``<part>.json``, a LLaVA conversation list (``id`` = qa_id, ``image`` relative to
   ``DIR``, ``conversations`` with a human turn ``"<image>\\n" + question`` and a gpt turn = answer).
-* ``vqa``: ``questions_<part>.jsonl`` (LLaVA ``model_vqa`` input: ``question_id`` 0, 1, ... in
-  qa_id order, ``image``, ``text``, plus ``qa_id``) and ``answers_<part>.jsonl`` (ground truth:
-  ``question_id``, ``text``, ``label``, ``qa_id``).
+* ``vqa``: ``questions_<part>.jsonl`` (LLaVA ``model_vqa`` input: ``question_id`` = the qa_id
+  (a string), ``image``, ``text``, plus ``qa_id``) and ``answers_<part>.jsonl`` (ground truth:
+  ``question_id``, ``text``, ``label``, ``qa_id``), in qa_id order. ``failatlas predict
+  --predictor jsonl:`` on either file, or on ``model_vqa``'s output for it, pairs each line with
+  the QA pair it names.
 * ``parquet``: ``<part>.parquet`` with qa_id, episode_id, task, seed, subtask, question, answer,
   label, failure_type, failure_mode, status, image (relative path), split, and ``image_bytes``
   when asked.
@@ -237,10 +239,11 @@ def _write_llava(cur: Any, table: pa.Table, path: Path) -> None:
 
 
 def _write_vqa(cur: Any, table: pa.Table, questions: Path, answers: Path) -> None:
-    numbered = table.append_column("question_id", pa.array(range(table.num_rows), pa.int64()))
-    q = _json_lines(cur, numbered, "{'question_id': question_id, 'image': image, 'text': question, "
-                                   "'category': failure_type, 'qa_id': qa_id}")
-    a = _json_lines(cur, numbered, "{'question_id': question_id, 'text': answer, 'label': label, 'qa_id': qa_id}")
+    # question_id is the qa_id itself (a string): model_vqa copies it into its answers, and the
+    # jsonl predictor reads an id as the pair it names, so answers come back to their questions.
+    q = _json_lines(cur, table, "{'question_id': qa_id, 'image': image, 'text': question, "
+                                "'category': failure_type, 'qa_id': qa_id}")
+    a = _json_lines(cur, table, "{'question_id': qa_id, 'text': answer, 'label': label, 'qa_id': qa_id}")
     for path, lines in ((questions, q), (answers, a)):
         with open(path, "w", encoding="utf-8", newline="\n") as fh:
             fh.write("".join(line + "\n" for line in lines))

@@ -41,11 +41,11 @@ def main() -> None:
                                     run_name="baseline", cosine=args.cosine)
         print("baseline:", json.dumps(result.evaluation.summary()["overall"]))
 
-        # 2. Answers from any VLM as LLaVA model_vqa JSONL (question_id = position in the exported part).
+        # 2. Answers from any VLM as LLaVA model_vqa JSONL (question_id = the qa_id, as the vqa export writes it).
         items = load_items(st, SplitPart("ex03", "test"))
         answers = root / "always_yes.jsonl"
-        answers.write_text("".join(json.dumps({"question_id": i, "text": "Yes, the robot did it."}) + "\n"
-                                   for i in range(len(items))))
+        answers.write_text("".join(json.dumps({"question_id": it.qa_id, "text": "Yes, the robot did it."}) + "\n"
+                                   for it in items))
         imported = predict_run(st, predictor=f"jsonl:{answers}", split=SplitPart("ex03", "test"), name="always-yes")
         print(f"always-yes: imported {imported.stored} answers, {len(imported.problems)} problem(s)")
         print("always-yes:", json.dumps(evaluate_run(st, "always-yes", cosine=args.cosine).summary()["overall"]))

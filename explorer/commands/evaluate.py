@@ -120,8 +120,18 @@ def cmd_predict(args: argparse.Namespace) -> int:
                 "counts": result.counts, "problems": result.problems, "seconds": round(result.seconds, 2)})
     else:
         print(f"run {result.run.name}: stored {result.stored} predictions from {args.predictor} "
-              f"({len(result.problems)} problem(s)) in {result.seconds:.1f} s")
+              f"({len(result.problems)} problem(s){_count_text(result.counts)}) in {result.seconds:.1f} s")
     return 0
+
+
+_COUNT_WORDS = {"unknown": "line(s) with an unknown id", "malformed": "malformed line(s)",
+                "duplicate": "duplicate line(s)", "missing": "QA pair(s) without an answer"}
+
+
+def _count_text(counts: dict[str, int]) -> str:
+    """``"; 2 line(s) with an unknown id, ..."`` for the non-zero counts of a predictor's summary."""
+    parts = [f"{counts[k]} {words}" for k, words in _COUNT_WORDS.items() if counts.get(k)]
+    return "; " + ", ".join(parts) if parts else ""
 
 
 def cmd_eval(args: argparse.Namespace) -> int:

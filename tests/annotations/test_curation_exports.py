@@ -74,9 +74,10 @@ def test_vqa_export(store: Store, dataset: Dataset, curated: dict[str, str], tmp
                                                                      "questions_val.jsonl"]
     questions = [json.loads(x) for x in (out / "questions_val.jsonl").read_text().splitlines()]
     answers = [json.loads(x) for x in (out / "answers_val.jsonl").read_text().splitlines()]
-    assert [q["question_id"] for q in questions] == list(range(len(questions)))
+    # question_id is the qa_id (a string): model_vqa copies it, the jsonl predictor reads it back.
+    assert [q["question_id"] for q in questions] == [q["qa_id"] for q in questions]
     assert [q["qa_id"] for q in questions] == sorted(q["qa_id"] for q in questions)
-    assert [a["question_id"] for a in answers] == list(range(len(questions)))
+    assert [a["question_id"] for a in answers] == [q["qa_id"] for q in questions]
     truth = {q.qa_id: q for q in dataset.qa}
     for q, a in zip(questions, answers, strict=True):
         assert q["text"] == truth[q["qa_id"]].question.removeprefix("<image>\n")

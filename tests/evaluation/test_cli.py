@@ -30,8 +30,13 @@ def test_train_predict_eval_cli(eval_root: Path, tmp_path: Path, capsys: pytest.
 
 
 def test_eval_json_has_cosine(eval_root: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from evaluation.items import SplitPart, load_items
+    from store import Store
+
+    with Store.open(eval_root / "store.duckdb") as st:
+        ids = [it.qa_id for it in load_items(st, SplitPart("ev", "test"))][:10]
     answers = tmp_path / "a.jsonl"
-    answers.write_text("\n".join(json.dumps({"question_id": i, "text": "Yes, it worked."}) for i in range(10)) + "\n")
+    answers.write_text("\n".join(json.dumps({"question_id": q, "text": "Yes, it worked."}) for q in ids) + "\n")
     assert main(["predict", str(eval_root), "--predictor", f"jsonl:{answers}", "--split", "ev:test",
                  "--name", "file"]) == 0
     err = capsys.readouterr().err

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from evaluation.items import SplitPart, load_items
+from evaluation.items import EvaluationError, SplitPart, load_items
 from evaluation.pipeline import evaluate_run, predict_run, train_predict_eval
 from evaluation.predictors.baseline import BaselineSettings, train_baseline
 from evaluation.predictors.jsonl import JsonlPredictor, normalise_id
@@ -15,31 +15,30 @@ from store import Store
 
 
 def test_id_normalisation() -> None:
-    known = {"00aa11bb22cc33dd", "0123456789012345"}
-    order = sorted(known)
-    assert normalise_id(1, known=known, by_index=order) == order[1]
-    assert normalise_id("1", known=known, by_index=order) == order[1]
-    assert normalise_id(" 0 ", known=known, by_index=order) == order[0]
-    assert normalise_id(1.0, known=known, by_index=order) == order[1]
-    assert normalise_id("0123456789012345", known=known, by_index=order) == "0123456789012345"  # a qa_id wins
-    assert normalise_id(2, known=known, by_index=order) is None
-    assert normalise_id(True, known=known, by_index=order) is None
-    assert normalise_id("zz", known=known, by_index=order) is None
+    known = {"00aa11bb22cc33dd", "5", "0"}
+    assert normalise_id("00aa11bb22cc33dd", known=known) == "00aa11bb22cc33dd"
+    assert normalise_id(5, known=known) == "5" and normalise_id("5", known=known) == "5"
+    assert normalise_id(" 0 ", known=known) == "0" and normalise_id(5.0, known=known) == "5"
+    # An integer is the id it spells, never a position in some order.
+    assert normalise_id(1, known=known) is None and normalise_id(2, known=known) is None
+    assert normalise_id(True, known=known) is None and normalise_id(5.5, known=known) is None
+    assert normalise_id("zz", known=known) is None and normalise_id(None, known=known) is None
 
 
 def test_bad_jsonl_reported_with_line_numbers_rest_imported(eval_store: Store, tmp_path: Path) -> None:
     items = load_items(eval_store, SplitPart("ev", "test"))
     ids = sorted(it.qa_id for it in items)
     lines = [
-        json.dumps({"question_id": 0, "text": "Yes, ok."}),             # 1: int index
-        json.dumps({"question_id": "1", "text": "No, the cube slipped."}),  # 2: string index
+        json.dumps({"question_id": ids[0], "text": "Yes, ok."}),         # 1: model_vqa id
+        json.dumps({"question_id": ids[1], "text": "No, the cube slipped."}),  # 2
         "{not json",                                                     # 3: malformed
         json.dumps({"qa_id": ids[2], "answer": "No, wrong order."}),     # 4: our format
         json.dumps({"question_id": 10_000, "text": "Yes"}),              # 5: unknown id
-        json.dumps({"question_id": 1, "text": "Yes, again"}),            # 6: duplicate
+        json.dumps({"question_id": ids[1], "text": "Yes, again"}),       # 6: duplicate
         "",
-        json.dumps({"question_id": 3}),                                  # 8: no text
+        json.dumps({"question_id": ids[3]}),                             # 8: no text
         json.dumps([1, 2]),                                              # 9: not an object
+        json.dumps({"question_id": 1, "text": "Yes"}),                   # 10: a position is no id
     ]
     path = tmp_path / "answers.jsonl"
     path.write_text("\n".join(lines) + "\n")
@@ -50,17 +49,32 @@ def test_bad_jsonl_reported_with_line_numbers_rest_imported(eval_store: Store, t
     assert got[ids[2]].failure_type == "wrong_sequence" and got[ids[0]].label == "yes"
     text = "\n".join(outcome.problems)
     assert "answers.jsonl:3: malformed JSON" in text
-    assert "answers.jsonl:5: unknown id 10000" in text
+    assert "answers.jsonl:5: unknown id 10000" in text and "answers.jsonl:10: unknown id 1 " in text
     assert "answers.jsonl:6: duplicate answer" in text and "first at line 2" in text
     assert "answers.jsonl:8: no answer text" in text and "answers.jsonl:9: expected a JSON object" in text
     assert f"{len(ids) - 3} QA pair(s) of the part got no answer" in text
-    assert outcome.counts == {"lines": 8, "imported": 3, "malformed": 3, "unknown": 1, "duplicate": 1,
+    assert outcome.counts == {"lines": 9, "imported": 3, "malformed": 3, "unknown": 2, "duplicate": 1,
                               "missing": len(ids) - 3}
     # Through the pipeline: stored, then evaluated over the whole part (missing items score 0).
     result = predict_run(eval_store, predictor=f"jsonl:{path}", split=SplitPart("ev", "test"), name="file")
     assert result.stored == 3 and result.run.settings["counts"]["malformed"] == 3
     ev = evaluate_run(eval_store, "file", cosine=False)
     assert ev.n == len(ids) and ev.missing == len(ids) - 3
+
+
+def test_a_file_whose_ids_match_no_item_is_refused_naming_its_lines(eval_store: Store, tmp_path: Path) -> None:
+    items = load_items(eval_store, SplitPart("ev", "test"))
+    path = tmp_path / "positions.jsonl"  # model_vqa output of an export that numbered its questions 0, 1, ...
+    path.write_text("".join(json.dumps({"question_id": i, "text": "Yes."}) + "\n" for i in range(len(items))))
+    with pytest.raises(EvaluationError) as info:
+        JsonlPredictor(path).predict(items)
+    message = str(info.value)
+    assert "positions.jsonl" in message and "line 1 id 0" in message and "line 2 id 1" in message
+    assert "never as a position" in message
+    junk = tmp_path / "junk.jsonl"
+    junk.write_text("{not json\n[1]\n")
+    with pytest.raises(EvaluationError, match="each is malformed"):
+        JsonlPredictor(junk).predict(items)
 
 
 def test_baseline_deterministic_and_learns(eval_store: Store, tmp_path: Path) -> None:
