@@ -40,7 +40,7 @@ def main() -> None:
     print(f"  leaves the nominal path at step {divergence_step(episode, nominal)}")
 
     try:
-        from explorer.rerun_log import save_episode
+        from explorer.rerun import save_episode
     except ImportError:
         return
     try:

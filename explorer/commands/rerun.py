@@ -53,7 +53,7 @@ def _open_store(args: argparse.Namespace, *, required: bool) -> tuple[Any, str |
 
 
 def _extras(store: Any, episode: Any) -> Any:
-    from explorer.rerun_log import CuratedQA, EpisodeExtras, PredictionText
+    from explorer.rerun import CuratedQA, EpisodeExtras, PredictionText
 
     curated, predictions = {}, {}
     for item in episode.qa:
@@ -86,7 +86,7 @@ def _targets(args: argparse.Namespace, store: Any) -> list[tuple[str, str | None
 
 def cmd_rerun(args: argparse.Namespace) -> int:
     """Write or stream the chosen episodes."""
-    from explorer.rerun_log import RerunOptions, RerunUnavailableError, import_rerun
+    from explorer.rerun import RerunOptions, RerunUnavailableError, import_rerun
 
     try:
         import_rerun()
@@ -112,7 +112,7 @@ def cmd_rerun(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace, store: Any, options: Any) -> int:
     import duckdb
 
-    from explorer.rerun_log import ViewerUnreachableError, read_with_nominal, save_episode, stream_episode
+    from explorer.rerun import ViewerUnreachableError, read_with_nominal, save_episode, stream_episode
     from failgen_core.replay import ReplayError
 
     try:

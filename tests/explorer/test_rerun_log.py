@@ -18,7 +18,7 @@ from rerun.chunk import RrdReader  # noqa: E402
 
 from failgen_core.replay import find_shard, read_episode  # noqa: E402
 
-RED = 0xE62828FF  # explorer.rerun_log.PERTURBED_RGBA, packed RGBA
+RED = 0xE62828FF  # explorer.rerun.world.PERTURBED_RGBA, packed RGBA
 
 
 def failatlas(*args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
@@ -106,7 +106,8 @@ def test_recording_content_matches_the_dataset(generated: tuple[Path, Path]) -> 
     k = ep["failure_keyframe"]
     marker = rows[f"/world/keyframes/k{k}"][0]
     assert marker["Points3D:colors"] == [RED]
-    assert marker["Points3D:labels"] == [f"k{k} translation_x {delta_cm:+.1f} cm"]
+    # numbered as the questions number sub-tasks (from 1); the stored index k stays in the entity path
+    assert marker["Points3D:labels"] == [f"sub-task {k + 1}: translation_x {delta_cm:+.1f} cm"]
     assert rows[f"/world/keyframes/k{k}/nominal"]
     others = [kk for kk in range(ep["num_keyframes"]) if kk != k]
     assert all(rows[f"/world/keyframes/k{kk}"][0]["Points3D:colors"] != [RED] for kk in others)
@@ -197,7 +198,7 @@ def test_without_rerun_the_verb_says_how_to_install(generated: tuple[Path, Path]
 
 
 def test_logging_never_raises_into_its_caller(generated: tuple[Path, Path], tmp_path: Path) -> None:
-    from explorer.rerun_log import ShardRecorder, try_save_episode
+    from explorer.rerun import ShardRecorder, try_save_episode
 
     root, _ = generated
     assert "failed" in (try_save_episode(tmp_path / "a.rrd", root, "0000000000000000") or "")
@@ -235,7 +236,7 @@ def test_connect_streams_to_a_listening_viewer(generated: tuple[Path, Path]) -> 
 def test_generation_recorder_without_rerun_only_warns(generated: tuple[Path, Path], tmp_path: Path,
                                                       monkeypatch: pytest.MonkeyPatch,
                                                       capsys: pytest.CaptureFixture[str]) -> None:
-    from explorer.rerun_log import ShardRecorder
+    from explorer.rerun import ShardRecorder
 
     root, _ = generated
     monkeypatch.setitem(sys.modules, "rerun", None)
