@@ -25,7 +25,7 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__)
 
 import pyarrow.parquet as pq  # noqa: E402
 
-from explorer.rerun_log import RerunOptions, import_rerun, read_with_nominal, save_episode  # noqa: E402
+from explorer.rerun import RerunOptions, import_rerun, read_with_nominal, save_episode  # noqa: E402
 
 
 def episode_ids(root: Path) -> list[str]:

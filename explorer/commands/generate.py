@@ -114,7 +114,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
     recorder = None
     if args.rerun is not None:
-        from explorer.rerun_log import ShardRecorder
+        from explorer.rerun import ShardRecorder
 
         recorder = ShardRecorder(options.root, args.rerun.resolve())
 
