@@ -65,16 +65,19 @@ def serve_store(st: Store, *, host: str, port: int, user: str, light_robot: bool
                 stop: threading.Event | None = None) -> int:
     """Run the explorer over an open store until Ctrl-C (or ``stop`` is set); returns the exit code."""
     from explorer.ui import ExplorerApp
+    from explorer.ui.access import TOKEN_ENV
 
     if host not in LOOPBACK:
-        print(f"failatlas: warning: serving on {host}: anyone who can reach this address can read and "
-              "change labels (there is no authentication)", file=sys.stderr)
+        print(f"failatlas: warning: serving on {host} over plain HTTP: anyone who can reach this address "
+              "and has the token in the URL below can read and change labels", file=sys.stderr)
     _listen_for_ctrl_c()
-    app = ExplorerApp(st, host=host, port=port, user=user, robot_kind="collision" if light_robot else "visual")
+    app = ExplorerApp(st, host=host, port=port, user=user, robot_kind="collision" if light_robot else "visual",
+                      token=os.environ.get(TOKEN_ENV) or None)
     try:
         if app.port != port and port != 0:
             print(f"failatlas: warning: port {port} is busy; serving on port {app.port} instead", file=sys.stderr)
-        print(f"FailAtlas explorer: {app.url}  (store {st.path}; Ctrl-C stops)", flush=True)
+        print(f"FailAtlas explorer: {app.url}  (store {st.path}; open this address, token included; "
+              "Ctrl-C stops)", flush=True)
         waiter = stop or threading.Event()
         while not waiter.wait(0.5):
             pass

@@ -15,6 +15,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+from explorer.ui.access import AccessGuard, guarded_viser_server, new_token
 from explorer.ui.replay_source import EpisodeCache
 from explorer.ui.robot import MeshKind, load_panda
 from explorer.ui.session import ClientSession
@@ -128,16 +129,18 @@ class ExplorerApp:
     """The running explorer. Create, read :attr:`url`, :meth:`stop` when done (or use ``with``)."""
 
     def __init__(self, store: Any, *, host: str = "127.0.0.1", port: int = 8080, user: str = "annotator",
-                 robot_kind: MeshKind = "visual", verbose: bool = False) -> None:
+                 robot_kind: MeshKind = "visual", verbose: bool = False, token: str | None = None) -> None:
         """Start the viser server on ``host:port`` (viser moves to a free port when ``port`` is busy).
 
         Args:
             store: an open :class:`store.Store` (the caller keeps it open while the app runs).
-            host: interface to bind; loopback unless you mean to expose it (no authentication).
+            host: interface to bind; loopback unless you mean to expose it.
             port: the port to try first (0: any free port).
             user: the default annotator name of new tabs.
             robot_kind: "visual" Panda meshes, or light "collision" meshes (tests).
             verbose: let viser print its own banner and logs.
+            token: the secret a browser must present (a fresh random one when None); the page and
+                the websocket refuse requests without it and requests from a foreign Origin.
         """
         import viser
 
@@ -151,18 +154,26 @@ class ExplorerApp:
         self._connected = threading.Condition(self._lock)
         self.errors: list[str] = []
         self.verbose = verbose
-        with _quiet(not verbose):  # viser prints its banner whatever ``verbose`` says
+        self._token = token or new_token()
+        self.guard = AccessGuard(self._token, port=port)
+        with _quiet(not verbose), guarded_viser_server(self.guard):  # viser prints its banner whatever ``verbose`` says
             self.server = viser.ViserServer(host=host, port=port, label="FailAtlas", verbose=verbose)
         self.port = int(self.server.get_port())
+        self.guard.port = self.port
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
 
     @property
-    def url(self) -> str:
-        """The address to open in a browser."""
+    def base_url(self) -> str:
+        """The server's address without the token."""
         host = "127.0.0.1" if self.host in ("0.0.0.0", "") else self.host
         host = f"[{host}]" if ":" in host else host
         return f"http://{host}:{self.port}/"
+
+    @property
+    def url(self) -> str:
+        """The address to open in a browser: :attr:`base_url` with the access token."""
+        return f"{self.base_url}?token={self._token}"
 
     def _on_connect(self, client: Any) -> None:
         try:

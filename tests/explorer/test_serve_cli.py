@@ -7,6 +7,7 @@ import signal
 import socket
 import subprocess
 import sys
+import urllib.error
 import urllib.request
 from collections.abc import Callable
 from pathlib import Path
@@ -71,9 +72,14 @@ def test_serve_answers_on_loopback_and_stops_on_ctrl_c(dataset_copy: Path, tmp_p
     proc = _serve([str(root), "--port", str(port), "--light-robot"], err_path)
     try:
         line = proc.stdout.readline()
-        assert f"http://127.0.0.1:{port}/" in line, line + err_path.read_text()
-        with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=20) as resp:
+        assert f"http://127.0.0.1:{port}/?token=" in line, line + err_path.read_text()
+        url = next(word for word in line.split() if word.startswith("http://"))
+        with urllib.request.urlopen(url, timeout=20) as resp:  # the printed address, token included
             assert resp.status == 200 and b"<html" in resp.read().lower()
+        with pytest.raises(urllib.error.HTTPError) as refused:  # without the token: refused
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=20)
+        assert refused.value.code == 403
+        assert url.split("token=")[1] not in err_path.read_text()  # the token is printed once, never logged
         if Path("/proc/net/tcp").exists():
             assert _listening_addresses(port) == {"0100007F"}  # 127.0.0.1 only
         # the store is owned while serving: a second writer is refused at once, naming the owner
@@ -125,9 +131,10 @@ def test_serve_warns_when_not_loopback(dataset_copy: Path, tmp_path: Path) -> No
     err_path = tmp_path / "serve.err"
     proc = _serve([str(root), "--port", str(port), "--host", "0.0.0.0", "--light-robot"], err_path)
     try:
-        assert "http://" in proc.stdout.readline()
+        line = proc.stdout.readline()
+        assert "http://" in line and "?token=" in line
         _stop_with_ctrl_c(proc, err_path)
-        assert "no authentication" in err_path.read_text()
+        assert "over plain HTTP" in err_path.read_text() and "token" in err_path.read_text()
     finally:
         if proc.poll() is None:
             proc.kill()
