@@ -9,23 +9,14 @@ from __future__ import annotations
 
 import json
 import re
-import string
 from pathlib import Path
 
 from evaluation.parsing import AnswerParser
-from failgen_core.qa.templates import TemplateError, TemplateSet, load_templates
+from failgen_core.qa.templates import TemplateError, TemplateSet, load_templates, neutral_values
 from failgen_core.vocabulary import FAILURE_TYPES
 
 __all__ = ["answer_parser", "dataset_templates", "subtask_clause", "template_answer"]
 
-# Values for placeholders a classifier cannot know (the sampled parameters, the objects).
-_UNKNOWN = {
-    "object": "object", "distance": "a few centimetres", "direction": "off target", "axis": "one",
-    "angle": "a wrong angle", "angle_name": "angle", "rotation_direction": "the wrong way",
-    "fail_after": "a few", "fail_after_steps": "a few steps", "previous_keyframe": "the previous keyframe",
-    "previous_subtask": "the previous step", "first_subtask": "the earlier step", "second_subtask": "a later step",
-    "original": "target object", "alternative": "other object", "failed_subtask_text": "an earlier sub-task",
-}
 _QUESTION_CLAUSE = re.compile(r"Did the robot successfully (.+?)\? Answer yes or no", re.DOTALL)
 
 
@@ -55,21 +46,18 @@ def subtask_clause(question: str) -> str:
     return match.group(1).strip() if match else "do the sub-task"
 
 
-class _Fill(dict):
-    def __missing__(self, key: str) -> str:
-        return _UNKNOWN.get(key, key.replace("_", " "))
-
-
 def template_answer(templates: TemplateSet, predicted: str, question: str) -> str:
     """The answer for a predicted class: "yes", "after_failure" or a failure type.
 
-    The sub-task clause comes from the question; parameters a classifier cannot know get neutral words.
+    The sub-task clause comes from the question; what a classifier cannot know (the sampled
+    parameters, the objects, what the frames show) gets the neutral words of
+    :func:`~failgen_core.qa.templates.neutral_values`, so no placeholder is left unfilled.
     """
-    fill = _Fill(subtask_text=subtask_clause(question))
     if predicted == "yes":
-        template = templates.template("success", "descriptive")
+        key, variant = "success", "descriptive"
     elif predicted == "after_failure":
-        template = templates.template("after_failure", "terse")
+        key, variant = "after_failure", "terse"
     else:
-        template = templates.template(predicted, "descriptive")
-    return string.Formatter().vformat(template, (), fill)
+        key, variant = predicted, "descriptive"
+    values = {**neutral_values(key), "subtask_text": subtask_clause(question)}
+    return templates.template(key, variant).format_map(values)

@@ -1,10 +1,11 @@
 """Reading a predicted answer back: its yes/no label and the failure type it names.
 
-Label (AHA's rule, PITFALLS "Metrics"): the text before the first comma, stripped and lower-cased;
+Label (AHA's rule): the text before the first comma, stripped and lower-cased;
 "yes" and "no" are labels, anything else ("yes.", "maybe") is no label. The failure type is read
 first by matching the dataset's own answer templates (a predictor trained on them answers in their
-words), then by keyword patterns over the text with sub-task clauses masked out (sub-task texts such
-as "let go of the cube" contain failure words).
+words), then by the failure-type specs' phrases over the text with sub-task clauses masked out (sub-task
+texts such as "let go of the cube" contain failure words): the same phrases ``failatlas check`` and
+the importers read (:func:`failgen_core.vocabulary.keyword_failure_type`).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-from failgen_core.vocabulary import FAILURE_TYPES
+from failgen_core.vocabulary import keyword_failure_type
 
 __all__ = ["LABEL_RULE", "AnswerParser", "aha_word", "parse_label", "parse_failure_type"]
 
@@ -31,41 +32,6 @@ def parse_label(text: str) -> str | None:
     """``"yes"`` / ``"no"`` read with AHA's rule, or None when the text starts with neither."""
     word = aha_word(text)
     return word if word in ("yes", "no") else None
-
-
-# Keyword patterns per failure type (lower-cased text, sub-task clauses masked).
-_PATTERNS: dict[str, tuple[str, ...]] = {
-    "grasp": (r"never closed", r"did not close", r"didn't close", r"failed to grasp", r"(?:no|missed the) grasp",
-              r"came away empty", r"not grasp", r"never (?:grasped|gripped)"),
-    "slip": (r"\bslip", r"\blet go\b", r"\bdropped\b", r"fell (?:out|from)", r"released (?:the|it) too early"),
-    "translation_x": (r"along the x\b", r"\bx[- ]axis\b(?!.*\brot)", r"forward \(away", r"backward \(toward",
-                      r"too far (?:forward|backward)"),
-    "translation_y": (r"along the y\b", r"\by[- ]axis\b", r"to the (?:left|right) of where", r"(?:left|right) of where it should"),
-    "translation_z": (r"along the z\b", r"\bz[- ]axis\b", r"wrong height", r"too (?:high|low)\b", r"too far (?:up|down)"),
-    "rotation_x": (r"\broll(?:ed)?\b",),
-    "rotation_y": (r"\bpitch(?:ed)?\b",),
-    "rotation_z": (r"\byaw(?:ed)?\b", r"about the vertical axis"),
-    "no_rotation": (r"did not (?:turn|rotate)", r"didn't (?:turn|rotate)", r"instead of turning",
-                    r"kept the orientation", r"new orientation", r"without (?:turning|rotating)"),
-    "wrong_sequence": (r"wrong order", r"out of order", r"wrong sequence", r"before it had done"),
-    "wrong_object": (r"wrong object", r"instead of the", r"went for the"),
-}
-_COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in _PATTERNS.items()}
-_QUOTED = re.compile(r'"[^"]*"')
-_CLAUSE = re.compile(
-    r"\b(?:failed to|could not|managed to|tried to|fail to)\s[^,.;:!?\"]*?(?=\s+because\b|\s+so\b|[,.;:!?\"]|$)"
-)
-# Order of preference when several types match (the more specific first).
-_PRIORITY = ("wrong_sequence", "wrong_object", "no_rotation", "rotation_x", "rotation_y", "rotation_z",
-             "translation_x", "translation_y", "translation_z", "slip", "grasp")
-
-
-def _keyword_type(text: str) -> str | None:
-    lowered = _CLAUSE.sub(" ", _QUOTED.sub(" ", text.lower()))
-    for t in _PRIORITY:
-        if _COMPILED[t].search(lowered):
-            return t
-    return None
 
 
 def _template_regex(template: str) -> re.Pattern[str]:
@@ -100,7 +66,7 @@ class AnswerParser:
                    if any(_compiled_template(s).fullmatch(stripped) for s in sentences)]
         if len(matched) == 1:
             return matched[0]
-        return _keyword_type(stripped)
+        return keyword_failure_type(stripped)
 
 
 @lru_cache(maxsize=512)
@@ -109,8 +75,6 @@ def _compiled_template(template: str) -> re.Pattern[str]:
 
 
 def parse_failure_type(text: str) -> str | None:
-    """The failure type an answer names (keyword patterns only), or None."""
+    """The failure type an answer names (the specs' phrases only), or None."""
     return AnswerParser().failure_type(text)
 
-
-assert set(_PATTERNS) == set(FAILURE_TYPES) == set(_PRIORITY), "every failure type needs patterns"

@@ -1,92 +1,58 @@
-"""The shared vocabulary of DESIGN.md section 2: failure types, AHA failure modes, answer words.
+"""The shared vocabulary: failure types, AHA failure modes, answer words.
 
 A light module (no simulation imports) that every package may use: the generator, the importers,
-the store and the consistency checks read labels and failure types out of answer texts with the
-same definitions (:func:`answer_word`, :func:`named_failure_types`).
+the store, the consistency checks and the evaluation read labels and failure types out of answer
+texts with the same definitions (:func:`answer_word`, :func:`named_failure_types`,
+:func:`keyword_failure_type`). The failure types and their phrases come from the specs of
+:mod:`failgen_core.failures.spec`.
 """
 
 from __future__ import annotations
 
 import re
 
-# The 11 failure types grouped in AHA's 7 failure modes.
-FAILURE_MODES: dict[str, str] = {
-    "grasp": "no_grasp",
-    "slip": "slip",
-    "translation_x": "translation",
-    "translation_y": "translation",
-    "translation_z": "translation",
-    "rotation_x": "rotation",
-    "rotation_y": "rotation",
-    "rotation_z": "rotation",
-    "no_rotation": "no_rotation",
-    "wrong_sequence": "wrong_action",
-    "wrong_object": "wrong_object",
-}
+from failgen_core.failures.spec import REGISTRY
+
+# The registered failure types and their AHA failure modes (failgen_core/failures/spec.py).
+FAILURE_MODES: dict[str, str] = {name: spec.mode for name, spec in REGISTRY.items()}
 FAILURE_TYPES: tuple[str, ...] = tuple(FAILURE_MODES)
 MODES: tuple[str, ...] = tuple(dict.fromkeys(FAILURE_MODES.values()))
 NOMINAL = "none"  # failure_type and failure_mode of a nominal episode
 # failure_type (and failure_mode) of a QA pair whose answer says "no" but names no failure type
 # this vocabulary knows: imported data (failgen_core/importers). Checks never read it as a contradiction.
 UNKNOWN = "unknown"
+# Every failure type a stored row may carry, with its mode: "none" and "unknown" are their own mode.
+STORED_MODES: dict[str, str] = {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}
 
-# Phrases that clearly name a failure type in an answer text (lower-cased). They cover the
-# default templates (failgen_core/qa/default.yaml) and common paraphrases; a test checks that
-# every default template names its own type and no other. ``failatlas check`` and the importers
-# (failgen_core/importers) read failure types out of answer texts with these same patterns.
-TYPE_PATTERNS: dict[str, tuple[str, ...]] = {
-    "grasp": (
-        r"never (?:closed|closes|grasped|grasps|gripped)", r"(?:did not|didn't|does not|doesn't) (?:close|grasp|grip)\b",
-        r"without (?:closing|grasping|gripping)", r"\bno grasp\b", r"came away empty", r"empty[- ]handed",
-        r"(?:stayed|remained) open",
-    ),
-    "slip": (
-        r"\bslip", r"slid (?:out|from|off)", r"\bdropped\b", r"\bfell\b", r"lost (?:its |the )?(?:grip|hold)",
-        r"\blet go\b", r"released .{0,40}too (?:early|soon)",
-    ),
-    "translation_x": (
-        r"(?:along|in|on) (?:the )?x(?:[- ]?axis| direction)?\b", r"\bx[- ]offset", r"offset in x\b",
-        r"\b(?:mm|cm|m) (?:forward|backward)s?\b", r"too far (?:forward|backward|back)s?\b",
-    ),
-    "translation_y": (
-        r"(?:along|in|on) (?:the )?y(?:[- ]?axis| direction)?\b", r"\by[- ]offset", r"offset in y\b",
-        r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
-    ),
-    "translation_z": (
-        r"(?:along|in|on) (?:the )?z(?:[- ]?axis| direction)?\b", r"\bz[- ]offset", r"offset in z\b",
-        r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
-    ),
-    "rotation_x": (
-        r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?\d", r"(?:about|around) (?:the )?x(?:[- ]?axis)?\b",
-    ),
-    "rotation_y": (r"\bpitch(?:ed)?\b", r"(?:about|around) (?:the )?y(?:[- ]?axis)?\b"),
-    "rotation_z": (
-        r"\byaw(?:ed)?\b", r"(?:about|around) (?:the )?(?:z(?:[- ]?axis)?|vertical axis)\b",
-    ),
-    "no_rotation": (
-        r"(?:did not|didn't|does not|doesn't|never) (?:rotate|turn|re-?orient)", r"instead of (?:rotating|turning)",
-        r"without (?:rotating|turning|re-?orienting)", r"\bno rotation\b",
-        r"kept (?:its|the) (?:previous |old |earlier |same |last |prior )?(?:orientation|rotation)",
-        r"(?:orientation|rotation) (?:was )?(?:unchanged|not changed|not updated)",
-    ),
-    "wrong_sequence": (
-        r"wrong (?:order|sequence)", r"out of (?:order|sequence)", r"\bswapped\b", r"before it had (?:done|finished)",
-        r"in (?:the )?(?:reverse|incorrect) order",
-    ),
-    "wrong_object": (
-        r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
-        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
-    ),
-}
+# Phrases that clearly name a failure type in an answer text (lower-cased), from the specs: one
+# table for ``failatlas check``, the importers (failgen_core/importers) and ``failatlas eval``.
+TYPE_PATTERNS: dict[str, tuple[str, ...]] = {name: spec.patterns for name, spec in REGISTRY.items()}
+# When an answer names several types, the one read is the first of this order (the more specific first).
+TYPE_PRIORITY: tuple[str, ...] = tuple(sorted(REGISTRY, key=lambda t: REGISTRY[t].priority))
 _COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
 
 # Sub-task texts are quoted or follow these verbs in answers ("failed to pick up the cube"); they
 # can contain words of a failure phrase ("let go of the cube"), so they are masked before looking
-# for a type other than the episode's.
+# for a failure type. What the gripper itself failed to do ("the gripper fails to close") is no
+# sub-task text: AHA's own sentences name the failure that way, so it is not masked.
 _SUBTASK_CLAUSE = re.compile(
-    r'"[^"]*"|\b(?:failed to|fails to|could not|couldn\'t|managed to|tried to|was unable to|able to)\s[^,.;:!?"]*?'
+    r'"[^"]*"|(?<!gripper )\b(?:failed to|fails to|fail to|could not|couldn\'t|managed to|tried to|was unable to'
+    r'|able to)\s[^,.;:!?"]*?'
     r"(?=\s+because\b|\s+so\b|\s+and\b|\s+but\b|[,.;:!?\"]|$)"
 )
+
+
+def failure_mode_of(failure_type: str | None) -> str | None:
+    """The AHA failure mode of a stored failure type ("none" and "unknown" are their own mode).
+
+    None for None and for a name that is no failure type.
+    """
+    return None if failure_type is None else STORED_MODES.get(failure_type)
+
+
+def mask_subtask_clauses(text: str) -> str:
+    """The lower-cased text with quoted text and sub-task clauses blanked (see ``_SUBTASK_CLAUSE``)."""
+    return _SUBTASK_CLAUSE.sub(" ", text.lower())
 
 
 def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
@@ -97,10 +63,17 @@ def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
         mask_subtasks: Ignore quoted text and the clause after "failed to" / "could not" /
             "managed to" (where answers quote sub-task texts).
     """
-    lowered = text.lower()
-    if mask_subtasks:
-        lowered = _SUBTASK_CLAUSE.sub(" ", lowered)
+    lowered = mask_subtask_clauses(text) if mask_subtasks else text.lower()
     return {t for t, rx in _COMPILED.items() if rx.search(lowered)}
+
+
+def keyword_failure_type(text: str) -> str | None:
+    """The one failure type an answer's words name, sub-task clauses masked, or None.
+
+    When several types are named, the first of :data:`TYPE_PRIORITY` (the more specific) wins.
+    """
+    lowered = mask_subtask_clauses(text)
+    return next((t for t in TYPE_PRIORITY if _COMPILED[t].search(lowered)), None)
 
 
 def answer_word(text: str) -> str:

@@ -34,7 +34,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
+from failgen_core.vocabulary import STORED_MODES, failure_mode_of
 
 UNREVIEWED = "unreviewed"  # no review yet: the generator's values
 ACCEPTED = "accepted"  # reviewed, the generator's values are right
@@ -54,17 +54,11 @@ LABEL_COLUMNS: tuple[tuple[str, str, str], ...] = (
 )
 # The mode of the stored failure type (migration 8): derived, set whenever cl_failure_type is.
 MODE_COLUMN = "cl_failure_mode"
-_MODES: dict[str, str] = {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}
-
-
-def failure_mode_of(failure_type: str | None) -> str | None:
-    """The AHA failure mode of a failure type (None for None or a type without one)."""
-    return None if failure_type is None else _MODES.get(failure_type)
 
 
 def failure_mode_case_sql(failure_type: str) -> str:
     """SQL of :func:`failure_mode_of` applied to the expression ``failure_type`` (NULL when unmapped)."""
-    branches = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in _MODES.items())
+    branches = " ".join(f"WHEN '{t}' THEN '{m}'" for t, m in STORED_MODES.items())
     return f"CASE {failure_type} {branches} END"
 
 

@@ -8,7 +8,8 @@ Per-item metrics (names as stored in ``prediction_score``):
 - ``rouge_l_plain``: ROUGE-L F1 of the full texts.
 - ``cosine``: cosine similarity of MiniLM embeddings of the full texts (report it beside binary).
 - ``failure_type_acc``: on the failed sub-task only (whose reference answer names the failure type):
-  1 when the prediction names the same failure type, else 0; other items have no value.
+  1 when the prediction names the same failure type, else 0; other items, and references whose
+  type is ``unknown`` (imported answers naming no known type), have no value.
 - ``judge``: LLM judge 1 / 0.5 / 0 (only when a judge is given); unparseable replies have no value.
 
 An item of the evaluated set with no prediction is scored as the empty answer (0 everywhere), so
@@ -26,6 +27,7 @@ from evaluation.metrics.cosine import EMBEDDER_NAME, Embedder, cosine_similariti
 from evaluation.metrics.judge import JUDGE_PROMPT_VERSION, LLMJudge
 from evaluation.metrics.rouge import ROUGE_SETTINGS, aha_rouge_l, rouge_l_f1
 from evaluation.parsing import LABEL_RULE, AnswerParser, parse_label
+from failgen_core.vocabulary import FAILURE_TYPES
 from store.predictions import MetricRow
 
 __all__ = ["METRICS", "Scored", "aggregate", "score_items"]
@@ -75,8 +77,9 @@ def score_items(
         "rouge_l": {q: aha_rouge_l(t, it.explanation, pred_label=lab, ref_label=it.label)
                     for q, t, lab, it in zip(ids, texts, labels, items, strict=True)},
         "rouge_l_plain": {q: rouge_l_f1(t, it.explanation) for q, t, it in zip(ids, texts, items, strict=True)},
-        "failure_type_acc": {q: (float(ft == it.failure_type) if it.names_failure else None)
-                             for q, ft, it in zip(ids, types, items, strict=True)},
+        # A reference whose type is unknown or none (imported answers) cannot be matched: not scored.
+        "failure_type_acc": {q: (float(ft == it.failure_type) if it.names_failure and it.failure_type in FAILURE_TYPES
+                                 else None) for q, ft, it in zip(ids, types, items, strict=True)},
     }
     settings: dict[str, Any] = {"label_rule": LABEL_RULE, "rouge": ROUGE_SETTINGS,
                                 "failure_type_parser": "dataset templates, then keyword patterns",

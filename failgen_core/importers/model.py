@@ -14,7 +14,13 @@ from pathlib import Path
 from typing import Any
 
 from failgen_core.errors import FailAtlasError
-from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN, answer_word, named_failure_types
+from failgen_core.vocabulary import (
+    NOMINAL,
+    UNKNOWN,
+    answer_word,
+    failure_mode_of,  # noqa: F401 (the importers write modes with it)
+    named_failure_types,
+)
 
 IMPORTER_VERSION = "1"
 
@@ -165,11 +171,6 @@ def classify_answer(answer: str) -> tuple[str, str, set[str]]:
     if len(named) == 1:
         return label, next(iter(named)), named
     return label, UNKNOWN, named
-
-
-def failure_mode_of(failure_type: str) -> str:
-    """The AHA mode of a failure type; ``none`` and ``unknown`` are their own mode."""
-    return FAILURE_MODES.get(failure_type, failure_type if failure_type in (NOMINAL, UNKNOWN) else UNKNOWN)
 
 
 def is_imported(episode: dict[str, Any]) -> bool:

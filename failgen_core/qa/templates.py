@@ -1,6 +1,6 @@
 """Answer templates: the explanation text of each QA pair, loaded from YAML.
 
-A template set gives, for each of the 11 failure types, a ``terse`` and a ``descriptive``
+A template set gives, for each registered failure type (:mod:`failgen_core.failures.spec`), a ``terse`` and a ``descriptive``
 sentence, plus the answers for a successful sub-task (``success``) and for a sub-task that comes
 after the failed one (``after_failure``). Sentences are ``str.format`` templates with named
 placeholders; which names a template may use depends on its key (:data:`PLACEHOLDERS`), and a
@@ -15,7 +15,7 @@ The packaged ``default.yaml`` writes parameters (distance, direction, angle, obj
 descriptive variant; ``terse_only.yaml`` is a fixed-sentence set in the style of AHA's answers.
 Users load their own file with ``load_templates(path)``.
 
-Geometry words assume the world frame of DESIGN.md: the robot base at the origin facing +x, +y to
+Geometry words assume the project's world frame: the robot base at the origin facing +x, +y to
 its left, +z up. Rotation senses follow the right-hand rule about the named axis ("counter-clockwise"
 for a positive angle); for yaw this is counter-clockwise seen from above.
 """
@@ -23,7 +23,6 @@ for a positive angle); for yaw this is counter-clockwise seen from above.
 from __future__ import annotations
 
 import dataclasses
-import math
 import string
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -35,6 +34,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, create_model
 
 from failgen_core.errors import FailAtlasError
+from failgen_core.failures.spec import REGISTRY, format_angle, format_distance
 from failgen_core.qa._text import as_clause
 from failgen_core.qa.labels import answer_label
 from failgen_core.vocabulary import FAILURE_TYPES
@@ -51,6 +51,7 @@ __all__ = [
     "format_angle",
     "format_distance",
     "load_templates",
+    "neutral_values",
     "placeholder_values",
 ]
 
@@ -62,38 +63,20 @@ VARIANTS: tuple[str, ...] = ("terse", "descriptive")
 
 _COMMON = ("subtask_text", "object")
 _FAILED = (*_COMMON, "outcome")  # failure answers may also say what the frames show (measured)
-_TRANSLATION = (*_FAILED, "axis", "distance", "direction")
-_ROTATION = (*_FAILED, "axis", "angle_name", "angle", "rotation_direction")
+_FALLBACK_OBJECT = "object"  # templates say "the {object}", so this reads "the object"
 
-#: Placeholder names each template key may use. Failure types are keyed by name; "success" and
-#: "after_failure" are the two non-failure answers.
+#: Placeholder names each template key may use. Failure types are keyed by name (each spec adds its
+#: own to the common ones); "success" and "after_failure" are the two non-failure answers.
 PLACEHOLDERS: Mapping[str, frozenset[str]] = {
     "success": frozenset(_COMMON),
     "after_failure": frozenset((*_FAILED, "failed_subtask_text")),
-    "grasp": frozenset(_FAILED),
-    "slip": frozenset((*_FAILED, "fail_after", "fail_after_steps")),
-    "translation_x": frozenset(_TRANSLATION),
-    "translation_y": frozenset(_TRANSLATION),
-    "translation_z": frozenset(_TRANSLATION),
-    "rotation_x": frozenset(_ROTATION),
-    "rotation_y": frozenset(_ROTATION),
-    "rotation_z": frozenset(_ROTATION),
-    "no_rotation": frozenset((*_FAILED, "previous_keyframe", "previous_subtask")),
-    "wrong_sequence": frozenset((*_FAILED, "first_subtask", "second_subtask")),
-    "wrong_object": frozenset((*_FAILED, "original", "alternative")),
+    **{name: frozenset((*_FAILED, *spec.placeholders)) for name, spec in REGISTRY.items()},
 }
-
-# World frame: robot at the origin facing +x (DESIGN.md), so +y is the robot's left.
-_DIRECTIONS: Mapping[tuple[str, bool], str] = {
-    ("x", True): "forward (away from the robot)",
-    ("x", False): "backward (toward the robot)",
-    ("y", True): "to the left",
-    ("y", False): "to the right",
-    ("z", True): "up",
-    ("z", False): "down",
+# Words for the placeholders every failure answer has, when nothing about the episode is known.
+_NEUTRAL: Mapping[str, str] = {
+    "object": _FALLBACK_OBJECT, "outcome": "the sub-task did not succeed",
+    "failed_subtask_text": "an earlier sub-task",
 }
-_ANGLE_NAMES: Mapping[str, str] = {"x": "roll", "y": "pitch", "z": "yaw"}
-_FALLBACK_OBJECT = "object"  # templates say "the {object}", so this reads "the object"
 
 
 class TemplateError(FailAtlasError, ValueError):
@@ -151,43 +134,6 @@ def describe_object(name: str | None, descriptions: Mapping[str, str]) -> str | 
     return name.replace("_", " ").strip()
 
 
-def format_distance(delta_m: float) -> str:
-    """Human text for a distance: "7 mm", "4.5 cm", "35 cm", "1.2 m" (sign ignored).
-
-    Args:
-        delta_m: Distance in metres.
-
-    Returns:
-        The magnitude rounded to a readable unit.
-    """
-    mm = round(abs(delta_m) * 1000)
-    if mm < 1:
-        return "less than 1 mm"
-    if mm < 10:
-        return f"{mm} mm"
-    if mm < 100:
-        return f"{mm / 10:.1f}".removesuffix(".0") + " cm"
-    cm = round(mm / 10)
-    if cm < 100:
-        return f"{cm} cm"
-    return f"{mm / 1000:.2f}".rstrip("0").rstrip(".") + " m"
-
-
-def format_angle(delta_rad: float) -> str:
-    """Human text for an angle in whole degrees: "35 degrees", "1 degree" (sign ignored).
-
-    Args:
-        delta_rad: Angle in radians.
-
-    Returns:
-        The magnitude in degrees.
-    """
-    degrees = round(abs(math.degrees(delta_rad)))
-    if degrees < 1:
-        return "less than 1 degree"
-    return "1 degree" if degrees == 1 else f"{degrees} degrees"
-
-
 def _param(context: AnswerContext, failure_type: str, key: str) -> Any:
     if key not in context.params or context.params[key] is None:
         raise ValueError(f"{failure_type}: params lack {key!r} (got {dict(context.params)})")
@@ -204,13 +150,22 @@ def _subtask_text(context: AnswerContext, index: Any, what: str) -> str:
     return as_clause(context.subtask_texts[index])
 
 
-def _axis(context: AnswerContext, failure_type: str) -> str:
-    # The type name fixes the axis; params may repeat it, and a disagreement is a generator bug.
-    axis = failure_type.rsplit("_", 1)[1]
-    given = context.params.get("axis", axis)
-    if given != axis:
-        raise ValueError(f"{failure_type}: params axis {given!r} contradicts the failure type")
-    return axis
+class _Tools:
+    """What a spec's filler reads from the context (:class:`failgen_core.failures.spec.TemplateTools`)."""
+
+    def __init__(self, key: str, context: AnswerContext) -> None:
+        self.key, self.context = key, context
+
+    def param(self, key: str) -> Any:
+        return _param(self.context, self.key, key)
+
+    def subtask(self, index: Any, what: str) -> str:
+        return _subtask_text(self.context, index, what)
+
+    def describe(self, name: str) -> str:
+        described = describe_object(name, self.context.object_descriptions)
+        assert described is not None
+        return described
 
 
 def placeholder_values(key: str, context: AnswerContext) -> dict[str, str]:
@@ -228,8 +183,8 @@ def placeholder_values(key: str, context: AnswerContext) -> dict[str, str]:
     """
     if key not in PLACEHOLDERS:
         raise ValueError(f"unknown template key {key!r} (known: {', '.join(PLACEHOLDERS)})")
-    params = context.params
-    object_name = params.get("object") if key in ("grasp", "slip") or key.startswith("translation_") else None
+    spec = REGISTRY.get(key)
+    object_name = context.params.get("object") if spec is not None and spec.object_from_params else None
     obj = describe_object(object_name, context.object_descriptions) or describe_object(
         context.object, context.object_descriptions
     )
@@ -238,44 +193,29 @@ def placeholder_values(key: str, context: AnswerContext) -> dict[str, str]:
         "object": obj or _FALLBACK_OBJECT,
     }
     if "outcome" in PLACEHOLDERS[key]:
-        values["outcome"] = str(context.measured.get("outcome") or "the sub-task did not succeed")
+        values["outcome"] = str(context.measured.get("outcome") or _NEUTRAL["outcome"])
     if key == "after_failure":
         if context.failed_subtask is None:
             raise ValueError("after_failure: context.failed_subtask is None")
         values["failed_subtask_text"] = _subtask_text(context, context.failed_subtask, "after_failure")
-    elif key == "slip":
-        steps = int(_param(context, key, "fail_after"))
-        values["fail_after"] = str(steps)
-        values["fail_after_steps"] = "1 step" if steps == 1 else f"{steps} steps"
-    elif key.startswith("translation_"):
-        axis = _axis(context, key)
-        delta = float(_param(context, key, "delta_m"))
-        values.update(axis=axis, distance=format_distance(delta), direction=_DIRECTIONS[axis, delta >= 0])
-    elif key.startswith("rotation_"):
-        axis = _axis(context, key)
-        delta = float(_param(context, key, "delta_rad"))
-        values.update(
-            axis=axis,
-            angle_name=_ANGLE_NAMES[axis],
-            angle=format_angle(delta),
-            rotation_direction="counter-clockwise" if delta >= 0 else "clockwise",
-        )
-    elif key == "no_rotation":
-        previous = _param(context, key, "previous_keyframe")
-        values["previous_keyframe"] = str(previous)
-        values["previous_subtask"] = _subtask_text(context, previous, "no_rotation previous_keyframe")
-    elif key == "wrong_sequence":
-        pair = _param(context, key, "pair")
-        if not isinstance(pair, Sequence) or isinstance(pair, str) or len(pair) != 2:
-            raise ValueError(f"wrong_sequence: params pair must be [a, b], got {pair!r}")
-        values["first_subtask"] = _subtask_text(context, pair[0], "wrong_sequence pair[0]")
-        values["second_subtask"] = _subtask_text(context, pair[1], "wrong_sequence pair[1]")
-    elif key == "wrong_object":
-        original = describe_object(str(_param(context, key, "original")), context.object_descriptions)
-        alternative = describe_object(str(_param(context, key, "alternative")), context.object_descriptions)
-        assert original is not None and alternative is not None
-        values.update(original=original, alternative=alternative, object=original)
+    elif spec is not None:
+        values.update(spec.fill(spec, _Tools(key, context)))
     return values
+
+
+def neutral_values(key: str) -> dict[str, str]:
+    """Words for every placeholder of ``key`` except ``subtask_text`` when the episode is not known.
+
+    A classifier (the baseline) writes its answer with these: "a few centimetres", "the wrong way".
+
+    Raises:
+        ValueError: ``key`` is unknown.
+    """
+    if key not in PLACEHOLDERS:
+        raise ValueError(f"unknown template key {key!r} (known: {', '.join(PLACEHOLDERS)})")
+    spec = REGISTRY.get(key)
+    words = {**_NEUTRAL, **(spec.neutral if spec is not None else {})}
+    return {name: words[name] for name in PLACEHOLDERS[key] if name != "subtask_text"}
 
 
 # --------------------------------------------------------------------------------------------
