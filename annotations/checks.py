@@ -10,8 +10,9 @@ Rules (each finding has a rule id, the QA id and a message):
 * ``no_on_nominal``: label "no" on a nominal episode.
 * ``answer_label_mismatch``: the answer text starts with "yes" while the label is "no", or the
   other way round (trainers learn the text, metrics read the label).
-* ``grid_missing`` / ``grid_unreadable``: the grid image is absent, escapes the dataset root, or
-  is not a readable image.
+* ``grid_missing`` / ``grid_unreadable``: the grid image is absent, escapes the dataset root, is
+  not a readable image, or differs from the file its writer recorded (``qa.grid_sha256``; see
+  :mod:`store.integrity`).
 
 Rejected pairs are not checked (exports leave them out). Each run gets a new ``check_run`` number
 and its findings are stored in the ``finding`` table, so the UI can filter on the latest run.
@@ -33,6 +34,7 @@ from annotations._files import PathResolver, parallel_map
 from failgen_core.errors import FailAtlasError
 from failgen_core.vocabulary import TYPE_PATTERNS, UNKNOWN, answer_word, named_failure_types  # noqa: F401 (re-exported)
 from store.effective import effective_sql
+from store.integrity import IMAGE_CHECK_MODES, check_image
 from store.protocols import StoreLike
 
 RULES: dict[str, str] = {
@@ -44,11 +46,8 @@ RULES: dict[str, str] = {
     "grid_missing": "the grid image is missing",
     "grid_unreadable": "the grid image cannot be read",
 }
-IMAGE_MODES = ("quick", "full", "skip")
+IMAGE_MODES = IMAGE_CHECK_MODES
 RULES.update(physics_checks.RULES)  # re-measured from the recorded state (annotations/physics_checks.py)
-
-_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-_PNG_TRAILER = b"IEND\xaeB`\x82"
 
 
 class CheckError(FailAtlasError, ValueError):
@@ -112,40 +111,14 @@ def type_mismatch(explanation: str, episode_type: str, subtask_texts: Sequence[s
     return f"explanation names failure type {names} but the episode's failure type is {episode_type}"
 
 
-def image_problem(path: Path, mode: str = "quick") -> tuple[str, str] | None:
-    """(rule, message) when a grid image is missing or unreadable, else None.
+def image_problem(path: Path, mode: str = "quick", *, sha256: str | None = None) -> tuple[str, str] | None:
+    """(rule, message) when a grid image is missing, unreadable or not the file its writer recorded, else None.
 
-    ``quick`` checks the PNG signature and trailer (any other format is opened with Pillow),
-    ``full`` decodes the image, ``skip`` checks nothing.
+    The rule is :func:`store.integrity.check_image`'s (the checksum when one was recorded, else
+    the PNG signature and trailer); ``full`` also decodes the image, ``skip`` checks nothing.
     """
-    if mode == "skip":
-        return None
-    try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        return ("grid_missing", "grid image not found")
-    except OSError as exc:
-        return ("grid_unreadable", f"grid image cannot be read: {exc.strerror or exc}")
-    try:
-        if mode == "quick" and path.suffix.lower() == ".png":
-            with open(path, "rb") as fh:
-                head = fh.read(8)
-                fh.seek(max(size - 8, 0))
-                tail = fh.read(8)
-            if head != _PNG_SIGNATURE:
-                return ("grid_unreadable", "grid image is not a PNG file")
-            if tail != _PNG_TRAILER:
-                return ("grid_unreadable", "grid image is truncated (no PNG end marker)")
-            return None
-        from PIL import Image
-
-        with Image.open(path) as img:
-            img.load()
-    except OSError as exc:
-        return ("grid_unreadable", f"grid image cannot be read: {exc}")
-    except Exception as exc:  # Pillow raises many types on corrupt data
-        return ("grid_unreadable", f"grid image cannot be decoded: {type(exc).__name__}")
-    return None
+    problem = check_image(path, mode, sha256=sha256)
+    return None if problem is None else (problem.rule, problem.message)
 
 
 _EFF = effective_sql("q", "c")
@@ -228,10 +201,13 @@ def _text_findings(cur: duckdb.DuckDBPyConnection, paraphrases: Sequence[str] = 
 
 
 def _image_findings(store: StoreLike, cur: duckdb.DuckDBPyConnection, mode: str, workers: int) -> list[Finding]:
-    rows = cur.execute(f"SELECT q.qa_id, q.grid_path {_BASE}").fetchall()
+    rows = cur.execute(f"SELECT q.qa_id, q.grid_path, q.grid_sha256 {_BASE}").fetchall()
     by_path: dict[str, list[str]] = {}
-    for qa_id, rel in rows:
+    sums: dict[str, str] = {}
+    for qa_id, rel, sha in rows:
         by_path.setdefault(rel or "", []).append(qa_id)
+        if sha:
+            sums[rel or ""] = sha
 
     resolve = PathResolver(store.root)
 
@@ -240,7 +216,7 @@ def _image_findings(store: StoreLike, cur: duckdb.DuckDBPyConnection, mode: str,
             path = resolve(rel)
         except ValueError as exc:  # PathEscapeError is a ValueError
             return ("grid_unreadable", f"grid path refused: {exc}")
-        return image_problem(Path(path), mode)
+        return image_problem(Path(path), mode, sha256=sums.get(rel))
 
     paths = sorted(by_path)
     results = parallel_map(check, paths, workers=max(1, workers))

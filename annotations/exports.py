@@ -23,8 +23,10 @@ path (copied when linking fails; ``images="copy"`` always copies; ``images="none
 images and the paths stay relative to the dataset root). Rejected pairs are left out, corrected
 pairs carry their corrected label, failure type and text. Every grid path must resolve inside the
 dataset root, and every grid an export ships (linked, copied, embedded or as ``image_bytes``) must
-exist and pass the PNG header / trailer check; pairs whose grid fails are left out and counted
-(``left_out.missing_image``, split by reason in ``left_out.image_problems``). The output folder
+pass :func:`store.integrity.check_image` (the checksum recorded when the grid was written, else
+the PNG header / trailer check); pairs whose grid fails are left out and counted
+(``left_out.missing_image``, split by reason in ``left_out.image_problems``: missing, unreadable,
+checksum, escaping). The output folder
 must lie outside the dataset root and the store's folder. ``manifest.json`` holds counts per split, task, failure type and status, the
 store revision, the options and a sha256 of every data file. Rows are sorted by qa_id and no file
 holds a wall-clock time, so the same store revision and options give byte-identical files.
@@ -47,10 +49,10 @@ import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from annotations._files import PathResolver, parallel_map
-from annotations.checks import image_problem
 from annotations.splits import PARTS, SplitError, parse_split_ref, resolve_version
 from failgen_core.errors import FailAtlasError
 from store.effective import REJECTED
+from store.integrity import IMAGE_PROBLEM_KINDS, check_image
 from store.items import items_table
 from store.protocols import StoreLike
 from store.queries import QAFilter
@@ -91,8 +93,8 @@ _EXPORT_COLUMNS = {"qa_id": "qa_id", "episode_id": "episode_id", "task": "task",
                    "image": "grid_path", "split": "part"}
 
 
-def _select(cur: Any, name: str, version: int, part: str | None) -> tuple[pa.Table, dict[str, int]]:
-    """The exported rows of a split (rejected pairs left out) and the rejected count per part.
+def _select(cur: Any, name: str, version: int, part: str | None) -> tuple[pa.Table, dict[str, int], dict[str, str]]:
+    """The exported rows of a split (rejected pairs left out), the rejected count per part, the grids' checksums.
 
     Reads :func:`store.items.items_table`, the same query as ``Store.items``: one definition of the
     effective values (:mod:`store.effective`).
@@ -106,7 +108,9 @@ def _select(cur: Any, name: str, version: int, part: str | None) -> tuple[pa.Tab
                                           max_replacements=1)
     table = table.set_column(table.schema.get_field_index("question"), "question", question)
     out = pa.table({new: table.column(old) for new, old in _EXPORT_COLUMNS.items()})
-    return out, {str(d["values"]): int(d["counts"]) for d in counts}
+    sums = {p: h for p, h in zip(table.column("grid_path").to_pylist(), table.column("grid_sha256").to_pylist(),
+                                 strict=True) if h}
+    return out, {str(d["values"]): int(d["counts"]) for d in counts}, sums
 
 
 def _sha256(path: Path) -> str:
@@ -145,17 +149,20 @@ def _prepare_out(out_dir: Path, force: bool) -> Path:
     return tmp
 
 
-IMAGE_PROBLEMS = ("missing", "unreadable", "escaping")  # why a row's grid was left out
+IMAGE_PROBLEMS = (*IMAGE_PROBLEM_KINDS, "escaping")  # why a row's grid was left out
 
 
-def _check_images(store: StoreLike, paths: list[str], *, verify: bool, workers: int = 8) -> dict[str, str]:
-    """The grids that cannot be exported: ``{path: "missing" | "unreadable" | "escaping"}``.
+def _check_images(store: StoreLike, paths: list[str], *, verify: bool, sums: dict[str, str] | None = None,
+                  workers: int = 8) -> dict[str, str]:
+    """The grids that cannot be exported: ``{path: "missing" | "unreadable" | "checksum" | "escaping"}``.
 
     Every path must resolve inside the dataset root ("escaping" otherwise). With ``verify`` the
-    file must exist and pass the cheap header / trailer check of :func:`annotations.checks.image_problem`;
-    without it only the path and its folder are checked (no file is touched: ``images="none"``).
+    file must pass :func:`store.integrity.check_image` (``quick``: its recorded checksum in
+    ``sums``, else the PNG header / trailer; nothing is decoded); without it only the path and its
+    folder are checked (no file is touched: ``images="none"``).
     """
     resolve = PathResolver(store.root)
+    sums = sums or {}
 
     def check(rel: str) -> str | None:
         if not verify:  # the path is passed on, not opened: a cheap check (no stat of the file)
@@ -164,10 +171,8 @@ def _check_images(store: StoreLike, paths: list[str], *, verify: bool, workers: 
             path = resolve(rel)
         except ValueError:  # PathEscapeError
             return "escaping"
-        problem = image_problem(path, "quick")
-        if problem is None:
-            return None
-        return "missing" if problem[0] == "grid_missing" else "unreadable"
+        problem = check_image(path, "quick", sha256=sums.get(rel))
+        return None if problem is None else problem.kind
 
     results = parallel_map(check, paths, workers=workers)
     return {p: r for p, r in zip(paths, results, strict=True) if r is not None}
@@ -358,7 +363,7 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
         params = json.loads(cur.execute("SELECT params FROM split WHERE name = ? AND version = ?",
                                         [ref.name, version]).fetchall()[0][0])
         say(f"selecting split {ref.name}@{version}{':' + ref.part if ref.part else ''}")
-        rows, rejected = _select(cur, ref.name, version, ref.part)
+        rows, rejected, sums = _select(cur, ref.name, version, ref.part)
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
         revision = store.revision()  # under the same store lock as the selection: no write in between
     tmp = _prepare_out(out_dir, force)
@@ -367,7 +372,7 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
         ships = image_mode != "none" or options.with_image_bytes  # the export carries image files or bytes
         paths = sorted(set(rows.column("image").to_pylist()))
         say(f"checking {len(paths):,} grid images" + ("" if ships else " (paths only)"))
-        problems = _check_images(store, paths, verify=ships)
+        problems = _check_images(store, paths, verify=ships, sums=sums)
         if image_mode in ("link", "copy"):
             good = [p for p in paths if p not in problems]
             say(f"{image_mode}ing {len(good):,} grid images")
@@ -380,6 +385,10 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
         else:
             dropped = rows.slice(0, 0)
         dropped_why = [problems[p] for p in dropped.column("image").to_pylist()]
+        if dropped.num_rows:
+            why = ", ".join(f"{dropped_why.count(k)} {k}" for k in IMAGE_PROBLEMS if k in dropped_why)
+            say(f"left out {dropped.num_rows:,} QA pair(s) whose grid cannot be shipped ({why}), e.g. "
+                + ", ".join(sorted(dropped.column("qa_id").to_pylist())[:3]))
         parts = [ref.part] if ref.part else list(PARTS)
         tables = {p: rows.filter(pc.equal(rows.column("split"), p)) for p in parts}
         files: dict[str, str] = {}

@@ -47,6 +47,7 @@ from failgen_core.records import (
     QARecord,
     StepRecord,
     columns_table,
+    file_checksum,
     parquet_write_options,
     to_table,
 )
@@ -354,7 +355,7 @@ def _keep_episode(
             question=question, label=label, explanation=explanation, terse_explanation=terse,
             failure_type=failure_type, failure_mode=mode,
             grid_path=Path(grid_paths[k]).relative_to(root).as_posix(), camera_order=",".join(options.cameras),
-            shard_id=shard_id,
+            shard_id=shard_id, grid_sha256=file_checksum(grid_paths[k]),  # read back from the page cache: cheap
         ))
     for kf in rollout.keyframes:
         writer.keyframes.append(KeyframeRecord(episode_id=episode_id, **kf))

@@ -1,23 +1,26 @@
 """Typed records of the dataset folder and the Parquet schemas derived from them.
 
-This module is the contract between generation and everything that reads a dataset folder
-(DESIGN.md section 3). Each record is a frozen dataclass; the Arrow schema of its Parquet file is
+This module is the contract between generation and everything that reads a dataset folder.
+Each record is a frozen dataclass; the Arrow schema of its Parquet file is
 derived from the dataclass fields in one place (:func:`arrow_schema`), so the two cannot drift.
 
 Conventions:
-    * Ids are hex strings (see :mod:`failgen_core.ids`).
+    * Ids are strings: hex for generated data (see :mod:`failgen_core.ids`), the source's own when imported.
     * ``failure_type`` / ``failure_mode`` are ``"none"`` for a nominal episode.
     * ``failure_keyframe`` and ``failed_subtask`` are ``None`` for a nominal episode.
     * JSON-valued fields (``params``, ``failure_spec``, ``scene``) are JSON text.
     * Paths (``grid_path``, image paths) are relative to the dataset root, POSIX separators.
+    * ``grid_sha256`` is :func:`image_checksum` of the grid file, recorded by its writer.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import types
 import typing
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Annotated, Any
 
 import pyarrow as pa
@@ -128,6 +131,7 @@ class QARecord:
     grid_path: str  # relative to the dataset root
     camera_order: str  # comma-separated rows of the grid, top to bottom
     shard_id: str
+    grid_sha256: str | None = None  # image_checksum of the grid file as written; None: not recorded (older shards)
 
 
 @dataclass(frozen=True)
@@ -138,6 +142,20 @@ class ErrorRecord:
     exception: str
     traceback_tail: str
     extra: dict[str, Any] = field(default_factory=dict)
+
+
+def image_checksum(data: bytes) -> str:
+    """The checksum recorded for an image file (``QARecord.grid_sha256``): sha256 of its bytes, hex.
+
+    Readers compare it with the file's bytes before they ship or show the image, without decoding:
+    a file damaged or replaced after it was written no longer matches.
+    """
+    return hashlib.sha256(data).hexdigest()
+
+
+def file_checksum(path: str | Path) -> str:
+    """:func:`image_checksum` of a file's bytes."""
+    return image_checksum(Path(path).read_bytes())
 
 
 FILE_RECORDS: dict[str, type] = {

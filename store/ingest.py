@@ -165,9 +165,11 @@ def _ingest_shard(store: StoreLike, folder: Path, rel: str) -> ShardResult:
             ).fetchone()
             counts[table] = int(row[0]) if row else 0
         qa_cols = [c.name for c in record_columns("qa") if c.from_record]
+        present = set(pq.read_schema(files["qa"]).names)
+        qa_exprs = ", ".join(f"q.{c}" if c in present else f"NULL AS {c}" for c in qa_cols)
         row = cur.execute(
             f"INSERT INTO qa ({', '.join(qa_cols)}, failure_keyframe, qa_key) "
-            f"SELECT {', '.join('q.' + c for c in qa_cols)}, e.failure_keyframe, {qa_key_sql('q.qa_id')} "
+            f"SELECT {qa_exprs}, e.failure_keyframe, {qa_key_sql('q.qa_id')} "
             "FROM read_parquet(?) q "
             "LEFT JOIN (SELECT episode_id, failure_keyframe FROM read_parquet(?)) e ON e.episode_id = q.episode_id",
             [files["qa"], files["episode"]],

@@ -55,6 +55,7 @@ _COLUMNS: tuple[tuple[str, str, pa.DataType], ...] = (
     ("original_explanation", "q.explanation", pa.string()),
     ("split", "NULL::VARCHAR", pa.string()),
     ("part", "NULL::VARCHAR", pa.string()),
+    ("grid_sha256", "q.grid_sha256", pa.string()),
 )
 ITEM_COLUMNS: tuple[str, ...] = tuple(c[0] for c in _COLUMNS)
 ITEM_SCHEMA = pa.schema([(name, arrow_type) for name, _, arrow_type in _COLUMNS])
@@ -84,6 +85,7 @@ class QAItem:
     original_explanation: str
     split: str | None  # split name when selected by split, else None
     part: str | None  # "train" / "val" / "test" when selected by split, else None
+    grid_sha256: str | None  # checksum of the grid recorded by its writer (store.integrity); None when not recorded
     image_path: Path | None  # absolute grid path inside the dataset root; None when the path escapes it
 
 

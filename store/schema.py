@@ -266,16 +266,23 @@ def _v5_predictions(cur: duckdb.DuckDBPyConnection) -> None:
 
 # Record columns added after migration 1 created the record tables: (table, column), in record order.
 # A store created earlier gets them from _v6; a shard written before they existed is ingested with NULLs.
-ADDED_RECORD_COLUMNS: tuple[tuple[str, str], ...] = (
+_V6_COLUMNS: tuple[tuple[str, str], ...] = (
     ("episode", "slip_step"), ("episode", "outcome"), ("keyframe", "expected_pos"), ("keyframe", "expected_quat"),
 )
+_V9_COLUMNS: tuple[tuple[str, str], ...] = (("qa", "grid_sha256"),)
+ADDED_RECORD_COLUMNS: tuple[tuple[str, str], ...] = _V6_COLUMNS + _V9_COLUMNS
+
+
+def _add_record_columns(cur: duckdb.DuckDBPyConnection, added: tuple[tuple[str, str], ...]) -> None:
+    # IF NOT EXISTS: migration 1 creates the record tables from the current records, columns included.
+    types = {(t, c.name): c.sql_type for t in RECORD_TABLES for c in record_columns(t)}
+    for table, column in added:
+        cur.execute(f"ALTER TABLE {table} ADD COLUMN IF NOT EXISTS {column} {types[table, column]}")
 
 
 def _v6(cur: duckdb.DuckDBPyConnection) -> None:
     """Measured outcomes: episode.slip_step, episode.outcome, keyframe.expected_pos / expected_quat."""
-    types = {(t, c.name): c.sql_type for t in ("episode", "keyframe") for c in record_columns(t)}
-    for table, column in ADDED_RECORD_COLUMNS:
-        cur.execute(f"ALTER TABLE {table} ADD COLUMN IF NOT EXISTS {column} {types[table, column]}")
+    _add_record_columns(cur, _V6_COLUMNS)
 
 
 def _v7_labels_in_qa(cur: duckdb.DuckDBPyConnection) -> None:
@@ -298,9 +305,14 @@ def _v8_stored_mode(cur: duckdb.DuckDBPyConnection) -> None:
     cur.execute(view_sql())
 
 
+def _v9_grid_checksums(cur: duckdb.DuckDBPyConnection) -> None:
+    """qa.grid_sha256: the checksum of the grid file recorded by its writer (NULL for rows ingested before)."""
+    _add_record_columns(cur, _V9_COLUMNS)
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
 MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [
-    _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa, _v8_stored_mode,
+    _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa, _v8_stored_mode, _v9_grid_checksums,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 

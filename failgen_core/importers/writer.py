@@ -1,4 +1,4 @@
-"""Write imported items as an ordinary dataset folder (DESIGN.md section 3) that ``ingest`` accepts.
+"""Write imported items as an ordinary dataset folder that ``ingest`` accepts.
 
 Layout of an imported dataset::
 
@@ -64,6 +64,7 @@ from failgen_core.records import (
     ObjectPoseRecord,
     QARecord,
     StepRecord,
+    file_checksum,
     parquet_write_options,
     to_table,
 )
@@ -332,7 +333,7 @@ def _records(placed: list[_Placed], tmp: Path, shard_id: str
                 seed=it.seed if it.seed is not None else _seed(task, key), subtask=k, question=it.question,
                 label=it.label, explanation=it.answer, terse_explanation="Yes." if it.label == "yes" else "No.",
                 failure_type=it.failure_type, failure_mode=failure_mode_of(it.failure_type), grid_path=grid,
-                camera_order="", shard_id=shard_id,
+                camera_order="", shard_id=shard_id, grid_sha256=file_checksum(tmp / grid),
             ))
             item_meta.append({
                 "subtask": k, "qa_id": qa_id, "index": it.index, "id": it.original_id, "where": it.where,

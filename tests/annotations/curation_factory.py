@@ -18,6 +18,7 @@ from failgen_core.records import (
     ObjectPoseRecord,
     QARecord,
     StepRecord,
+    image_checksum,
     parquet_write_options,
     to_table,
 )
@@ -52,8 +53,11 @@ def png_bytes(seed: int) -> bytes:
 
 def make_dataset(root: Path, *, tasks: tuple[str, ...] = ("pick_cube", "stack_blocks", "open_drawer"),
                  seeds: range = range(4), failures: tuple[str, ...] = ("grasp", "slip"), keyframes: int = 3,
-                 shard_id: str = "s0000") -> Dataset:
+                 shard_id: str = "s0000", checksums: bool = False) -> Dataset:
     """Write ``root`` with one shard: per (task, seed) a nominal episode and one episode per failure.
+
+    With ``checksums`` each QA row records its grid's checksum, as the generator writes it;
+    without, the shard is one written before checksums were recorded.
 
     The failure of type i is injected at keyframe ``(seed + i) % keyframes``; labels follow the
     DESIGN convention (sub-task k is "no" when k >= failed sub-task).
@@ -81,7 +85,8 @@ def make_dataset(root: Path, *, tasks: tuple[str, ...] = ("pick_cube", "stack_bl
                     grid = f"grids/{task}/{eid}/{k}.png"
                     path = root / grid
                     path.parent.mkdir(parents=True, exist_ok=True)
-                    path.write_bytes(png_bytes(counter))
+                    data = png_bytes(counter)
+                    path.write_bytes(data)
                     counter += 1
                     qa.append(QARecord(
                         qa_id=ids.qa_id(eid, k), episode_id=eid, task=task, seed=seed, subtask=k,
@@ -92,6 +97,7 @@ def make_dataset(root: Path, *, tasks: tuple[str, ...] = ("pick_cube", "stack_bl
                         terse_explanation="No." if failed else "Yes.",
                         failure_type=ftype, failure_mode=MODES[ftype], grid_path=grid,
                         camera_order="front,overhead,wrist", shard_id=shard_id,
+                        grid_sha256=image_checksum(data) if checksums else None,
                     ))
     folder = root / "shards" / shard_id
     folder.mkdir(parents=True, exist_ok=True)

@@ -33,7 +33,8 @@ def test_exports_leave_out_corrupt_grids(split: Store, dataset: Dataset, tmp_pat
         out = tmp_path / fmt
         result = export(split, ExportOptions(format=fmt, split="main", images=images), out)
         left = result.manifest["left_out"]
-        assert left["missing_image"] == 2 and left["image_problems"] == {"missing": 0, "unreadable": 2, "escaping": 0}
+        assert left["missing_image"] == 2 and left["image_problems"] == {"missing": 0, "unreadable": 2, "checksum": 0,
+                                                                    "escaping": 0}
         assert result.rows == len(dataset.qa) - 2
         assert not (out / garbage.grid_path).exists() and not (out / truncated.grid_path).exists()
         text = "".join(p.read_text(errors="replace") for p in out.rglob("*.json*") if p.name != "manifest.json")

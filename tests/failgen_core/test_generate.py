@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import signal
 import subprocess
@@ -77,6 +78,7 @@ def test_qa_labels_follow_the_convention_and_grids_exist(dataset: Path) -> None:
         assert "front, wrist" in row["question"]
         grid = dataset / row["grid_path"]
         assert grid.exists() and not Path(row["grid_path"]).is_absolute()
+        assert row["grid_sha256"] == hashlib.sha256(grid.read_bytes()).hexdigest()  # recorded as written
 
 
 def test_rerun_does_no_new_work_and_keeps_ids(dataset: Path) -> None:

@@ -129,14 +129,14 @@ def test_qa_key_is_exact_for_generator_ids_and_total_for_others() -> None:
 
 
 def test_a_store_and_shards_from_before_measured_outcomes(make_root: MakeRoot) -> None:
-    """A v3 store without the outcome columns gains them (v4); shards without them ingest with NULLs."""
+    """A v3 store without the outcome and checksum columns gains them (v6, v9); shards without them ingest with NULLs."""
     import pyarrow.parquet as pq
 
-    from store.schema import ADDED_RECORD_COLUMNS
+    from store.schema import ADDED_RECORD_COLUMNS, TABLE_FILES
 
     root = make_root(shards=1, episodes=5)
     for table, column in ADDED_RECORD_COLUMNS:  # shards written before the columns existed
-        path = root / "shards" / "shard-000" / ("episodes.parquet" if table == "episode" else "keyframes.parquet")
+        path = root / "shards" / "shard-000" / TABLE_FILES[table]
         data = pq.read_table(path)
         pq.write_table(data.drop_columns([column]), path)
     path = root / "store.duckdb"
@@ -153,6 +153,7 @@ def test_a_store_and_shards_from_before_measured_outcomes(make_root: MakeRoot) -
             total = cur.execute("SELECT count(*) FROM episode").fetchone()
         assert nulls == total and total[0] == 5
         names = {c[0] for c in _columns(st, "keyframe")}
+        assert st.sql("SELECT count(*), count(grid_sha256) FROM qa").rows == [(20, 0)]
     assert {"expected_pos", "expected_quat"} <= names
 
 
@@ -187,7 +188,7 @@ def test_store_of_the_previous_version_with_labels_migrates_to_identical_results
     labels_before = conn.execute("SELECT * FROM current_label ORDER BY qa_id").fetchall()
     conn.close()
     with Store.open(path) as st:
-        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 8
+        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 9
         assert st.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows == view_before
         assert st.sql("SELECT * FROM current_label ORDER BY qa_id").rows == labels_before
         assert st.sql("SELECT count(*) FROM duckdb_tables() WHERE table_name = 'current_label'").rows == [(0,)]
