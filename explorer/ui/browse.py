@@ -10,6 +10,7 @@ from explorer.ui import images
 from explorer.ui.state import ALL, ClientState
 from explorer.ui.text import escape_markdown, short_id
 from explorer.ui.widgets import CountedDropdown, LatestWorker
+from explorer.viewing.numbering import subtask_text
 from store.queries import REVIEW_STATUSES
 
 if TYPE_CHECKING:
@@ -17,11 +18,11 @@ if TYPE_CHECKING:
 
 
 def row_label(index: int, row: dict[str, Any]) -> str:
-    """The results-list label of one QA row, e.g. ``3. pick_and_lift k1 no grasp · 1a2b3c4d``."""
+    """The results-list label of one QA row, e.g. ``3. pick_and_lift sub-task 2 no grasp · 1a2b3c4d``."""
     ftype = row.get("failure_type") or "none"
     status = row.get("review_status") or "unreviewed"
     mark = "" if status == "unreviewed" else f" [{status}]"
-    return f"{index}. {row['task']} k{row['subtask']} {row['label']} {ftype}{mark} · {short_id(row['qa_id'])}"
+    return f"{index}. {row['task']} {subtask_text(row['subtask'])} {row['label']} {ftype}{mark} · {short_id(row['qa_id'])}"
 
 
 class BrowsePanel:

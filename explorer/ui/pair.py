@@ -18,6 +18,7 @@ from annotations.corrections import AnnotationError, ConflictError, LabelState
 from annotations.text import FAILURE_TYPES, TextError
 from explorer.ui import images
 from explorer.ui.text import escape_markdown, format_value, md_table, pretty_params, short_id, when
+from explorer.viewing.numbering import subtask_text
 
 if TYPE_CHECKING:
     from explorer.ui.app import ExplorerContext
@@ -25,6 +26,10 @@ if TYPE_CHECKING:
 
 GRID_WIDTH_PX = 720  # the pair panel's width less its margins
 SCORE_SKIP = {"run_id", "qa_id", "text", "label", "run_name", "model", "run_created_at", "settings"}
+
+
+def _subtask_or_dash(k: int | None) -> str:
+    return "-" if k is None else subtask_text(int(k))
 
 
 class PairPanel:
@@ -84,8 +89,9 @@ class PairPanel:
         state = corrections.get_label(store, qa_id)
         episode = store.episode(row["episode_id"]) or {}
         self.row, self.label_state, self.conflict = row, state, None
+        total = episode.get("num_keyframes")
         self.title.content = (
-            f"### {escape_markdown(row['task'])} · sub-task {row['subtask']} · "
+            f"### {escape_markdown(row['task'])} · {subtask_text(row['subtask'], total)} · "
             f"`{escape_markdown(short_id(qa_id, 12))}`"
         )
         grid = images.panel_grid(self._grid_file(row), GRID_WIDTH_PX)
@@ -126,8 +132,8 @@ class PairPanel:
             ["seed", row.get("seed")],
             ["failure type", episode.get("failure_type", row.get("original_failure_type"))],
             ["mode", episode.get("failure_mode", row.get("failure_mode"))],
-            ["injected at keyframe", episode.get("failure_keyframe")],
-            ["failed sub-task (measured)", episode.get("failed_subtask")],
+            ["injected at", _subtask_or_dash(episode.get("failure_keyframe"))],
+            ["failed (measured)", _subtask_or_dash(episode.get("failed_subtask"))],
             ["nominal episode", episode.get("source_episode_id") or "-"],
             ["success", episode.get("success")],
             *[[f"param {k}", format_value(v)] for k, v in params.items()],
@@ -192,7 +198,7 @@ class PairPanel:
         grid = images.read_rgb(self._grid_file(self.row))
         if grid is None:
             return
-        with self.gui.add_modal(f"Grid · {self.row['task']} · sub-task {self.row['subtask']}") as modal:
+        with self.gui.add_modal(f"Grid · {self.row['task']} · {subtask_text(self.row['subtask'])}") as modal:
             self.gui.add_image(images.fit_width(grid, 2 * GRID_WIDTH_PX), format="png")
             self.gui.add_markdown(escape_markdown(self.row["question"].removeprefix("<image>\n")))
             self.gui.add_button("Close").on_click(lambda _e: modal.close())

@@ -33,6 +33,7 @@ class LoadedEpisode:
     replay: rp.EpisodeReplay
     complete: bool  # False: the robot-only fallback (no scene record)
     problems: list[str] = field(default_factory=list)
+    imported: bool = False  # an imported pair: nothing was simulated, there is no replay to draw
 
 
 def default_table(n: int) -> rp.BodyTrack:
@@ -140,7 +141,8 @@ class EpisodeCache:
             if fallback is None:
                 return None
             return LoadedEpisode(fallback, False, [
-                "No 3D replay was recorded for this episode: it was imported, so only its grid and QA are shown."])
+                "No 3D replay was recorded for imported data: this pair was imported, so only its grid and QA "
+                "are shown."], imported=True)
         scene_file = Path(self.store.root) / "images" / row["task"] / episode_id / rp.SCENE_FILE
         try:
             if not scene_file.exists():  # checked first: reading the shard twice costs the most

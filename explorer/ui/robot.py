@@ -1,103 +1,77 @@
-"""The Franka Panda of pybullet_data as a viser URDF, with its meshes found.
+"""The Franka Panda in one tab's scene, drawn from the replay model's robot.
 
-pybullet's ``panda.urdf`` names its meshes ``package://meshes/...`` without a package; yourdfpy's
-default resolver finds none of them and only warns (an invisible robot). :func:`load_panda`
-resolves ``package://`` against the URDF's folder and checks that every mesh loaded.
+The link frames are posed by :meth:`failgen_core.kinematics.RobotModel.link_poses` (the forward
+kinematics the Rerun recordings use too) and carry the meshes :func:`explorer.viewing.robot_meshes`
+lists for that model, in the palette's link colours: both viewers show the same robot.
 
-One parsed URDF is shared by every browser tab (parsing the visual meshes takes about a second);
-``yourdfpy.URDF.update_cfg`` mutates it, so :class:`RobotDrawer` holds :data:`URDF_LOCK` while it
-poses the links.
+Mesh files are parsed once per process and mesh kind (the visual meshes take about a second) and
+shared by every tab; they are read only after parsing, so no lock is needed to draw them.
 """
 
 from __future__ import annotations
 
 import functools
-import threading
-from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
+from explorer.viewing.robot import RobotMesh, robot_meshes
+from failgen_core.errors import FailAtlasError
+from failgen_core.kinematics import RobotModel
+from failgen_core.replay import ReplayError, matrix_to_quat, robot_urdf_path
+
 MeshKind = Literal["visual", "collision"]
-
-# yourdfpy.URDF objects are not thread-safe: update_cfg + get_transform run under this lock.
-URDF_LOCK = threading.Lock()
-
-ARM_JOINTS = 7  # steps.parquet q: 7 arm joints, then 2 finger joints
-ROBOT_COLOR = (0.93, 0.93, 0.95)  # collision meshes carry no colour of their own
+REST_Q = np.array([0.0, -0.5, 0.0, -2.2, 0.0, 1.8, 0.8, 0.04, 0.04])  # shown before an episode is chosen
 
 
-class RobotModelError(RuntimeError):
+class RobotModelError(FailAtlasError, RuntimeError):
     """The Panda URDF or its meshes could not be loaded."""
 
 
-def panda_urdf_path() -> Path:
-    """The Panda URDF shipped with pybullet_data (a data folder: importing it loads no simulator)."""
-    import pybullet_data
-
-    return Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"
-
-
-def package_handler(urdf_dir: Path):  # noqa: ANN201 - a yourdfpy filename handler
-    """A yourdfpy ``filename_handler`` mapping ``package://x`` (and relative paths) into ``urdf_dir``.
-
-    yourdfpy calls the handler with a keyword argument named ``fname``.
-    """
-
-    def handler(fname: str) -> str:
-        if fname.startswith("package://"):
-            rel = fname[len("package://"):]
-            # "package://name/meshes/..." when a package is named, "package://meshes/..." otherwise
-            candidate = urdf_dir / rel
-            if not candidate.exists() and "/" in rel:
-                candidate = urdf_dir / rel.split("/", 1)[1]
-            return str(candidate)
-        path = Path(fname)
-        return str(path if path.is_absolute() else urdf_dir / path)
-
-    return handler
+@functools.lru_cache(maxsize=1)
+def panda_model() -> RobotModel:
+    """The replay model's Panda (pybullet_data's URDF; importing it loads no simulator)."""
+    try:
+        return RobotModel(robot_urdf_path())
+    except ReplayError as exc:
+        raise RobotModelError(str(exc)) from None
 
 
 @functools.lru_cache(maxsize=4)
-def load_panda(kind: MeshKind = "visual", path: str | None = None) -> Any:
-    """The parsed Panda URDF (cached per mesh kind).
+def load_panda(kind: MeshKind = "visual") -> dict[str, tuple[tuple[RobotMesh, Any], ...]]:
+    """Every link's meshes of ``kind``, parsed: link -> ((mesh, trimesh geometry), ...) (cached).
 
-    Args:
-        kind: "visual" (textured meshes, about 1 s to parse) or "collision" (light meshes, 0.1 s).
-        path: another URDF file; the pybullet_data Panda by default.
+    Visual files keep their materials (one geometry per material); a collision file is one mesh.
 
     Raises:
-        RobotModelError: the file is missing or a mesh did not resolve.
+        RobotModelError: a mesh file is missing or cannot be parsed.
     """
-    import yourdfpy
+    import trimesh
 
-    urdf_path = Path(path) if path else panda_urdf_path()
-    if not urdf_path.is_file():
-        raise RobotModelError(f"robot URDF {urdf_path} not found")
-    visual = kind == "visual"
-    urdf = yourdfpy.URDF.load(
-        urdf_path,
-        build_scene_graph=visual,
-        load_meshes=visual,
-        build_collision_scene_graph=not visual,
-        load_collision_meshes=not visual,
-        filename_handler=package_handler(urdf_path.parent),
-    )
-    scene = urdf.scene if visual else urdf.collision_scene
-    expected = sum(
-        1 for link in urdf.robot.links for g in (link.visuals if visual else link.collisions)
-        if g.geometry is not None and g.geometry.mesh is not None
-    )
-    loaded = len(scene.geometry) if scene is not None else 0
-    if expected and loaded < expected:
-        raise RobotModelError(f"{urdf_path}: only {loaded} of {expected} {kind} meshes resolved")
-    return urdf
+    out: dict[str, tuple[tuple[RobotMesh, Any], ...]] = {}
+    for link, meshes in robot_meshes(panda_model(), kind).items():
+        parts: list[tuple[RobotMesh, Any]] = []
+        for mesh in meshes:
+            if not mesh.path.is_file():
+                raise RobotModelError(f"{mesh.path}: robot mesh of link {link} not found (from {panda_model().urdf_path})")
+            try:
+                loaded = trimesh.load(mesh.path, force="mesh" if kind == "collision" else None)
+            except Exception as exc:  # noqa: BLE001 - any parser failure is an unreadable file here
+                raise RobotModelError(f"{mesh.path}: cannot parse the robot mesh ({exc})") from exc
+            geometries = list(loaded.geometry.values()) if isinstance(loaded, trimesh.Scene) else [loaded]
+            parts += [(mesh, g) for g in geometries]
+        out[link] = tuple(parts)
+    return out
 
 
-def mesh_count(urdf: Any, kind: MeshKind) -> int:
-    """How many meshes of ``kind`` the parsed URDF holds (a test asserts it is not 0)."""
-    scene = urdf.scene if kind == "visual" else urdf.collision_scene
-    return len(scene.geometry) if scene is not None else 0
+def mesh_count(meshes: dict[str, tuple[tuple[RobotMesh, Any], ...]]) -> int:
+    """How many geometries :func:`load_panda` parsed (a test asserts it is not 0)."""
+    return sum(len(parts) for parts in meshes.values())
+
+
+def _wxyz(m: np.ndarray) -> np.ndarray:
+    x, y, z, w = matrix_to_quat(m[:3, :3])
+    return np.array([w, x, y, z])
 
 
 class RobotDrawer:
@@ -108,34 +82,40 @@ class RobotDrawer:
 
         Args:
             target: where to draw (``client`` for one tab's scene).
-            kind: mesh kind; "collision" is 20x cheaper to build (tests use it).
+            kind: mesh kind; "collision" is 10x cheaper to parse and draw (tests use it).
             root: scene node name of the robot.
         """
-        from viser.extras import ViserUrdf
-
-        self.kind = kind
-        self.urdf = load_panda(kind)
-        with URDF_LOCK:
-            if kind == "visual":
-                self.viser_urdf = ViserUrdf(target, self.urdf, root_node_name=root)
-            else:
-                self.viser_urdf = ViserUrdf(
-                    target, self.urdf, root_node_name=root, load_meshes=False, load_collision_meshes=True,
-                    collision_mesh_color_override=ROBOT_COLOR,
-                )
-        self.joint_names = self.viser_urdf.get_actuated_joint_names()
-        self.q = np.zeros(len(self.joint_names))
-        self.set_q(np.array([0.0, -0.5, 0.0, -2.2, 0.0, 1.8, 0.8, 0.04, 0.04]))
+        self.kind, self.root = kind, root
+        self.model = panda_model()
+        scene = target.scene
+        self.root_node = scene.add_frame(root, show_axes=False)
+        self.frames: dict[str, Any] = {}
+        for link, parts in load_panda(kind).items():
+            frame = scene.add_frame(f"{root}/{link}", show_axes=False)
+            for j, (mesh, geometry) in enumerate(parts):
+                local = mesh.link_from_mesh
+                name = f"{root}/{link}/mesh{j}"
+                if kind == "collision" or getattr(geometry.visual, "kind", None) is None:
+                    scene.add_mesh_simple(name, geometry.vertices, geometry.faces, color=mesh.rgb,
+                                          position=local[:3, 3], wxyz=_wxyz(local))
+                else:  # the file's own materials, as in Rerun's Asset3D
+                    scene.add_mesh_trimesh(name, geometry, position=local[:3, 3], wxyz=_wxyz(local))
+            self.frames[link] = frame
+        self.q = np.zeros(len(self.model.joint_names))
+        self.set_q(REST_Q)
 
     def set_q(self, q: np.ndarray) -> None:
-        """Pose the robot from a recorded 9-vector (7 arm joints, 2 fingers; the second finger mimics)."""
-        cfg = np.zeros(len(self.joint_names))
-        n = min(len(cfg), len(q))
-        cfg[:n] = np.asarray(q, dtype=float)[:n]
-        with URDF_LOCK:
-            self.viser_urdf.update_cfg(cfg)
-        self.q = cfg
+        """Pose the robot from a recorded 9-vector (7 arm joints, 2 fingers)."""
+        values = np.zeros(len(self.model.joint_names))
+        n = min(len(values), len(q))
+        values[:n] = np.asarray(q, dtype=float)[:n]
+        for link, pose in self.model.link_poses(values).items():
+            frame = self.frames.get(link)
+            if frame is not None:
+                frame.position = pose[:3, 3]
+                frame.wxyz = _wxyz(pose)
+        self.q = values
 
     def remove(self) -> None:
         """Remove the robot from the scene."""
-        self.viser_urdf.remove()
+        self.root_node.remove()

@@ -1,7 +1,10 @@
 """The 3D replay of one episode in one tab's scene: robot, table, bodies, paths, keyframes, cameras.
 
-Drawn from a :class:`failgen_core.replay.EpisodeReplay`. The robot is built once per tab (it is
-the expensive part); switching episodes replaces the nodes under ``/episode``. Moving to a step
+Drawn from a :class:`failgen_core.replay.EpisodeReplay`, in the palette, numbering and robot of
+:mod:`explorer.viewing` (the Rerun recordings use the same). The robot is built once per tab (it is
+the expensive part). Every node an episode adds is kept, and all of them are removed before the
+next episode is drawn: re-adding a parent node would keep children whose names the next episode
+does not reuse (another task's bodies, another episode's keyframe labels). Moving to a step
 updates the robot's joints, every body's links and the camera frustums in one ``atomic`` batch.
 """
 
@@ -14,23 +17,17 @@ import numpy as np
 
 from explorer.ui import images
 from explorer.ui.robot import MeshKind, RobotDrawer
+from explorer.viewing import palette
+from explorer.viewing.numbering import keyframe_text, step_text, subtask_text
 from failgen_core import replay as rp
 
-# Sub-task colours (RGB 0..255) for the end-effector path and the keyframe markers.
-SUBTASK_COLORS = np.array([
-    (31, 119, 180), (44, 160, 44), (255, 127, 14), (148, 103, 189), (140, 86, 75), (23, 190, 207),
-    (188, 189, 34), (227, 119, 194),
-], dtype=np.uint8)
-PERTURBED = (220, 30, 30)
-NOMINAL_TARGET = (30, 170, 60)
-GHOST = (150, 150, 150)
-DIVERGENCE = (255, 200, 0)
+EPISODE_ROOT = "/episode"  # every node of the drawn episode lies under it
+SUBTASK_COLORS = np.array(palette.SUBTASK_RGB, dtype=np.uint8)
 
 
 def subtask_color(k: int) -> tuple[int, int, int]:
-    """The colour of sub-task ``k``."""
-    c = SUBTASK_COLORS[k % len(SUBTASK_COLORS)]
-    return int(c[0]), int(c[1]), int(c[2])
+    """The colour of sub-task ``k`` (0-based; the palette's)."""
+    return palette.subtask_rgb(k)
 
 
 def wxyz(quat_xyzw: Any) -> np.ndarray:
@@ -83,6 +80,7 @@ class EpisodeScene:
         self._links: list[tuple[rp.BodyTrack, dict[str, Any]]] = []
         self._frustums: dict[str, Any] = {}
         self._ee_marker: Any = None
+        self._nodes: list[Any] = []  # every node of the drawn episode, in the order added
         self.scene.set_up_direction("+z")
         # Shadows cost much in software WebGL (no GPU) and add little to a replay.
         self.scene.configure_default_lights(cast_shadow=False)
@@ -93,10 +91,37 @@ class EpisodeScene:
         self.client.camera.up_direction = (0.0, 0.0, 1.0)
 
     # ------------------------------------------------------------------ episode
+    def _add(self, kind: str, name: str, *args: Any, **kwargs: Any) -> Any:
+        """``scene.add_<kind>(name, ...)``, remembered for :meth:`_remove_episode`."""
+        handle = getattr(self.scene, f"add_{kind}")(name, *args, **kwargs)
+        self._nodes.append(handle)
+        return handle
+
+    def _remove_episode(self) -> None:
+        """Remove every node the drawn episode added (children before their parents)."""
+        nodes, self._nodes = self._nodes, []
+        for handle in reversed(nodes):
+            if not getattr(getattr(handle, "_impl", None), "removed", False):
+                handle.remove()
+
+    def node_names(self) -> set[str]:
+        """The names of the drawn episode's nodes (for tests)."""
+        return {h.name for h in self._nodes}
+
+    def clear(self) -> None:
+        """An empty scene: no episode, no robot (an imported pair has no replay to show)."""
+        with self._lock, self.client.atomic():
+            self._remove_episode()
+            self.episode, self.nominal, self.frame, self.row = None, None, -1, 0
+            self._links, self._frustums, self._ee_marker, self.divergence_step = [], {}, None, None
+            self.robot.root_node.visible = False
+
     def show(self, episode: rp.EpisodeReplay, *, nominal: rp.EpisodeReplay | None = None, row: int = 0) -> None:
         """Replace the drawn episode (bodies, paths, keyframes, cameras) and go to ``row``."""
         with self._lock, self.client.atomic():
-            self.scene.add_frame("/episode", show_axes=False)  # replaces the previous episode's nodes
+            self._remove_episode()
+            self._add("frame", EPISODE_ROOT, show_axes=False)
+            self.robot.root_node.visible = True
             self.episode, self.nominal, self.frame = episode, nominal, -1
             self._links = []
             self._frustums = {}
@@ -105,19 +130,21 @@ class EpisodeScene:
             self._add_paths(episode, nominal)
             self._add_keyframes(episode)
             self._add_cameras(episode)
-            self._ee_marker = self.scene.add_icosphere("/episode/ee", radius=0.012, color=(250, 250, 250))
+            self._ee_marker = self._add("icosphere", f"{EPISODE_ROOT}/ee", radius=0.012, color=(250, 250, 250))
             self.set_row(row)
 
     def _add_body(self, body: rp.BodyTrack) -> None:
         nodes: dict[str, Any] = {}
+        base = f"{EPISODE_ROOT}/bodies/{body.name}"
+        self._add("frame", base, show_axes=False)
         for link in body.links:
-            frame = self.scene.add_frame(f"/episode/bodies/{body.name}/{link.name}", show_axes=False)
+            frame = self._add("frame", f"{base}/{link.name}", show_axes=False)
             for j, visual in enumerate(link.visuals):
                 mesh = _primitive_mesh(visual)
                 rgba = visual.rgba
-                self.scene.add_mesh_simple(
-                    f"/episode/bodies/{body.name}/{link.name}/v{j}", mesh.vertices, mesh.faces,
-                    color=tuple(int(255 * c) for c in rgba[:3]), opacity=None if rgba[3] >= 0.99 else float(rgba[3]))
+                self._add("mesh_simple", f"{base}/{link.name}/v{j}", mesh.vertices, mesh.faces,
+                          color=tuple(int(255 * c) for c in rgba[:3]),
+                          opacity=None if rgba[3] >= 0.99 else float(rgba[3]))
             nodes[link.name] = frame
         self._links.append((body, nodes))
 
@@ -126,49 +153,49 @@ class EpisodeScene:
         if n >= 2:
             sub = np.array([episode.subtask_of_row(i) for i in range(n)]) if len(episode.keyframes) else np.zeros(n, int)
             segs, cols = path_segments(episode.ee_pos, sub)
-            self.scene.add_line_segments("/episode/ee_path", segs, cols, thickness=3.0, thickness_units="screen")
+            self._add("line_segments", f"{EPISODE_ROOT}/ee_path", segs, cols, thickness=3.0, thickness_units="screen")
         self.divergence_step = None
         if nominal is not None and nominal.num_steps >= 2:
             pts = nominal.ee_pos
             segs = np.stack([pts[:-1], pts[1:]], axis=1)
-            self.scene.add_line_segments("/episode/nominal_path", segs, GHOST, thickness=2.0, thickness_units="screen")
+            self._add("line_segments", f"{EPISODE_ROOT}/nominal_path", segs, palette.GHOST_RGB, thickness=2.0,
+                      thickness_units="screen")
             self.divergence_step = rp.divergence_step(episode, nominal)
             if self.divergence_step is not None:
                 where = episode.ee_pos[episode.row_of_step(self.divergence_step)]
-                self.scene.add_icosphere("/episode/divergence", radius=0.014, color=DIVERGENCE, position=where)
-                self.scene.add_label("/episode/divergence/label", f"diverges at step {self.divergence_step}",
-                                     position=(0, 0, -0.04), font_screen_scale=0.8)
+                self._add("icosphere", f"{EPISODE_ROOT}/divergence", radius=0.014, color=palette.DIVERGENCE_RGB,
+                          position=where)
+                self._add("label", f"{EPISODE_ROOT}/divergence/label", f"diverges at {step_text(self.divergence_step)}",
+                          position=(0, 0, -0.04), font_screen_scale=0.8)
 
     def _add_keyframes(self, episode: rp.EpisodeReplay) -> None:
         for kf in episode.keyframes:
-            color = PERTURBED if kf.perturbed else subtask_color(kf.k)
-            base = f"/episode/keyframes/k{kf.k}"
-            self.scene.add_frame(base, show_axes=False, position=kf.target_pos, wxyz=wxyz(kf.target_quat))
-            self.scene.add_icosphere(f"{base}/target", radius=0.011 if kf.perturbed else 0.008, color=color)
-            self.scene.add_frame(f"{base}/axes", axes_length=0.04, axes_radius=0.0025, origin_radius=0.0)
-            label = kf.label or f"k{kf.k}"
-            self.scene.add_label(f"/episode/keyframe_labels/k{kf.k}", label,
-                                 position=np.asarray(kf.target_pos) + (0.0, 0.0, 0.035),
-                                 font_screen_scale=0.9 if kf.perturbed else 0.7)
+            color = palette.PERTURBED_RGB if kf.perturbed else subtask_color(kf.k)
+            base = f"{EPISODE_ROOT}/keyframes/k{kf.k}"
+            self._add("frame", base, show_axes=False, position=kf.target_pos, wxyz=wxyz(kf.target_quat))
+            self._add("icosphere", f"{base}/target", radius=0.011 if kf.perturbed else 0.008, color=color)
+            self._add("frame", f"{base}/axes", axes_length=0.04, axes_radius=0.0025, origin_radius=0.0)
+            self._add("label", f"{EPISODE_ROOT}/keyframe_labels/k{kf.k}", keyframe_text(kf),
+                      position=np.asarray(kf.target_pos) + (0.0, 0.0, 0.035),
+                      font_screen_scale=0.9 if kf.perturbed else 0.7)
             if kf.perturbed and not np.allclose(kf.target_pos, kf.nominal_pos, atol=1e-4) or (
                     kf.perturbed and not np.allclose(kf.target_quat, kf.nominal_quat, atol=1e-4)):
-                nb = f"/episode/keyframes/k{kf.k}_nominal"
-                self.scene.add_frame(nb, show_axes=False, position=kf.nominal_pos, wxyz=wxyz(kf.nominal_quat))
-                self.scene.add_icosphere(f"{nb}/target", radius=0.009, color=NOMINAL_TARGET, opacity=0.8)
-                self.scene.add_frame(f"{nb}/axes", axes_length=0.03, axes_radius=0.0015, origin_radius=0.0)
-                self.scene.add_line_segments(f"/episode/keyframes/k{kf.k}_offset",
-                                             np.array([[kf.nominal_pos, kf.target_pos]]), NOMINAL_TARGET,
-                                             thickness=2.0, thickness_units="screen")
-                self.scene.add_label(f"/episode/keyframe_labels/k{kf.k}_nominal", f"k{kf.k} nominal",
-                                     position=np.asarray(kf.nominal_pos) - (0.0, 0.0, 0.03), font_screen_scale=0.6)
+                nb = f"{EPISODE_ROOT}/keyframes/k{kf.k}_nominal"
+                self._add("frame", nb, show_axes=False, position=kf.nominal_pos, wxyz=wxyz(kf.nominal_quat))
+                self._add("icosphere", f"{nb}/target", radius=0.009, color=palette.NOMINAL_TARGET_RGB, opacity=0.8)
+                self._add("frame", f"{nb}/axes", axes_length=0.03, axes_radius=0.0015, origin_radius=0.0)
+                self._add("line_segments", f"{EPISODE_ROOT}/keyframes/k{kf.k}_offset",
+                          np.array([[kf.nominal_pos, kf.target_pos]]), palette.NOMINAL_TARGET_RGB,
+                          thickness=2.0, thickness_units="screen")
+                self._add("label", f"{EPISODE_ROOT}/keyframe_labels/k{kf.k}_nominal", f"{subtask_text(kf.k)} nominal",
+                          position=np.asarray(kf.nominal_pos) - (0.0, 0.0, 0.03), font_screen_scale=0.6)
 
     def _add_cameras(self, episode: rp.EpisodeReplay) -> None:
         for name, cam in episode.cameras.items():
             fov = 2.0 * float(np.arctan2(cam.height / 2.0, cam.fy))
-            handle = self.scene.add_camera_frustum(
-                f"/episode/cameras/{name}", fov=fov, aspect=cam.width / cam.height, scale=0.08,
-                thickness=0.002, color=(60, 60, 60))
-            self.scene.add_label(f"/episode/cameras/{name}/label", name, position=(0, 0, 0), font_screen_scale=0.7)
+            handle = self._add("camera_frustum", f"{EPISODE_ROOT}/cameras/{name}", fov=fov, aspect=cam.width / cam.height,
+                               scale=0.08, thickness=0.002, color=palette.CAMERA_RGB)
+            self._add("label", f"{EPISODE_ROOT}/cameras/{name}/label", name, position=(0, 0, 0), font_screen_scale=0.7)
             self._frustums[name] = handle
 
     # ------------------------------------------------------------------ time

@@ -16,6 +16,8 @@ from explorer.ui.pair import PairPanel
 from explorer.ui.scene import EpisodeScene
 from explorer.ui.state import ClientState
 from explorer.ui.timeline import Timeline
+from explorer.viewing.episodes import nominal_of
+from explorer.viewing.numbering import step_text
 
 if TYPE_CHECKING:
     from explorer.ui.app import ExplorerContext
@@ -83,28 +85,35 @@ class ClientSession:
         if loaded is None:
             self.replay_note.content = f"Episode {episode_id} cannot be drawn."
             return
-        ep = loaded.replay
-        other_id = ep.source_episode_id
-        showing_nominal = self.state.showing_nominal
-        nominal = None
-        if not showing_nominal and other_id:
-            other = self.ctx.episodes.get(other_id)
-            nominal = other.replay if other is not None else None
         self.timeline.set_playing(False)
+        if loaded.imported:  # nothing was simulated: an empty scene, not a robot that never moved
+            self.scene.clear()
+            with self.state.lock:
+                self.state.episode_id = episode_id
+            self.timeline.load(nominal_available=False, showing_nominal=False)
+            self.replay_note.content = "  \n".join(loaded.problems)
+            return
+        ep = loaded.replay
+        showing_nominal = self.state.showing_nominal
+        nominal = None if showing_nominal else nominal_of(ep, self._replay_of)
         start_row = ep.row_of_step(ep.keyframes[subtask].step_index) if (
             subtask is not None and 0 <= subtask < len(ep.keyframes) and ep.num_steps) else 0
         self.scene.show(ep, nominal=nominal, row=start_row)  # the timeline seeks the same row: one frame update
         with self.state.lock:
             self.state.episode_id = episode_id
         failure_id = self._failure_episode_id()
-        self.timeline.load(subtask=subtask, nominal_available=bool(other_id) or showing_nominal,
+        self.timeline.load(subtask=subtask, nominal_available=bool(ep.source_episode_id) or showing_nominal,
                            showing_nominal=showing_nominal)
         notes = list(loaded.problems)
         if self.scene.divergence_step is not None:
-            notes.append(f"the failure leaves the nominal path (grey) at step {self.scene.divergence_step}")
+            notes.append(f"the failure leaves the nominal path (grey) at {step_text(self.scene.divergence_step)}")
         if showing_nominal and failure_id:
             notes.append("showing the nominal (unperturbed) episode of this failure")
         self.replay_note.content = "  \n".join(notes)
+
+    def _replay_of(self, episode_id: str) -> Any:
+        other = self.ctx.episodes.get(episode_id)
+        return other.replay if other is not None and not other.imported else None
 
     def _failure_episode_id(self) -> str | None:
         row = self.ctx.store.qa(self.state.qa_id) if self.state.qa_id else None

@@ -2,7 +2,8 @@
 
 Playing runs in a daemon thread per tab that advances the slider about 30 times a second; the
 slider's callback poses the scene, so scrubbing and playing go through one path, serialised by
-the scene's lock.
+the scene's lock. The slider counts recorded simulation steps, as every readout does
+(:mod:`explorer.viewing.numbering`); sub-tasks are numbered from 1, as the questions number them.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 from explorer.ui.scene import EpisodeScene
+from explorer.viewing.numbering import step_text, subtask_text
 
 SPEEDS = {"0.25x": 0.25, "0.5x": 0.5, "1x": 1.0, "2x": 2.0, "4x": 4.0}
 TICK_S = 1.0 / 30.0  # UI updates per second while playing
@@ -44,15 +46,32 @@ class Timeline:
 
     # ------------------------------------------------------------------ state
     def load(self, *, subtask: int | None = None, nominal_available: bool, showing_nominal: bool) -> None:
-        """Reset the controls for the scene's episode, starting at ``subtask``'s keyframe."""
+        """Reset the controls for the scene's episode, starting at ``subtask``'s keyframe (0-based)."""
         ep = self.scene.episode
-        if ep is None:
+        if ep is None:  # nothing to replay (an imported pair)
+            self.set_playing(False)
+            self.info.content = "No replay."
+            self.step_md.content = ""
+            self._quiet = True
+            try:
+                self.subtask.options = ("-",)
+            finally:
+                self._quiet = False
+            for handle in (self.slider, self.speed, self.subtask, self.toggle):  # a button group cannot be
+                handle.disabled = True
             return
+        for handle in (self.slider, self.speed, self.subtask):
+            handle.disabled = False
         self._quiet = True
         try:
-            self.slider.max = max(1, ep.num_steps - 1)
-            options = tuple(f"k{kf.k}: steps {kf.step_index}-{kf.end_step}" + (" (perturbed)" if kf.perturbed else "")
-                            for kf in ep.keyframes) or ("-",)
+            first = int(ep.steps[0]) if ep.num_steps else 0
+            last = int(ep.steps[-1]) if ep.num_steps else 0
+            # widen before narrowing, so the old value never falls outside the range on the way
+            self.slider.min, self.slider.max = min(first, int(self.slider.min)), max(last, first + 1, int(self.slider.max))
+            self.slider.value = first
+            self.slider.min, self.slider.max = first, max(last, first + 1)
+            options = tuple(f"{subtask_text(kf.k)}: steps {kf.step_index}-{kf.end_step}"
+                            + (" (perturbed)" if kf.perturbed else "") for kf in ep.keyframes) or ("-",)
             self.subtask.options = options
             if subtask is not None and 0 <= subtask < len(ep.keyframes):
                 self.subtask.value = options[subtask]
@@ -61,7 +80,7 @@ class Timeline:
         self.toggle.disabled = not nominal_available and not showing_nominal
         self.toggle.label = "Show failure episode" if showing_nominal else "Show nominal episode"
         kind = "nominal episode" if ep.failure_type == "none" else f"failure **{ep.failure_type}**"
-        self.info.content = f"{kind} · {ep.num_steps} steps · {len(ep.keyframes)} keyframes"
+        self.info.content = f"{kind} · {ep.num_steps} steps · {len(ep.keyframes)} sub-tasks"
         row = self.row_of_subtask(subtask) if subtask is not None else 0
         self.seek(row)
 
@@ -73,13 +92,17 @@ class Timeline:
         return ep.row_of_step(ep.keyframes[k].step_index)
 
     def seek(self, row: int) -> None:
-        """Move the slider (and the scene) to ``row``."""
+        """Move the slider (to the step of ``row``) and the scene (to ``row``)."""
+        ep = self.scene.episode
+        if ep is None or not ep.num_steps:
+            return
+        row = int(min(max(row, 0), ep.num_steps - 1))
         self._quiet = True
         try:
-            self.slider.value = int(row)
+            self.slider.value = int(ep.steps[row])
         finally:
             self._quiet = False
-        self._apply(int(row))
+        self._apply(row)
 
     def set_playing(self, playing: bool) -> None:
         """Start or pause playback."""
@@ -105,12 +128,13 @@ class Timeline:
         if ep is not None and ep.num_steps:
             i = self.scene.row
             k = ep.subtask_of_row(i) if ep.keyframes else 0
-            self.step_md.content = (f"step {int(ep.steps[i])} · t = {float(ep.t[i]):.2f} s · sub-task k{k} · "
-                                    f"frame {self.scene.frame}")
+            self.step_md.content = (f"{step_text(ep.steps[i])} · t = {float(ep.t[i]):.2f} s · "
+                                    f"{subtask_text(k, len(ep.keyframes) or 1)} · frame {self.scene.frame}")
 
     def _slider_moved(self, _event: Any) -> None:
-        if not self._quiet:
-            self._apply(int(self.slider.value))
+        ep = self.scene.episode
+        if not self._quiet and ep is not None and ep.num_steps:
+            self._apply(ep.row_of_step(int(self.slider.value)))
 
     def _subtask_chosen(self, _event: Any) -> None:
         if self._quiet or self.scene.episode is None:

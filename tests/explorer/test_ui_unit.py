@@ -35,8 +35,8 @@ def store_filter(**kw):
 
 
 def test_panda_meshes_resolve() -> None:
-    assert mesh_count(load_panda("collision"), "collision") == 11
-    assert mesh_count(load_panda("visual"), "visual") == 41  # 0 when package:// is not resolved
+    assert mesh_count(load_panda("collision")) == 11  # one per collision file
+    assert mesh_count(load_panda("visual")) == 41  # one per material of the visual files
 
 
 def test_filter_counts_and_pages(store, server) -> None:
@@ -98,8 +98,8 @@ def test_timeline_subtask_jump_and_nominal_toggle(store, server) -> None:
     k = len(ep.keyframes) - 1
     s.timeline.subtask.value = s.timeline.subtask.options[k]
     assert s.scene.row == ep.row_of_step(ep.keyframes[k].step_index)
-    s.timeline.slider.value = 5
-    assert s.scene.row == 5 and "step" in s.timeline.step_md.content
+    s.timeline.slider.value = int(ep.steps[5])  # the step box counts recorded steps, as the readout does
+    assert s.scene.row == 5 and s.timeline.step_md.content.startswith(f"step {int(ep.steps[5])} ")
     s.toggle_nominal()
     assert s.scene.episode.episode_id == ep.source_episode_id and s.state.showing_nominal
     assert s.timeline.toggle.label == "Show failure episode"
@@ -208,8 +208,12 @@ def test_imported_episode_shows_grid_and_says_no_replay(tmp_path, server) -> Non
         s = _session(st, server)
         wide = next(r for r in st.page(limit=50).rows if r["qa_id"] == "7")  # the 12,000-px-wide grid
         s.select(wide["qa_id"])
-        assert "No 3D replay was recorded" in s.replay_note.content
-        assert s.scene.episode.num_steps == 0
+        assert "No 3D replay was recorded for imported data" in s.replay_note.content
+        # an empty scene: no episode nodes and no robot (nothing was simulated)
+        assert s.scene.episode is None and not s.scene.node_names()
+        assert not [n for n in server.scene._handle_from_node_name if n.startswith("/episode")]
+        assert s.scene.robot.root_node.visible is False
+        assert s.timeline.slider.disabled
         grid = s.pair.grid.image
         assert grid is not None and grid.shape[1] >= 720  # the downscaled view, fitted to the panel
         thumb = images.dataset_image(st, wide["grid_path"], variant="thumb")
