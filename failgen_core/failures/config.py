@@ -5,17 +5,9 @@ parameter ranges. Generation enumerates every listed variant (a keyframe, a swap
 alternative object) for every seed; the only randomness is the sampled parameter, drawn from a
 generator seeded by (task, seed, variant), so a plan always yields the same episodes.
 
-Example::
-
-    task: pick_and_lift
-    failures:
-      - {type: grasp, keyframes: [1]}
-      - {type: slip, keyframes: [2], fail_after: [5, 30]}
-      - {type: translation_x, keyframes: [0, 1], range_m: [0.03, 0.1]}
-      - {type: rotation_z, keyframes: [1], range_rad: [0.4, 1.4]}
-      - {type: no_rotation, keyframes: [1]}
-      - {type: wrong_sequence, pairs: [[1, 2]]}
-      - {type: wrong_object, original: red_bar, alternatives: [blue_bar]}
+Each type's spec (:mod:`failgen_core.failures.spec`) says which fields its entries use: a list of
+``keyframes``, swapped ``pairs``, or an ``original`` with its ``alternatives``, and the ranges it
+samples from (``range_m: [0.03, 0.1]``). The packaged configs in ``library/`` are examples.
 """
 
 from __future__ import annotations
@@ -26,59 +18,70 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    create_model,
+    field_validator,
+    model_validator,
+)
 
-from failgen_core.failures.types import AXES, FAILURE_CLASSES, FAILURE_MODES, FAILURE_TYPES
+from failgen_core.failures.spec import REGISTRY, RangeParam
+from failgen_core.failures.types import FAILURE_CLASSES
 from failgen_core.tasks.schema import TaskFileError, TaskSpec, format_validation_error, load_yaml_file
 
 LIBRARY_DIR = Path(__file__).with_name("library")
-DEFAULT_FAIL_AFTER = (5, 30)  # slip: sim steps after the keyframe starts
-DEFAULT_RANGE_M = (0.04, 0.1)  # translation magnitude, sign random
-DEFAULT_RANGE_RAD = (0.5, 1.57)  # rotation magnitude, sign random
+# The sampled ranges of every registered type: FailureEntry field -> its spec (name, default).
+RANGES: dict[str, RangeParam] = {r.name: r for spec in REGISTRY.values() for r in spec.ranges}
 
 
-class FailureEntry(BaseModel):
-    """One failure type and where / how it may be injected."""
+class _EntryFields(BaseModel):
+    """The fields of a failure entry that every type shares; the range fields come from the specs."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     type: str
-    keyframes: list[int] = Field(default_factory=list)  # injection keyframes (wrong_object: re-anchored)
-    fail_after: tuple[int, int] = DEFAULT_FAIL_AFTER  # slip: step range
-    range_m: tuple[float, float] = DEFAULT_RANGE_M  # translation: magnitude range (m)
-    range_rad: tuple[float, float] = DEFAULT_RANGE_RAD  # rotation: magnitude range (rad)
-    pairs: list[tuple[int, int]] = Field(default_factory=list)  # wrong_sequence: swapped keyframes
-    original: str | None = None  # wrong_object: the object the task uses
-    alternatives: list[str] = Field(default_factory=list)  # wrong_object: look-alikes to use instead
+    keyframes: list[int] = Field(default_factory=list)  # injection keyframes (alternatives site: re-anchored)
+    pairs: list[tuple[int, int]] = Field(default_factory=list)  # pairs site: swapped keyframes
+    original: str | None = None  # alternatives site: the object the task uses
+    alternatives: list[str] = Field(default_factory=list)  # alternatives site: look-alikes to use instead
 
     @field_validator("type")
     @classmethod
     def _known(cls, v: str) -> str:
-        if v not in FAILURE_TYPES:
-            raise ValueError(f"unknown failure type {v!r}; expected one of {', '.join(FAILURE_TYPES)}")
-        return v
-
-    @field_validator("fail_after", "range_m", "range_rad")
-    @classmethod
-    def _ordered(cls, v: tuple[float, float]) -> tuple[float, float]:
-        if v[0] < 0 or v[1] < v[0]:
-            raise ValueError(f"expected 0 <= low <= high, got {list(v)}")
+        if v not in REGISTRY:
+            raise ValueError(f"unknown failure type {v!r}; expected one of {', '.join(REGISTRY)}")
         return v
 
     @model_validator(mode="after")
-    def _shape(self) -> FailureEntry:
-        if self.type == "wrong_sequence":
+    def _shape(self) -> _EntryFields:
+        for name in RANGES:
+            low, high = getattr(self, name)
+            if low < 0 or high < low:
+                raise ValueError(f"{name}: expected 0 <= low <= high, got {[low, high]}")
+        site = REGISTRY[self.type].site
+        if site == "pairs":
             if not self.pairs:
-                raise ValueError("wrong_sequence needs 'pairs' (a list of [a, b] with a < b)")
+                raise ValueError(f"{self.type} needs 'pairs' (a list of [a, b] with a < b)")
             for a, b in self.pairs:
                 if not a < b:
-                    raise ValueError(f"wrong_sequence pair [{a}, {b}]: expected a < b")
-        elif self.type == "wrong_object":
+                    raise ValueError(f"{self.type} pair [{a}, {b}]: expected a < b")
+        elif site == "alternatives":
             if self.original is None or not self.alternatives:
-                raise ValueError("wrong_object needs 'original' and a non-empty 'alternatives' list")
+                raise ValueError(f"{self.type} needs 'original' and a non-empty 'alternatives' list")
         elif not self.keyframes:
             raise ValueError(f"{self.type} needs a non-empty 'keyframes' list")
         return self
+
+
+FailureEntry = create_model(
+    "FailureEntry",
+    __base__=_EntryFields,
+    __doc__="One failure type and where / how it may be injected (range fields: the types' sampled ranges).",
+    **{r.name: (tuple[int, int] if r.integer else tuple[float, float], r.default) for r in RANGES.values()},
+)
 
 
 class FailureConfig(BaseModel):
@@ -95,7 +98,7 @@ class FailureVariant:
     """One enumerated injection site: a type at a keyframe, a swapped pair or an alternative."""
 
     failure_type: str
-    keyframe: int  # the keyframe where the failure is (wrong_sequence: a; wrong_object: first re-anchored)
+    keyframe: int  # the keyframe where the failure is (pairs site: a; alternatives site: first re-anchored)
     entry: FailureEntry
     pair: tuple[int, int] | None = None
     alternative: str | None = None
@@ -103,7 +106,7 @@ class FailureVariant:
     @property
     def mode(self) -> str:
         """The AHA failure mode of this variant's type."""
-        return FAILURE_MODES[self.failure_type]
+        return REGISTRY[self.failure_type].mode
 
     def key(self) -> dict[str, Any]:
         """The planned spec (JSON-able): what identifies this variant (its type class adds its fields)."""
@@ -130,12 +133,12 @@ def validate_against_task(config: FailureConfig, task: TaskSpec, path: Path) -> 
         for j, k in enumerate(entry.keyframes):
             if not 0 <= k < k_count:
                 raise TaskFileError(f"{where}.keyframes[{j}]: keyframe {k} out of range 0..{k_count - 1}")
-            if entry.type == "grasp" and task.keyframes[k].gripper != "close":
-                raise TaskFileError(f"{where}.keyframes[{j}]: grasp needs a keyframe that closes the gripper")
+            if REGISTRY[entry.type].where == "close" and task.keyframes[k].gripper != "close":
+                raise TaskFileError(f"{where}.keyframes[{j}]: {entry.type} needs a keyframe that closes the gripper")
         for j, (a, b) in enumerate(entry.pairs):
             if not (0 <= a < k_count and 0 <= b < k_count):
                 raise TaskFileError(f"{where}.pairs[{j}]: keyframes out of range 0..{k_count - 1}")
-        if entry.type == "wrong_object":
+        if REGISTRY[entry.type].site == "alternatives":
             names = task.body_names
             if entry.original not in names:
                 raise TaskFileError(f"{where}.original: unknown body {entry.original!r}")
@@ -191,35 +194,47 @@ def _held_keyframes(task: TaskSpec) -> list[int]:
     return held
 
 
-def default_config(task: TaskSpec) -> FailureConfig:
-    """Every type at every keyframe where it applies: what the sweeper tries."""
+def _applies_at(where: str | None, task: TaskSpec) -> list[int]:
+    """The keyframes where a keyframe-site type applies (see ``failgen_core.failures.spec.Where``)."""
     ks = list(range(len(task.keyframes)))
-    close = [k for k, kf in enumerate(task.keyframes) if kf.gripper == "close"]
-    entries: list[dict[str, Any]] = []
-    if close:
-        entries.append({"type": "grasp", "keyframes": close})
-    held = _held_keyframes(task)
-    if held:
-        entries.append({"type": "slip", "keyframes": held})
-    for axis in AXES:
-        entries.append({"type": f"translation_{axis}", "keyframes": ks})
-    for axis in AXES:
-        entries.append({"type": f"rotation_{axis}", "keyframes": ks})
-    if len(ks) > 1:
-        entries.append({"type": "no_rotation", "keyframes": ks[1:]})  # k = 0 has no previous keyframe
-    if len(ks) > 1:
-        entries.append({"type": "wrong_sequence", "pairs": [[k, k + 1] for k in ks[:-1]]})
+    if where == "close":
+        return [k for k, kf in enumerate(task.keyframes) if kf.gripper == "close"]
+    if where == "held":
+        return _held_keyframes(task)
+    if where == "after_first":
+        return ks[1:]  # k = 0 has no previous keyframe
+    return ks
+
+
+def _lookalike_entries(name: str, task: TaskSpec) -> list[dict[str, Any]]:
+    """Entries of an alternatives-site type: each task body re-anchored onto its look-alikes."""
     kinds = {o.name: ("object", o.shape) for o in task.objects}
     kinds.update({f.name: ("fixture", f.kind) for f in task.fixtures})
     distractor = {o.name for o in task.objects if o.distractor}
-    for name in task.body_names:
-        if name in distractor or not _anchored_on(task, name):
+    entries = []
+    for body in task.body_names:
+        if body in distractor or not _anchored_on(task, body):
             continue
-        category = kinds[name][0]
-        same = [n for n in task.body_names if n != name and kinds[n][0] == category
-                and (category == "object" or kinds[n][1] == kinds[name][1])]
+        category = kinds[body][0]
+        same = [n for n in task.body_names if n != body and kinds[n][0] == category
+                and (category == "object" or kinds[n][1] == kinds[body][1])]
         if same:
-            entries.append({"type": "wrong_object", "original": name, "alternatives": same})
+            entries.append({"type": name, "original": body, "alternatives": same})
+    return entries
+
+
+def default_config(task: TaskSpec) -> FailureConfig:
+    """Every type at every keyframe where it applies: what the sweeper tries."""
+    ks = list(range(len(task.keyframes)))
+    entries: list[dict[str, Any]] = []
+    for name, spec in REGISTRY.items():
+        if spec.site == "pairs":
+            if len(ks) > 1:
+                entries.append({"type": name, "pairs": [[k, k + 1] for k in ks[:-1]]})
+        elif spec.site == "alternatives":
+            entries.extend(_lookalike_entries(name, task))
+        elif keyframes := _applies_at(spec.where, task):
+            entries.append({"type": name, "keyframes": keyframes})
     return FailureConfig.model_validate({"task": task.name, "failures": entries})
 
 
@@ -229,9 +244,10 @@ def enumerate_variants(config: FailureConfig, task: TaskSpec, types: set[str] | 
     for entry in config.failures:
         if types is not None and entry.type not in types:
             continue
-        if entry.type == "wrong_sequence":
+        site = REGISTRY[entry.type].site
+        if site == "pairs":
             out.extend(FailureVariant(entry.type, a, entry, pair=(a, b)) for a, b in entry.pairs)
-        elif entry.type == "wrong_object":
+        elif site == "alternatives":
             listed = entry.keyframes or _anchored_on(task, entry.original or "")
             out.extend(FailureVariant(entry.type, min(listed), entry, alternative=alt)
                        for alt in usable_alternatives(task, entry, listed))
@@ -241,7 +257,7 @@ def enumerate_variants(config: FailureConfig, task: TaskSpec, types: set[str] | 
 
 
 def usable_alternatives(task: TaskSpec, entry: FailureEntry, listed: list[int]) -> list[str]:
-    """The alternatives of a wrong_object entry that make a meaningful example.
+    """The alternatives of an alternatives-site entry (wrong object) that make a meaningful example.
 
     Never the body the hand holds at one of the re-anchored keyframes (the robot would chase the
     object it carries); and when the list names look-alike distractors, only those (re-anchoring onto

@@ -31,14 +31,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from failgen_core.episode import PlannedKeyframe, Target
+from failgen_core.failures.spec import AXES, FailureTypeSpec, spec_of
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES, TYPE_PATTERNS
+from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
 
-__all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "INJECTIONS", "FailureType", "check_patterns",
-           "make_injection", "register"]
-
-AXES = ("x", "y", "z")
+__all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "FailureType", "make_injection", "register"]
 
 
 @dataclass
@@ -190,26 +188,23 @@ class WrongObjectInjection(BaseInjection):
 
 # ----------------------------------------------------------------------------- the registry
 class FailureType(BaseInjection):
-    """A registered failure type: one class owns everything about it.
+    """A registered failure type: its spec (:mod:`failgen_core.failures.spec`) and its simulator side.
 
-    Its injection behaviour is inherited from one of the injection classes above; the class
-    variables and class methods say which failure-config fields it reads, how its parameters are
-    sampled, what the planned spec records, what the recorded state says it really did (the outcome
-    description used by the descriptive answers) and which phrases name it in an answer text
-    (``failatlas check``). A test checks every registered type has templates and check patterns.
+    Its injection behaviour is inherited from one of the injection classes above; the class methods
+    say how its parameters are sampled, what the planned spec records and what the recorded state
+    says it really did (the outcome description used by the descriptive answers). Everything else
+    (mode, config fields, phrases, placeholders) is read from ``spec``.
     """
 
+    spec: ClassVar[FailureTypeSpec]
     name: ClassVar[str]
     mode: ClassVar[str]
-    config_fields: ClassVar[tuple[str, ...]] = ("keyframes",)  # FailureEntry fields this type reads
-    # Regexes (lower-case text) naming this type in an answer; kept in the light vocabulary module,
-    # which evaluation and annotations read without importing the simulator.
-    check_patterns: ClassVar[tuple[str, ...]] = ()
+    config_fields: ClassVar[tuple[str, ...]]
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
-        """What the planned spec (``FailureVariant.key``) records beyond type and keyframe."""
-        return {}
+        """What the planned spec (``FailureVariant.key``) records beyond type and keyframe: its ranges."""
+        return {r.name: list(getattr(entry, r.name)) for r in cls.spec.ranges}
 
     @classmethod
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
@@ -226,9 +221,18 @@ class FailureType(BaseInjection):
 FAILURE_CLASSES: dict[str, type[FailureType]] = {}
 
 
-def register(cls: type[FailureType]) -> type[FailureType]:
-    """Register a failure type class under its ``name``."""
-    FAILURE_CLASSES[cls.name] = cls
+def register(name: str, base: type[FailureType]) -> type[FailureType]:
+    """Attach the simulator side ``base`` to the spec registered as ``name``; returns the class.
+
+    Raises:
+        ValueError: no spec of that name is registered.
+    """
+    spec = spec_of(name)
+    title = "".join(part.capitalize() for part in name.split("_"))
+    doc = f"``{name}``: {spec.summary}."
+    cls = type(title, (base,), {"spec": spec, "name": name, "mode": spec.mode, "config_fields": spec.config_fields,
+                                "__doc__": doc, "__module__": base.__module__})
+    FAILURE_CLASSES[name] = cls
     return cls
 
 
@@ -242,29 +246,12 @@ def _angle_about(axis: int, reached_quat: np.ndarray, expected_quat: np.ndarray)
     return float((diff[axis] + np.pi) % (2 * np.pi) - np.pi)
 
 
-@register
-@dataclass
-class Grasp(GraspInjection, FailureType):
-    """``grasp``: the close command of keyframe k is dropped."""
-
-    name: ClassVar[str] = "grasp"
-    mode: ClassVar[str] = "no_grasp"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+class _Grasp(GraspInjection, FailureType):
+    """The close command of keyframe k is dropped."""
 
 
-@register
-@dataclass
-class Slip(SlipInjection, FailureType):
-    """``slip``: the held object is released once it is off its support, ``fail_after`` steps or later."""
-
-    name: ClassVar[str] = "slip"
-    mode: ClassVar[str] = "slip"
-    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "fail_after")
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
-
-    @classmethod
-    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
-        return {"fail_after": list(entry.fail_after)}
+class _Slip(SlipInjection, FailureType):
+    """The held object is released once it is off its support, ``fail_after`` steps or later."""
 
     @classmethod
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
@@ -273,128 +260,43 @@ class Slip(SlipInjection, FailureType):
 
 
 class _Translation(TranslationInjection, FailureType):
-    axis: ClassVar[str]
-    mode: ClassVar[str] = "translation"
-    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "range_m")
-
-    @classmethod
-    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
-        return {"range_m": list(entry.range_m)}
+    """Keyframe k's target moves along the spec's world axis (never below the table: MIN_TARGET_Z_M)."""
 
     @classmethod
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
         lo, hi = variant.entry.range_m
-        return {"axis": cls.axis, "delta_m": round(_signed(rng, lo, hi), 5), "object": anchor}
+        return {"axis": cls.spec.axis, "delta_m": round(_signed(rng, lo, hi), 5), "object": anchor}
 
     @classmethod
     def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
                          expected_quat: np.ndarray) -> dict[str, Any]:
-        return {"delta_m": round(float(reached_offset_m[AXES.index(cls.axis)]), 4)}
-
-
-@register
-@dataclass
-class TranslationX(_Translation):
-    """``translation_x``: keyframe k's target moves along world x (away from / toward the robot)."""
-
-    name: ClassVar[str] = "translation_x"
-    axis: ClassVar[str] = "x"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
-
-
-@register
-@dataclass
-class TranslationY(_Translation):
-    """``translation_y``: keyframe k's target moves along world y (left / right)."""
-
-    name: ClassVar[str] = "translation_y"
-    axis: ClassVar[str] = "y"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
-
-
-@register
-@dataclass
-class TranslationZ(_Translation):
-    """``translation_z``: keyframe k's target moves along world z (never below the table: see MIN_TARGET_Z_M)."""
-
-    name: ClassVar[str] = "translation_z"
-    axis: ClassVar[str] = "z"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+        return {"delta_m": round(float(reached_offset_m[AXES.index(cls.spec.axis)]), 4)}
 
 
 class _Rotation(RotationInjection, FailureType):
-    axis: ClassVar[str]
-    mode: ClassVar[str] = "rotation"
-    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "range_rad")
-
-    @classmethod
-    def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
-        return {"range_rad": list(entry.range_rad)}
+    """Keyframe k's roll (x), pitch (y) or yaw (z) is offset."""
 
     @classmethod
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
         lo, hi = variant.entry.range_rad
-        return {"axis": cls.axis, "delta_rad": round(_signed(rng, lo, hi), 5), "object": anchor}
+        return {"axis": cls.spec.axis, "delta_rad": round(_signed(rng, lo, hi), 5), "object": anchor}
 
     @classmethod
     def describe_outcome(cls, reached_offset_m: np.ndarray, reached_quat: np.ndarray,
                          expected_quat: np.ndarray) -> dict[str, Any]:
-        return {"delta_rad": round(_angle_about(AXES.index(cls.axis), reached_quat, expected_quat), 4)}
+        return {"delta_rad": round(_angle_about(AXES.index(cls.spec.axis), reached_quat, expected_quat), 4)}
 
 
-@register
-@dataclass
-class RotationX(_Rotation):
-    """``rotation_x``: keyframe k's roll is offset."""
-
-    name: ClassVar[str] = "rotation_x"
-    axis: ClassVar[str] = "x"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
-
-
-@register
-@dataclass
-class RotationY(_Rotation):
-    """``rotation_y``: keyframe k's pitch is offset."""
-
-    name: ClassVar[str] = "rotation_y"
-    axis: ClassVar[str] = "y"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
-
-
-@register
-@dataclass
-class RotationZ(_Rotation):
-    """``rotation_z``: keyframe k's yaw is offset."""
-
-    name: ClassVar[str] = "rotation_z"
-    axis: ClassVar[str] = "z"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
-
-
-@register
-@dataclass
-class NoRotation(NoRotationInjection, FailureType):
-    """``no_rotation``: keyframe k keeps keyframe k-1's orientation."""
-
-    name: ClassVar[str] = "no_rotation"
-    mode: ClassVar[str] = "no_rotation"
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+class _NoRotation(NoRotationInjection, FailureType):
+    """Keyframe k keeps keyframe k-1's orientation."""
 
     @classmethod
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
         return {"previous_keyframe": variant.keyframe - 1, "object": anchor}
 
 
-@register
-@dataclass
-class WrongSequence(WrongSequenceInjection, FailureType):
-    """``wrong_sequence``: keyframes a < b swap places."""
-
-    name: ClassVar[str] = "wrong_sequence"
-    mode: ClassVar[str] = "wrong_action"
-    config_fields: ClassVar[tuple[str, ...]] = ("pairs",)
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+class _WrongSequence(WrongSequenceInjection, FailureType):
+    """Keyframes a < b swap places."""
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
@@ -405,15 +307,8 @@ class WrongSequence(WrongSequenceInjection, FailureType):
         return {"pair": list(variant.pair)}
 
 
-@register
-@dataclass
-class WrongObject(WrongObjectInjection, FailureType):
-    """``wrong_object``: the listed keyframes are re-anchored from ``original`` onto ``alternative``."""
-
-    name: ClassVar[str] = "wrong_object"
-    mode: ClassVar[str] = "wrong_object"
-    config_fields: ClassVar[tuple[str, ...]] = ("keyframes", "original", "alternatives")
-    check_patterns: ClassVar[tuple[str, ...]] = TYPE_PATTERNS[name]  # failgen_core/vocabulary.py
+class _WrongObject(WrongObjectInjection, FailureType):
+    """The listed keyframes are re-anchored from ``original`` onto ``alternative``."""
 
     @classmethod
     def spec_extras(cls, entry: Any, variant: Any) -> dict[str, Any]:
@@ -426,12 +321,17 @@ class WrongObject(WrongObjectInjection, FailureType):
         return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
 
 
-INJECTIONS: dict[str, type[BaseInjection]] = dict(FAILURE_CLASSES)  # the registry, by its older name
-
-
-def check_patterns() -> dict[str, tuple[str, ...]]:
-    """Phrases that clearly name each failure type in an answer (``failatlas check``), by type."""
-    return {name: cls.check_patterns for name, cls in FAILURE_CLASSES.items()}
+# In the order of the spec registry (which fixes FAILURE_TYPES): the six axis types in one loop each.
+register("grasp", _Grasp)
+register("slip", _Slip)
+for _axis in AXES:
+    register(f"translation_{_axis}", _Translation)
+for _axis in AXES:
+    register(f"rotation_{_axis}", _Rotation)
+register("no_rotation", _NoRotation)
+register("wrong_sequence", _WrongSequence)
+register("wrong_object", _WrongObject)
+del _axis
 
 
 def make_injection(failure_type: str, keyframe: int, params: dict[str, Any]) -> BaseInjection:
@@ -441,5 +341,5 @@ def make_injection(failure_type: str, keyframe: int, params: dict[str, Any]) -> 
         ValueError: for an unknown failure type.
     """
     if failure_type not in FAILURE_CLASSES:
-        raise ValueError(f"unknown failure type {failure_type!r}; known: {', '.join(FAILURE_TYPES)}")
+        raise ValueError(f"unknown failure type {failure_type!r}; known: {', '.join(FAILURE_CLASSES)}")
     return FAILURE_CLASSES[failure_type](failure_type, keyframe, dict(params))

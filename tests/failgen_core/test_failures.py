@@ -134,7 +134,7 @@ def test_sampled_params_are_deterministic_and_in_range() -> None:
 
 
 def test_every_registered_type_is_complete() -> None:
-    """One class per type owns its mode, config fields, sampler, patterns; templates exist for it."""
+    """One class per type attaches to its spec (mode, config fields, patterns); templates exist for it."""
     import re
 
     from failgen_core.failures.config import FailureEntry
@@ -147,7 +147,7 @@ def test_every_registered_type_is_complete() -> None:
     for name, cls in FAILURE_CLASSES.items():
         assert issubclass(cls, FailureType) and cls.name == name
         assert cls.mode == FAILURE_MODES[name]
-        assert cls.check_patterns and all(re.compile(p) for p in cls.check_patterns)
+        assert cls.spec.patterns and all(re.compile(p) for p in cls.spec.patterns)
         assert set(cls.config_fields) <= set(FailureEntry.model_fields), name
         assert cls.__doc__ and name in cls.__doc__
         for templates in template_sets:
