@@ -7,8 +7,12 @@ which labels the physics contradicts, also on datasets written by older generato
 * ``physics_label_contradiction``: the current label of a sub-task differs from the label its
   measured outcome gives (sub-tasks at or after the first measured failure are "no");
 * ``physics_target_below_table``: a commanded keyframe target lies below the table top;
-* ``physics_slip_nothing_held``: a slip released nothing, or released an object still on its support;
-* ``physics_wrong_object_held``: wrong_object re-anchored onto the body already in the hand;
+* ``physics_slip_nothing_held``: an injected release let go of nothing, or of an object still on
+  its support;
+* ``physics_wrong_object_held``: a wrong-object injection re-anchored onto the body already in the
+  hand;
+
+(the types each held-body rule applies to name it in their spec: ``held_body_rule``)
 * ``physics_unexplained_motion``: a perturbed keyframe ended far from both its commanded and its
   expected pose with nothing touching the robot;
 
@@ -27,16 +31,21 @@ from typing import Any
 import numpy as np
 import pyarrow.parquet as pq
 
+from failgen_core.vocabulary import FAILURE_SPECS
 from store.protocols import StoreLike
 
 RULES: dict[str, str] = {
     "physics_label_contradiction": "the label contradicts the sub-task's outcome measured from the recorded state",
     "physics_target_below_table": "a commanded keyframe target lies below the table top",
-    "physics_slip_nothing_held": "a slip released nothing, or an object still resting on its support",
-    "physics_wrong_object_held": "wrong_object re-anchored onto the body already in the hand",
+    "physics_slip_nothing_held": "an injected release let go of nothing, or of an object still resting on its support",
+    "physics_wrong_object_held": "a wrong-object injection re-anchored onto the body already in the hand",
     "physics_unexplained_motion": "a perturbed keyframe ended far from any intended pose with nothing in contact",
 }
 TABLE_TOP_Z_M = 0.0
+# The held-body rule of each failure type whose spec names one, and the discard reasons it reports.
+_HELD_BODY_RULES: dict[str, str] = {name: spec.held_body_rule for name, spec in FAILURE_SPECS.items()
+                                    if spec.held_body_rule}
+_HELD_BODY_REASONS = ("slip_nothing_held", "slip_before_lift", "wrong_object_held")
 _EPISODES_SQL = """
     SELECT e.episode_id, e.task, e.shard_id, e.failure_type, e.failure_keyframe, e.params
     FROM episode e ORDER BY e.shard_id, e.episode_id
@@ -179,10 +188,9 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
             if any(kf.get("expected_unknown") for kf in rec.keyframes):
                 cannot("physics_label_contradiction", "reach of swapped keyframes compared with the swapped target "
                        "(expected pose not recorded)")
-            if rec.held is None and failure_type == "slip":
-                cannot("physics_slip_nothing_held", "held body not recorded")
-            if rec.held is None and failure_type == "wrong_object":
-                cannot("physics_wrong_object_held", "held body not recorded")
+            held_rule = _HELD_BODY_RULES.get(failure_type)
+            if rec.held is None and held_rule:
+                cannot(held_rule, "held body not recorded")
             if rec.finger_contacts is None and failure_type != "none":
                 cannot("physics_unexplained_motion", "contacts not recorded")
             if "physics_label_contradiction" in selected:
@@ -206,14 +214,13 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
                         qa = next((q for q in qas if q[1] == kf["k"]), qas[0])
                         out.append(Finding("physics_target_below_table", qa[0],
                                            f"keyframe {kf['k']} commanded {abs(z) * 100:.1f} cm below the table top"))
-            if failure_type in ("slip", "wrong_object") and rec.held is not None:
+            if held_rule and rec.held is not None:
                 try:
                     params = json.loads(params_text or "{}")
                 except ValueError:
                     params = {}
                 reason = invalid_reason(rec, failure_type, params, int(failure_keyframe or 0))
-                rule = {"slip_nothing_held": "physics_slip_nothing_held", "slip_before_lift": "physics_slip_nothing_held",
-                        "wrong_object_held": "physics_wrong_object_held"}.get(reason or "")
+                rule = held_rule if reason in _HELD_BODY_REASONS else None
                 if rule in selected:
                     out.append(Finding(rule, first_qa, f"{failure_type}: {reason}"))
             if "physics_unexplained_motion" in selected and failure_type != "none" and rec.finger_contacts is not None:

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import importlib.util
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,6 +29,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
+from failgen_core.failures.spec import REGISTRY
 from failgen_core.kinematics import (  # re-exported: the replay model's public names
     ACTUATED_JOINT_NAMES,
     EE_LINK_NAME,
@@ -171,7 +171,7 @@ class KeyframeMarker:
     """A keyframe: the nominal target, the commanded (maybe perturbed) target, what was reached."""
 
     k: int  # executed index
-    source_k: int  # index in the task file (differs after wrong_sequence)
+    source_k: int  # index in the task file (differs after swapped keyframes)
     anchor: str
     nominal_pos: tuple[float, float, float]
     nominal_quat: tuple[float, float, float, float]
@@ -185,7 +185,7 @@ class KeyframeMarker:
     end_step: int  # last step (inclusive)
     failure_type: str  # the episode's failure type where this keyframe is perturbed, else "none"
     failure_params: dict[str, Any] = field(default_factory=dict)  # the episode's sampled parameters, if perturbed
-    label: str = ""  # e.g. "k2 translation_x +4.1 cm"; "k2" when not perturbed
+    label: str = ""  # "k2", or for a perturbed keyframe "k2 <type> +4.1 cm" (see failure_label)
 
 
 @dataclass(frozen=True)
@@ -239,7 +239,7 @@ class EpisodeReplay:
     steps: np.ndarray  # (n,) simulation step numbers
     t: np.ndarray  # (n,) seconds since the episode start
     q: np.ndarray  # (n, 9) joint positions in :data:`ROBOT_JOINT_NAMES` order (rad, m)
-    ee_pos: np.ndarray  # (n, 3) end-effector (grasp point) position
+    ee_pos: np.ndarray  # (n, 3) end-effector position (between the fingertips)
     ee_quat: np.ndarray  # (n, 4)
     gripper_command: np.ndarray  # (n,) commanded opening per finger (m)
     active_keyframe: np.ndarray  # (n,) keyframe being executed; -1 while settling
@@ -346,25 +346,11 @@ def _inside(root: Path, rel: str) -> Path:
 
 
 def failure_label(k: int, failure_type: str, params: dict[str, Any]) -> str:
-    """A keyframe's label: "k2" or, for a perturbed one, e.g. "k2 translation_x +4.1 cm"."""
+    """A keyframe's label: "k2" or, for a perturbed one, "k2", the type and its spec's detail ("+4.1 cm")."""
     if failure_type in ("none", ""):
         return f"k{k}"
-    detail = ""
-    if failure_type.startswith("translation") and "delta_m" in params:
-        detail = f"{float(params['delta_m']) * 100:+.1f} cm"
-    elif failure_type.startswith("rotation") and "delta_rad" in params:
-        detail = f"{math.degrees(float(params['delta_rad'])):+.1f} deg"
-    elif failure_type == "slip" and "fail_after" in params:
-        detail = f"after {int(params['fail_after'])} steps"
-    elif failure_type == "grasp":
-        detail = "gripper never closes"
-    elif failure_type == "no_rotation":
-        detail = f"keeps k{params.get('previous_keyframe', k - 1)} orientation"
-    elif failure_type == "wrong_sequence" and "pair" in params:
-        a, b = params["pair"]
-        detail = f"swapped k{a}<->k{b}"
-    elif failure_type == "wrong_object" and "alternative" in params:
-        detail = f"{params.get('original')} -> {params['alternative']}"
+    spec = REGISTRY.get(failure_type)
+    detail = spec.label(k, params) if spec is not None else ""
     return f"k{k} {failure_type} {detail}".rstrip()
 
 

@@ -13,6 +13,8 @@ import re
 
 from failgen_core.failures.spec import REGISTRY
 
+# Every failure type's spec, by name: the light packages (store, annotations, evaluation) read them here.
+FAILURE_SPECS = REGISTRY
 # The registered failure types and their AHA failure modes (failgen_core/failures/spec.py).
 FAILURE_MODES: dict[str, str] = {name: spec.mode for name, spec in REGISTRY.items()}
 FAILURE_TYPES: tuple[str, ...] = tuple(FAILURE_MODES)

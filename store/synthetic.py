@@ -24,23 +24,11 @@ from failgen_core.records import (
     columns_table,
     parquet_write_options,
 )
-from failgen_core.vocabulary import FAILURE_MODES
+from failgen_core.vocabulary import FAILURE_MODES, FAILURE_SPECS
 
 TASKS = ("pick_cube", "stack_blocks", "open_drawer", "put_in_tray", "push_button", "lift_lid", "slide_block", "sort_colors")
 FAILURE_TYPES = ("none", *FAILURE_MODES)
-_EXPLAIN = {
-    "grasp": "the gripper reached the {o} but never closed on it",
-    "slip": "the {o} slipped out of the gripper after {n} steps",
-    "translation_x": "the gripper was offset by {n} mm along x and missed the {o}",
-    "translation_y": "the gripper was offset by {n} mm along y and missed the {o}",
-    "translation_z": "the gripper stopped {n} mm too high above the {o}",
-    "rotation_x": "the gripper was rolled by {n} degrees and could not hold the {o}",
-    "rotation_y": "the gripper was pitched by {n} degrees and could not hold the {o}",
-    "rotation_z": "the gripper was yawed by {n} degrees and knocked the {o}",
-    "no_rotation": "the gripper kept its previous orientation and did not align with the {o}",
-    "wrong_sequence": "the robot performed the steps in the wrong order near the {o}",
-    "wrong_object": "the robot moved to the {o} instead of the target object",
-}
+_EXPLAIN = {name: spec.synthetic_phrase for name, spec in FAILURE_SPECS.items()}
 _OBJECTS = ("red cube", "blue block", "drawer handle", "green cube", "tray", "lid", "button")
 CAMERAS = ("front", "overhead", "wrist")
 

@@ -95,7 +95,8 @@ class FailureTypeSpec:
     neutral: Mapping[str, str] = field(default_factory=dict)
     object_from_params: bool = False  # "{object}" is the sampled ``params["object"]`` when there is one
     axis: str | None = None  # the world axis of an axis type
-    needs_held_body: bool = False  # its validity rules read the held body (physics checks skip it otherwise)
+    # The ``failatlas check`` physics rule that re-checks this type's validity from the held body.
+    held_body_rule: str | None = None
     label: Callable[[int, Mapping[str, Any]], str] = field(default=lambda k, params: "")  # keyframe label detail
     synthetic_phrase: str = "the sub-task failed near the {o}"  # benchmark data: {o} object, {n} a number
 
@@ -234,7 +235,7 @@ register_spec(FailureTypeSpec(
     ranges=(RangeParam("fail_after", (5, 30), integer=True, unit="steps"),),
     placeholders=("fail_after", "fail_after_steps"), fill=_steps_values, object_from_params=True,
     neutral={"fail_after": "a few", "fail_after_steps": "a few steps"},
-    needs_held_body=True,
+    held_body_rule="physics_slip_nothing_held",
     label=lambda k, params: f"after {int(params['fail_after'])} steps" if "fail_after" in params else "",
     synthetic_phrase="the {o} slipped out of the gripper after {n} steps",
 ))
@@ -369,7 +370,8 @@ register_spec(FailureTypeSpec(
         r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
         r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
     ),
-    placeholders=("original", "alternative"), fill=_object_values, needs_held_body=True,
+    placeholders=("original", "alternative"), fill=_object_values,
+    held_body_rule="physics_wrong_object_held",
     neutral={"original": "target object", "alternative": "other object"},
     label=lambda k, params: f"{params.get('original')} -> {params['alternative']}" if "alternative" in params else "",
     synthetic_phrase="the robot moved to the {o} instead of the target object",

@@ -32,6 +32,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
+from failgen_core.failures.spec import REGISTRY
 from failgen_core.tasks.recipes import MACROS, RECIPES, BodyInfo, RecipeError, StepPlan
 from failgen_core.tasks.schema import TaskFileError, TaskSpec, load_yaml_file
 
@@ -156,29 +157,18 @@ def _failures(name: str, keyframes: list[dict[str, Any]], plans: list[tuple[int,
     place = sorted(roles.get("place", []))
     contact = sorted(roles.get("contact", []))
     approach = sorted(roles.get("approach", []))
-    entries: list[dict[str, Any]] = []
-    if grasp:
-        entries.append({"type": "grasp", "keyframes": grasp})
     held = [k for k in carry if any(g < k for g in grasp)]
-    if held:
-        entries.append({"type": "slip", "keyframes": held})
-    where = sorted(set(grasp + place + contact)) or list(range(len(keyframes)))
-    for axis in ("x", "y", "z"):
-        entries.append({"type": f"translation_{axis}", "keyframes": where})
-    turn = sorted(set(grasp + place + contact)) or where
-    for axis in ("x", "y", "z"):
-        entries.append({"type": f"rotation_{axis}", "keyframes": turn})
-    no_rot = [k for k in turn if k > 0]
-    if no_rot:
-        entries.append({"type": "no_rotation", "keyframes": no_rot})
+    reach = sorted(set(grasp + place + contact)) or list(range(len(keyframes)))
+    turn = sorted(set(grasp + place + contact)) or reach
+    # Where each keyframe-site type applies, in the recipes' roles (failgen_core.failures.spec.Where).
+    at = {"close": grasp, "held": held, "reach": reach, "turn": turn, "after_first": [k for k in turn if k > 0]}
     pairs = sorted({(k - 1, k) for k in grasp + contact + place if k > 0} | {(k, k + 1) for k in approach
                                                                               if k + 1 < len(keyframes)})
-    if pairs:
-        entries.append({"type": "wrong_sequence", "pairs": [list(p) for p in pairs]})
     kinds = {o["name"]: ("object", o.get("shape")) for o in objects} | {f["name"]: ("fixture", f.get("kind"))
                                                                          for f in fixtures}
     distractors = {o["name"] for o in objects if o.get("distractor")}
     anchored = {kf["anchor"] for kf in keyframes}
+    lookalikes: list[tuple[str, list[str]]] = []
     for subject in dict.fromkeys(plan.subject for _, plan in plans):
         if subject in distractors or subject not in anchored:
             continue
@@ -186,7 +176,16 @@ def _failures(name: str, keyframes: list[dict[str, Any]], plans: list[tuple[int,
         same = [n for n, (c, kd) in kinds.items() if n != subject and c == cat and (c == "object" or kd == kind)]
         looks = [n for n in same if n in distractors] or same
         if looks:
-            entries.append({"type": "wrong_object", "original": subject, "alternatives": looks})
+            lookalikes.append((subject, looks))
+    entries: list[dict[str, Any]] = []
+    for ftype, spec in REGISTRY.items():
+        if spec.site == "pairs":
+            if pairs:
+                entries.append({"type": ftype, "pairs": [list(p) for p in pairs]})
+        elif spec.site == "alternatives":
+            entries.extend({"type": ftype, "original": subject, "alternatives": looks} for subject, looks in lookalikes)
+        elif at[spec.where or "reach"]:
+            entries.append({"type": ftype, "keyframes": at[spec.where or "reach"]})
     return {"task": name, "failures": entries}
 
 
