@@ -386,6 +386,61 @@ FROM m GROUP BY GROUPING SETS ({", ".join(f"({d})" for d in grouped)}, ())"""
     return out
 
 
+# The filter fields a browser offers as one choice each, and what choosing another value drops.
+OPTION_DIMENSIONS: dict[str, dict[str, Any]] = {
+    "task": {"task": None},
+    "failure_type": {"failure_type": None},
+    "review_status": {"review_status": None},
+    "split": {"split": None, "split_part": None, "split_version": None},
+    "finding_rule": {"finding_rule": None},
+    "prediction_run": {"prediction_run": None, "correct": None},
+    "correct": {"correct": None},
+}
+
+
+def option_counts(cur: duckdb.DuckDBPyConnection, flt: QAFilter, dimension: str) -> dict[str, int]:
+    """What choosing each value of ``dimension`` gives: the count of QA pairs matching ``flt`` with
+    that dimension's condition replaced by the value (every other condition kept).
+
+    ``dimension`` is one of :data:`OPTION_DIMENSIONS`; the keys are its values as a filter takes
+    them, ``"name:part"`` for ``split`` (latest versions) and ``"correct"`` / ``"incorrect"`` for
+    ``correct`` (which needs ``flt.prediction_run``).
+    """
+    if dimension not in OPTION_DIMENSIONS:
+        raise FilterError(f"unknown option dimension {dimension!r}; expected one of {', '.join(OPTION_DIMENSIONS)}")
+    parts = build_filter(cur, flt.replace(**OPTION_DIMENSIONS[dimension]))
+    where, params = parts.where_sql, parts.params
+    if dimension == "split":
+        sql = (f"WITH latest AS (SELECT name, max(version) AS version FROM split_assignment GROUP BY name) "
+               f"SELECT sa2.name || ':' || sa2.part, count(*) {parts.from_sql} "
+               f"JOIN split_assignment sa2 ON sa2.episode_id = q.episode_id "
+               f"JOIN latest ON latest.name = sa2.name AND latest.version = sa2.version {where} GROUP BY 1")
+    elif dimension == "finding_rule":
+        sql = (f"SELECT f.rule, count(DISTINCT q.qa_id) {parts.from_sql} JOIN finding f ON f.qa_id = q.qa_id "
+               f"AND f.check_run = (SELECT max(check_run) FROM finding) {where} GROUP BY 1")
+    elif dimension == "prediction_run":
+        sql = f"SELECT p2.run_id, count(*) {parts.from_sql} JOIN prediction p2 ON p2.qa_id = q.qa_id {where} GROUP BY 1"
+    elif dimension == "correct":
+        if flt.prediction_run is None:
+            return {}
+        sql = (f"SELECT CASE WHEN p.correct THEN 'correct' WHEN NOT p.correct THEN 'incorrect' ELSE 'unscored' END, "
+               f"count(*) {parts.from_sql} {where} GROUP BY 1")
+    else:
+        expr = {"task": "q.task", "failure_type": EFF_FAILURE_TYPE, "review_status": REVIEW_STATUS}[dimension]
+        sql = f"SELECT {expr}, count(*) {parts.from_sql} {where} GROUP BY 1"
+    cur.execute(sql, params)
+    return {str(key): int(n) for key, n in cur.fetchall()}
+
+
+def option_total(cur: duckdb.DuckDBPyConnection, flt: QAFilter, dimension: str) -> int:
+    """What choosing "all" for ``dimension`` gives: the pairs matching ``flt`` without its condition."""
+    if dimension not in OPTION_DIMENSIONS:
+        raise FilterError(f"unknown option dimension {dimension!r}; expected one of {', '.join(OPTION_DIMENSIONS)}")
+    parts = build_filter(cur, flt.replace(**OPTION_DIMENSIONS[dimension]))
+    cur.execute(f"SELECT count(*) {parts.from_sql} {parts.where_sql}", parts.params)
+    return int(cur.fetchall()[0][0])
+
+
 def _counts(cur: duckdb.DuckDBPyConnection, sql: str) -> dict[Any, int]:
     return {key: int(n) for key, n in cur.execute(sql).fetchall()}
 

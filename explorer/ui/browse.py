@@ -11,7 +11,7 @@ from explorer.ui.state import ALL, ClientState
 from explorer.ui.text import escape_markdown, short_id
 from explorer.ui.widgets import CountedDropdown, LatestWorker
 from explorer.viewing.numbering import subtask_text
-from store.queries import REVIEW_STATUSES
+from store.queries import OPTION_DIMENSIONS, REVIEW_STATUSES, QAFilter, option_counts, option_total
 
 if TYPE_CHECKING:
     from explorer.ui.app import ExplorerContext
@@ -23,6 +23,34 @@ def row_label(index: int, row: dict[str, Any]) -> str:
     status = row.get("review_status") or "unreviewed"
     mark = "" if status == "unreviewed" else f" [{status}]"
     return f"{index}. {row['task']} {subtask_text(row['subtask'])} {row['label']} {ftype}{mark} · {short_id(row['qa_id'])}"
+
+
+class _OptionCounts:
+    """The count beside each option of a filter dropdown: what choosing that option gives, the other
+    choices kept. A dimension not chosen reads the filter's own facets (or, with no other choice,
+    the counts known since start-up); a chosen one is counted again without its own condition."""
+
+    def __init__(self, store: Any, flt: QAFilter, facets: dict[str, Any]) -> None:
+        self.store, self.flt, self.facets = store, flt, facets
+
+    def of(self, dimension: str, *, chosen: bool, known: dict[str, int] | None = None,
+           any_known: Any = True) -> tuple[dict[str, int], int]:
+        """(value -> count, the count of "all") of one dimension."""
+        total = int(self.facets["total"])
+        relaxed = self.flt.replace(**OPTION_DIMENSIONS[dimension])
+        if not chosen:
+            if known is None:  # a facet of the filter itself
+                key = "correct" if dimension == "correct" else dimension
+                return dict(self.facets.get(key, {})), total
+            if relaxed == QAFilter() or not any_known:  # nothing else chosen: the start-up counts are exact
+                return dict(known), total
+        with self.store.cursor() as cur:
+            counts = option_counts(cur, self.flt, dimension)
+            if not chosen:
+                return counts, total
+            if dimension in ("task", "failure_type", "review_status", "correct"):  # one value per pair
+                return counts, sum(counts.values())
+            return counts, option_total(cur, self.flt, dimension)
 
 
 class BrowsePanel:
@@ -160,18 +188,31 @@ class BrowsePanel:
         self._update_results()
 
     def _update_counts(self, counts: dict[str, Any]) -> None:
+        """Label every option with what choosing it gives (the other choices kept)."""
         known, choice = self.ctx.known(), self.state.choice
-        total = counts["total"]
-        self.task.set_options(known.tasks, counts["task"], total=total)
-        self.failure_type.set_options(known.failure_types, counts["failure_type"], total=total)
-        split_counts = {f"{name}:{part}": n for name, parts in counts.get("split", {}).items() for part, n in parts.items()}
+        with self.state.lock:
+            flt = self.state.qa_filter()
+        options = _OptionCounts(self.ctx.store, flt, counts)
+        task, task_all = options.of("task", chosen=choice.task != ALL)
+        self.task.set_options(known.tasks, task, total=task_all)
+        ftype, ftype_all = options.of("failure_type", chosen=choice.failure_type != ALL)
+        self.failure_type.set_options(known.failure_types, ftype, total=ftype_all)
         split_values = [f"{name}:{part}" for name, parts in known.split_parts for part in parts]
-        self.split.set_options(split_values, {**known.split_counts, **split_counts}, total=total)
-        self.review.set_options(REVIEW_STATUSES, counts["review_status"], total=total)
-        self.finding.set_options(known.finding_rules, known.finding_counts, total=total)
-        self.run.set_options([r for r, _ in known.runs], known.run_counts, total=total, names=dict(known.runs))
-        correct = counts.get("correct", {})
-        self.correct.set_options(("correct", "incorrect"), correct, total=total if choice.prediction_run != ALL else None)
+        split, split_all = options.of("split", chosen=choice.split != ALL, known=known.split_counts, any_known=split_values)
+        self.split.set_options(split_values, split, total=split_all)
+        review, review_all = options.of("review_status", chosen=choice.review_status != ALL)
+        self.review.set_options(REVIEW_STATUSES, review, total=review_all)
+        finding, finding_all = options.of("finding_rule", chosen=choice.finding_rule != ALL, known=known.finding_counts,
+                                          any_known=known.finding_rules)
+        self.finding.set_options(known.finding_rules, finding, total=finding_all)
+        runs, runs_all = options.of("prediction_run", chosen=choice.prediction_run != ALL, known=known.run_counts,
+                                    any_known=known.runs)
+        self.run.set_options([r for r, _ in known.runs], runs, total=runs_all, names=dict(known.runs))
+        if choice.prediction_run != ALL:
+            correct, correct_all = options.of("correct", chosen=choice.correct != ALL)
+        else:
+            correct, correct_all = {}, None
+        self.correct.set_options(("correct", "incorrect"), correct, total=correct_all)
         self.correct.handle.disabled = choice.prediction_run == ALL
         for dropdown, value in ((self.task, choice.task), (self.failure_type, choice.failure_type),
                                 (self.split, choice.split), (self.review, choice.review_status),

@@ -174,3 +174,35 @@ def test_one_numbering_in_title_readout_and_step_box(multi_task_store, session) 
     assert f"step {session.timeline.slider.value} " in session.timeline.step_md.content
     label = session.browse.results.value
     assert " sub-task 4 " in label
+
+
+def _option_counts(dropdown) -> dict[str, int]:
+    """value -> the count its label shows (``"all"`` for the first option)."""
+    out = {}
+    for label in dropdown.handle.options:
+        value = dropdown._values[label]
+        out[value] = int(label.rsplit("(", 1)[1].rstrip(")"))
+    return out
+
+
+def test_facet_options_say_what_choosing_them_gives(multi_task_store, session) -> None:
+    from store.queries import QAFilter
+
+    browse = session.browse
+    for choice in ({"task": "stack_two_blocks"}, {"failure_type": "translation_x"},
+                   {"task": "stack_two_blocks", "failure_type": "none"}, {"review_status": "unreviewed"}):
+        browse.set_filter(**{"task": "all", "failure_type": "all", "review_status": "all", **choice})
+        flt = session.state.qa_filter()
+        for dim, dropdown in (("task", browse.task), ("failure_type", browse.failure_type),
+                              ("review_status", browse.review)):
+            for value, shown in _option_counts(dropdown).items():
+                target = flt.replace(**{dim: None if value == "all" else value})
+                assert shown == multi_task_store.facets(target)["total"], (choice, dim, value)
+        # choosing an option gives as many pairs as it said
+        some = next(v for v, n in _option_counts(browse.failure_type).items() if v != "all" and n > 0)
+        said = _option_counts(browse.failure_type)[some]
+        browse.failure_type.handle.value = browse.failure_type._labels[some]  # as the browser sets it
+        assert session.state.total == said
+    browse.set_filter(task="stack_two_blocks", failure_type="all", review_status="all")
+    other = _option_counts(browse.task)["pick_and_lift"]
+    assert other == multi_task_store.facets(QAFilter(task="pick_and_lift"))["total"] > 0  # not "(0)"
