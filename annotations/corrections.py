@@ -2,8 +2,7 @@
 
 Every change of a QA pair (edit, accept, reject, undo, import) appends one ``annotation_event``
 row with the old and new values and stores the pair's new current label (in its ``qa`` row,
-:mod:`store.effective`; the ``current_label`` view shows it) in the same transaction (DESIGN.md
-section 5). A pair's *revision* is the id of its last event (0 while it
+:mod:`store.effective`; the ``current_label`` view shows it) in the same transaction. A pair's *revision* is the id of its last event (0 while it
 has none); every single-item save carries the revision it was based on and a stale one is refused
 with a :class:`ConflictError` that names who changed the pair and when.
 

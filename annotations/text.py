@@ -24,7 +24,7 @@ LABELS = ("yes", "no")
 STATUSES = REVIEW_STATUSES  # defined once, in store.effective
 ACTIONS = ("edit", "accept", "reject", "undo", "import")
 
-# The 11 failure types of DESIGN.md section 2 in their 7 AHA modes, plus "none" (nominal) and
+# The 11 failure types in their 7 AHA modes, plus "none" (nominal) and
 # "unknown" (imported answers that name no known type).
 FAILURE_MODES: dict[str, str] = {NOMINAL: NOMINAL, **_GENERATOR_MODES, UNKNOWN: UNKNOWN}
 FAILURE_TYPES = tuple(FAILURE_MODES)

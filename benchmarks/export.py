@@ -1,4 +1,4 @@
-"""Export 1M QA rows to LLaVA JSON and Parquet (budget <= 30 s each, DESIGN.md section 8).
+"""Export 1M QA rows to LLaVA JSON and Parquet (budget <= 30 s each, docs/PERFORMANCE.md).
 
 Builds a synthetic store of the real schema (``store.synthetic`` shards, ingested with the real
 ``Store.ingest``), makes a split, rejects 1% and corrects 0.1% of the pairs, then times each

@@ -2,7 +2,7 @@
 
 Prints one JSON line per run and a final ratio line. The same plan runs twice into fresh
 temporary folders (workers=1, then workers=2), so the ratio compares like with like on a noisy
-machine. Budget (DESIGN.md section 8): >= 1 kept episode/s per core, 2 workers >= 1.7x one.
+machine. Budget (docs/PERFORMANCE.md): >= 1 kept episode/s per core, 2 workers >= 1.7x one.
 
     python benchmarks/generate.py --tasks pick_and_lift,push_button,open_drawer,stack_two_blocks --seeds 2
 

@@ -1,6 +1,6 @@
 """The project's error base: every user-facing error of FailAtlas is a :class:`FailAtlasError`.
 
-It lives here, at the bottom of the import graph (DESIGN.md section 1), so that every package can
+It lives here, at the bottom of the import graph (docs/ARCHITECTURE.md, layers), so that every package can
 derive its own errors from it: ``failgen_core`` (task files, templates, generation), ``store``
 (:class:`store.errors.StoreError`), ``annotations`` (corrections, text, splits, checks, exports)
 and ``evaluation``. The ``failatlas`` CLI prints any of them as one ``failatlas: error: ...``

@@ -1,4 +1,4 @@
-"""The DuckDB index over a dataset folder (DESIGN.md section 4).
+"""The DuckDB index over a dataset folder.
 
 Public API::
 

@@ -1,4 +1,4 @@
-"""The single-owner rule (DESIGN.md section 4): an OS lock held for the connection's lifetime.
+"""The single-owner rule: an OS lock held for the connection's lifetime.
 
 DuckDB 2.0.1 lost acknowledged commits when several processes each opened, wrote and closed one
 file, so exactly one process owns a store at a time. The owner holds ``fcntl.flock(LOCK_EX)`` on

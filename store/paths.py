@@ -1,4 +1,4 @@
-"""Dataset-relative paths: resolved inside the dataset root, never outside it (DESIGN.md section 3)."""
+"""Dataset-relative paths: resolved inside the dataset root, never outside it."""
 
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 Open it with :meth:`Store.open` (a context manager); every request takes its own cursor under a
 re-entrant lock, so threads of the UI may share one Store. Only one process may open a store at a
-time (DESIGN.md section 4): a second opener fails at once with the owner's pid and command.
+time: a second opener fails at once with the owner's pid and command.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ if TYPE_CHECKING:
 
 STORE_FILENAME = "store.duckdb"
 
-# Extensions are never downloaded: parquet, json and icu are built in (PITFALLS.md, DuckDB).
+# Extensions are never downloaded: parquet, json and icu are built in (without this, a query that needs a missing extension stalls trying to download it).
 # Python variables are never scanned by name (a console query "FROM secrets" must not read one).
 # Index scans are off: the optimizer otherwise probes current_label's primary-key index for the
 # key range of every joined page window, which made a first page 1.6x slower (benchmarks/store.py);

@@ -13,7 +13,7 @@ from failgen_core.sim.camera import MAX_IMAGE_SIZE, MIN_IMAGE_SIZE
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``generate`` and ``sweep`` verbs."""
-    p = sub.add_parser("generate", help="generate a failure dataset folder (DESIGN.md section 3)")
+    p = sub.add_parser("generate", help="generate a failure dataset folder (docs/ARCHITECTURE.md, the dataset folder)")
     p.add_argument("--out", required=True, type=_out_arg,
                    help="dataset folder to write (resumable), or an fsspec URL such as s3://bucket/ds")
     p.add_argument("--tasks", default="all", help="comma-separated task names (or YAML paths), or 'all'")

@@ -60,7 +60,7 @@ def make_dataset(root: Path, *, tasks: tuple[str, ...] = ("pick_cube", "stack_bl
     without, the shard is one written before checksums were recorded.
 
     The failure of type i is injected at keyframe ``(seed + i) % keyframes``; labels follow the
-    DESIGN convention (sub-task k is "no" when k >= failed sub-task).
+    project's convention (sub-task k is "no" when k >= failed sub-task).
     """
     episodes: list[EpisodeRecord] = []
     qa: list[QARecord] = []
