@@ -25,6 +25,9 @@ def row_label(index: int, row: dict[str, Any]) -> str:
     return f"{index}. {row['task']} {subtask_text(row['subtask'])} {row['label']} {ftype}{mark} · {short_id(row['qa_id'])}"
 
 
+GALLERY_CELL_PX = 180  # three thumbnails across the control panel
+
+
 class _OptionCounts:
     """The count beside each option of a filter dropdown: what choosing that option gives, the other
     choices kept. A dimension not chosen reads the filter's own facets (or, with no other choice,
@@ -247,10 +250,10 @@ class BrowsePanel:
 
     def _draw_gallery(self, numbered: list[tuple[str, dict[str, Any]]]) -> None:
         grids = [(n, self._grid_path(r)) for n, r in numbered]
-        self.gallery.image = images.gallery(grids, columns=3, cell_width=180)
+        self.gallery.image = images.gallery(grids, columns=3, cell_width=GALLERY_CELL_PX)
 
     def _grid_path(self, row: dict[str, Any]) -> Any:
-        return images.dataset_image(self.ctx.store, row["grid_path"], variant="thumb")
+        return images.gallery_source(self.ctx.store, row["grid_path"], cell_width=GALLERY_CELL_PX)
 
     def mark_selected(self, qa_id: str) -> None:
         """Show ``qa_id`` as chosen in the results list when it is on this page."""

@@ -1,4 +1,9 @@
-"""Images for the UI: cached PNG reads, a page's thumbnail gallery, a bar chart drawn with Pillow."""
+"""Images for the UI: cached PNG reads, a page's thumbnail gallery, a bar chart drawn with Pillow.
+
+A grid much wider than the box it is shown in (an imported 12-frame strip is 20 times as wide as
+tall) is not shrunk into a sliver: :func:`fold` cuts it into rows, at its separators where it has
+them, so that it keeps its aspect, fills the box's width and stays readable.
+"""
 
 from __future__ import annotations
 
@@ -64,6 +69,49 @@ def thumbnail(rgb: np.ndarray, width: int) -> np.ndarray:
     return np.asarray(Image.fromarray(rgb).resize((width, height), Image.Resampling.BILINEAR))
 
 
+def fold_rows(shape: tuple[int, ...], box: tuple[int, int]) -> int:
+    """How many rows :func:`fold` cuts an image of ``shape`` (h, w, ...) into for a ``box`` (width, height):
+    the count that brings its aspect closest to the box's (1 for any image not much wider than the box)."""
+    h, w = int(shape[0]), int(shape[1])
+    if h <= 0 or w <= 0:
+        return 1
+    rows = int(round(float(np.sqrt((w / h) / (box[0] / box[1])))))
+    return int(min(max(rows, 1), max(1, w // max(h, 1))))  # never cut narrower than tall
+
+
+def _cuts(rgb: np.ndarray, rows: int) -> list[int]:
+    """Column indices cutting ``rgb`` into ``rows`` pieces: each near an even cut, moved onto the
+    flattest column nearby (a separator between two frames, where the grid has one)."""
+    w = rgb.shape[1]
+    flat = rgb[..., :3].astype(np.float32).std(axis=0).mean(axis=1)  # 0 on a one-colour column
+    window = max(1, w // (4 * rows))
+    cuts = [0]
+    for i in range(1, rows):
+        ideal = round(i * w / rows)
+        lo, hi = max(cuts[-1] + 1, ideal - window), min(w - 1, ideal + window)
+        cuts.append(int(lo + np.argmin(flat[lo:hi + 1])) if hi >= lo else ideal)
+    return [*cuts, w]
+
+
+def fold(rgb: np.ndarray, box: tuple[int, int], *, gap: int = 4) -> np.ndarray:
+    """``rgb`` at the box's width: as it is when its aspect suits the box, else cut into
+    :func:`fold_rows` rows stacked top to bottom (``gap`` white pixels between them)."""
+    width = int(box[0])
+    rows = fold_rows(rgb.shape, box)
+    if rows == 1:
+        return thumbnail(rgb, width)
+    cuts = _cuts(rgb, rows)
+    pieces = [rgb[:, a:b, :3] for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+    scale = width / max(p.shape[1] for p in pieces)
+    h = max(1, round(rgb.shape[0] * scale))
+    out = np.full((rows * h + (rows - 1) * gap, width, 3), 255, dtype=np.uint8)
+    for i, piece in enumerate(pieces):
+        pw = max(1, round(piece.shape[1] * scale))
+        img = Image.fromarray(np.ascontiguousarray(piece)).resize((pw, h), Image.Resampling.LANCZOS)
+        out[i * (h + gap):i * (h + gap) + h, :pw] = np.asarray(img)
+    return out
+
+
 def fit_width(rgb: np.ndarray, width: int) -> np.ndarray:
     """``rgb`` enlarged to ``width`` pixels wide when it is narrower (never shrunk): a grid shown in
     the pair panel fills it, so its frame numbers stay legible."""
@@ -82,19 +130,43 @@ def framed(rgb: np.ndarray, *, border: int = 2, color: tuple[int, int, int] = (1
     return out
 
 
+PANEL_ASPECT = 1.8  # the pair panel's grid box: width / height
+
+
 @functools.lru_cache(maxsize=64)
 def _panel_grid(path: str, mtime_ns: int, width: int) -> np.ndarray:
     rgb = _read(path, mtime_ns)
+    box = (width, round(width / PANEL_ASPECT))
+    if fold_rows(rgb.shape, box) > 1:
+        return framed(fold(rgb, box))
     return framed(fit_width(rgb, width))
 
 
 def panel_grid(path: Path | str | None, width: int) -> np.ndarray | None:
-    """A grid enlarged to ``width`` and framed, as the pair panel shows it (cached); None if unreadable."""
+    """A grid enlarged to ``width`` (folded into rows when far wider than the panel) and framed, as
+    the pair panel shows it (cached); None if unreadable."""
     return _cached(_panel_grid, path, width)
+
+
+def image_shape(path: Path | str | None) -> tuple[int, int] | None:
+    """(height, width) of an image file from its header, or None when unreadable."""
+    if path is None:
+        return None
+    try:
+        with Image.open(path) as img:
+            return img.height, img.width
+    except (OSError, ValueError):
+        return None
+
+
+GALLERY_ASPECT = 1.5  # a gallery cell: width / height
 
 
 def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_width: int = 200) -> np.ndarray:
     """A contact sheet of grid thumbnails, each captioned (e.g. with its row number in the results).
+
+    A thumbnail keeps its aspect and the cell's width; one much wider than a cell is folded into
+    rows (:func:`fold`), so a 12-frame strip stays readable.
 
     Args:
         items: (caption, image path) per thumbnail, in display order.
@@ -103,10 +175,11 @@ def gallery(items: Sequence[tuple[str, Path | None]], *, columns: int = 4, cell_
     """
     if not items:
         return placeholder("no results")
+    box = (cell_width, round(cell_width / GALLERY_ASPECT))
     thumbs = []
     for caption, path in items:
         rgb = read_rgb(path)
-        thumbs.append((caption, thumbnail(rgb, cell_width) if rgb is not None else placeholder("missing", (cell_width, cell_width // 2))))
+        thumbs.append((caption, fold(rgb, box) if rgb is not None else placeholder("missing", (cell_width, cell_width // 2))))
     cell_h = max(t.shape[0] for _, t in thumbs) + 22
     rows = (len(thumbs) + columns - 1) // columns
     sheet = Image.new("RGB", (columns * (cell_width + 6) + 6, rows * (cell_h + 6) + 6), (255, 255, 255))
@@ -164,6 +237,18 @@ def bar_chart(
                            fill=palette[s % len(palette)])
             draw.text((label_w + int(area * frac) + 4, y - 1), f"{value:.2f}", fill=(0, 0, 0), font=font)
     return np.asarray(img)
+
+
+def gallery_source(store: Any, grid_path: str, *, cell_width: int) -> Path | None:
+    """The file a gallery cell shows: the grid's thumbnail, or its view when the thumbnail is so
+    flat that folding it into rows would show too few pixels (an imported strip's thumbnail is
+    256x18: its view has the pixels)."""
+    thumb = dataset_image(store, grid_path, variant="thumb")
+    shape = image_shape(thumb)
+    box = (cell_width, round(cell_width / GALLERY_ASPECT))
+    if shape is None or fold_rows(shape, box) == 1 or shape[1] >= 2 * cell_width:
+        return thumb
+    return dataset_image(store, grid_path, variant="view")
 
 
 def dataset_image(store: Any, grid_path: str, *, variant: str) -> Path | None:

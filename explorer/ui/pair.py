@@ -199,7 +199,9 @@ class PairPanel:
         if grid is None:
             return
         with self.gui.add_modal(f"Grid · {self.row['task']} · {subtask_text(self.row['subtask'])}") as modal:
-            self.gui.add_image(images.fit_width(grid, 2 * GRID_WIDTH_PX), format="png")
+            box = (2 * GRID_WIDTH_PX, round(2 * GRID_WIDTH_PX / images.PANEL_ASPECT))
+            big = images.fold(grid, box) if images.fold_rows(grid.shape, box) > 1 else images.fit_width(grid, box[0])
+            self.gui.add_image(big, format="png")
             self.gui.add_markdown(escape_markdown(self.row["question"].removeprefix("<image>\n")))
             self.gui.add_button("Close").on_click(lambda _e: modal.close())
 

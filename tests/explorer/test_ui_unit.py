@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from datetime import datetime
 
+import numpy as np
 import pytest
 
 from explorer.ui import images
@@ -218,3 +219,25 @@ def test_imported_episode_shows_grid_and_says_no_replay(tmp_path, server) -> Non
         assert grid is not None and grid.shape[1] >= 720  # the downscaled view, fitted to the panel
         thumb = images.dataset_image(st, wide["grid_path"], variant="thumb")
         assert thumb is not None and "thumbs" in thumb.parts
+        # the gallery cell of that grid is readable: the cell's width, folded into rows of real height
+        cell = images.fold(images.read_rgb(images.gallery_source(st, wide["grid_path"], cell_width=180)), (180, 120))
+        assert cell.shape[1] == 180 and cell.shape[0] >= 60, cell.shape
+
+
+def test_a_wide_strip_is_folded_into_readable_rows() -> None:
+    # a 12-frame single-row grid with 10-px separators, like an imported REFLECT grid
+    frame, sep, n = (72, 128), 10, 12
+    strip = np.full((frame[0], n * frame[1] + (n - 1) * sep, 3), 255, np.uint8)
+    rng = np.random.default_rng(0)
+    for i in range(n):
+        x = i * (frame[1] + sep)
+        strip[:, x:x + frame[1]] = rng.integers(0, 200, (frame[0], frame[1], 3), dtype=np.uint8)
+    thumb = images.fold(strip, (180, 120))
+    assert thumb.shape[1] == 180 and thumb.shape[0] >= 100  # shrunk as one row it would be 180x8
+    assert images.thumbnail(strip, 180).shape[0] < 10
+    cuts = images._cuts(strip, images.fold_rows(strip.shape, (180, 120)))
+    assert all(strip[:, c].min() == 255 for c in cuts[1:-1])  # cut on separators, not through frames
+    sheet = images.gallery([("1", None)], columns=1, cell_width=180)
+    assert sheet.shape[1] == 180 + 12
+    normal = np.zeros((288, 672, 3), np.uint8)  # a generated 3x7 grid keeps one row
+    assert images.fold_rows(normal.shape, (180, 120)) == 1 and images.fold(normal, (180, 120)).shape == (77, 180, 3)
