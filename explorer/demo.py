@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.failures.types import FAILURE_TYPES
 
 # pick_and_lift and open_drawer at 2 seeds break in every one of the 11 failure types (the packaged
@@ -25,7 +26,7 @@ SPLIT_NAME = "demo"
 TRAIN_EPOCHS = 2
 
 
-class DemoError(RuntimeError):
+class DemoError(FailAtlasError, RuntimeError):
     """A step of the demo failed (the message names the step)."""
 
 

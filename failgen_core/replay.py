@@ -29,6 +29,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.failures.spec import REGISTRY
 from failgen_core.kinematics import (  # re-exported: the replay model's public names
     ACTUATED_JOINT_NAMES,
@@ -51,7 +52,7 @@ ROBOT_URDF_REF = "pybullet_data:franka_panda/panda.urdf"
 
 
 
-class ReplayError(ValueError):
+class ReplayError(FailAtlasError, ValueError):
     """A dataset folder cannot be replayed: a missing or unreadable file, an unknown episode."""
 
 

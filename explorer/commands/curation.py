@@ -12,14 +12,13 @@ import getpass
 import json
 import os
 import sys
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from annotations import checks, corrections, exports, jsonl, splits
 from annotations.text import FAILURE_TYPES
-from explorer.commands.errors import UserError
+from explorer.commands.errors import UserError, open_store
 
 _PRINT_LIMIT = 50  # findings printed without --json
 
@@ -31,19 +30,8 @@ def _default_author() -> str:
         return "unknown"
 
 
-@contextmanager
-def _open_store(args: argparse.Namespace) -> Iterator[Any]:
-    """Open the store of ``args.root`` (``args.store`` when given) as its single owner."""
-    from store import Store
-
-    root = Path(args.root)
-    if not root.is_dir():
-        raise UserError(f"dataset root {root} is not a folder")
-    path = Path(args.store) if args.store else root / "store.duckdb"
-    if not path.exists():
-        raise UserError(f"no store at {path}; run 'failatlas ingest {root}' first")
-    with Store.open(path, root=root) as store:
-        yield store
+def _open_store(args: argparse.Namespace) -> Any:
+    return open_store(Path(args.root), Path(args.store) if args.store else None)
 
 
 def _run(body: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:

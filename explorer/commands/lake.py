@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from explorer.commands.errors import fail
+from explorer.commands.errors import fail, open_store
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -23,20 +23,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def cmd_lake(args: argparse.Namespace) -> int:
     """Write the lake; 0 on success."""
-    from store import Store, StoreError, StoreNotFoundError, default_store_path
     from store.lake import LakeExistsError, write_lake
 
-    path = args.store if args.store is not None else default_store_path(args.root)
     try:
-        with Store.open(path, root=args.root, create=False) as store:
+        with open_store(args.root, args.store) as store:
             result = write_lake(store, args.out, force=args.force,
                                 progress=None if args.json else lambda line: print(line, file=sys.stderr))
-    except StoreNotFoundError:
-        return fail(f"no store at {path}; run `failatlas ingest {args.root}` first")
     except LakeExistsError as exc:
         return fail(f"{exc}; pass --force to replace it")
-    except StoreError as exc:
-        return fail(str(exc))
     except OSError as exc:
         return fail(f"cannot write the lake {args.out}: {exc}")
     if args.json:

@@ -10,8 +10,8 @@ import sys
 import threading
 from pathlib import Path
 
-from explorer.commands.errors import fail
-from store import Store, StoreError, default_store_path
+from explorer.commands.errors import fail, open_store
+from store import Store
 
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
@@ -90,39 +90,26 @@ def serve_store(st: Store, *, host: str, port: int, user: str, light_robot: bool
 
 def cmd_serve(args: argparse.Namespace) -> int:
     """``failatlas serve ROOT [--store PATH] [--host H] [--port P] [--user NAME]``."""
-    if not args.root.is_dir():
-        return fail(f"dataset folder {args.root} does not exist")
     if not 0 <= args.port <= 65535:
         return fail(f"--port must be within 0..65535, got {args.port}")
-    path = args.store if args.store is not None else default_store_path(args.root)
-    if not Path(path).exists():
-        return fail(f"no store at {path}; run `failatlas ingest {args.root}` first")
     try:
-        with Store.open(path, root=args.root, create=False) as st:
+        with open_store(args.root, args.store) as st:
             return serve_store(st, host=args.host, port=args.port, user=args.user, light_robot=args.light_robot)
-    except StoreError as exc:
-        return fail(str(exc))
     except OSError as exc:
         return fail(f"cannot start the explorer on {args.host}:{args.port}: {exc}")
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """``failatlas demo [--out DIR] [--no-serve] [--port P]``."""
-    from explorer.demo import DemoError, run_demo
+    from explorer.demo import run_demo
 
     if args.out.exists() and not args.out.is_dir():
         return fail(f"--out {args.out} exists and is not a folder")
-    try:
-        result = run_demo(args.out.resolve(), workers=args.workers, log=lambda line: print(line, flush=True))
-    except (DemoError, StoreError) as exc:
-        return fail(str(exc))
+    result = run_demo(args.out.resolve(), workers=args.workers, log=lambda line: print(line, flush=True))
     for note in result.notes:
         print(f"[demo] note: {note}", flush=True)
     print(result.summary(), flush=True)
     if args.no_serve:
         return 0
-    try:
-        with Store.open(default_store_path(args.out), root=args.out, create=False) as st:
-            return serve_store(st, host=args.host, port=args.port, user=_default_user())
-    except StoreError as exc:
-        return fail(str(exc))
+    with open_store(args.out) as st:
+        return serve_store(st, host=args.host, port=args.port, user=_default_user())

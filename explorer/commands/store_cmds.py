@@ -10,8 +10,7 @@ from typing import Any
 
 import duckdb
 
-from explorer.commands.errors import fail
-from store import Store, StoreNotFoundError, default_store_path
+from explorer.commands.errors import fail, open_store
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -39,18 +38,6 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--store", type=Path, default=None, help="store file (default: ROOT/store.duckdb)")
 
 
-def _store_path(args: argparse.Namespace) -> Path:
-    return args.store if args.store is not None else default_store_path(args.root)
-
-
-def _open_existing(args: argparse.Namespace) -> Store:
-    path = _store_path(args)
-    try:
-        return Store.open(path, root=args.root, create=False)
-    except StoreNotFoundError:
-        raise StoreNotFoundError(f"no store at {path}; run `failatlas ingest {args.root}` first") from None
-
-
 def _json_default(value: Any) -> Any:
     if isinstance(value, bytes):
         return value.hex()
@@ -59,9 +46,7 @@ def _json_default(value: Any) -> Any:
 
 def cmd_ingest(args: argparse.Namespace) -> int:
     """``failatlas ingest ROOT [--store PATH]``: 0 when every shard ingested or was already in, else 1."""
-    if not args.root.is_dir():
-        return fail(f"dataset folder {args.root} does not exist")
-    with Store.open(_store_path(args), root=args.root) as st:  # a StoreError is printed by explorer.cli.main
+    with open_store(args.root, args.store, create=True) as st:
         report = st.ingest(progress=not args.no_progress and sys.stderr.isatty())
         totals = st.info()
     for failure in report.failed:
@@ -75,7 +60,7 @@ def cmd_ingest(args: argparse.Namespace) -> int:
 
 def cmd_stats(args: argparse.Namespace) -> int:
     """``failatlas stats ROOT [--json]``."""
-    with _open_existing(args) as st:
+    with open_store(args.root, args.store) as st:
         stats = st.stats()
     if args.json:
         print(json.dumps(stats, default=_json_default))
@@ -93,7 +78,7 @@ def cmd_stats(args: argparse.Namespace) -> int:
 def cmd_sql(args: argparse.Namespace) -> int:
     """``failatlas sql ROOT "SELECT ..." [--json]``: prints rows (tab-separated with a header, or JSON)."""
     try:
-        with _open_existing(args) as st:
+        with open_store(args.root, args.store) as st:
             result = st.sql(args.query)
     except duckdb.Error as exc:  # the query itself failed (syntax, unknown table): the user's input
         return fail(f"query failed: {' '.join(str(exc).split())}")

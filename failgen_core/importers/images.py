@@ -23,6 +23,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
+from failgen_core.errors import FailAtlasError
+
 THUMB_MAX_SIDE = 256  # pixels: gallery thumbnails
 VIEW_MAX_SIDE = 4096  # pixels: the largest image the UI is asked to show in full
 MAX_PIXELS = 1_000_000_000  # the largest image decoded (Pillow's own guard stops at ~179 M pixels)
@@ -33,7 +35,7 @@ FORMAT_EXTENSIONS = {"JPEG": ".jpg", "PNG": ".png", "WEBP": ".webp", "BMP": ".bm
 _PIXEL_LIMIT_LOCK = threading.Lock()
 
 
-class ImageProblem(ValueError):
+class ImageProblem(FailAtlasError, ValueError):
     """An image that cannot be imported; the message says why.
 
     Attributes:

@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from failgen_core.errors import FailAtlasError
 from failgen_core.sim import shapes
 
 PI = 3.14159265
@@ -58,7 +59,7 @@ class BodyInfo:
         return 0.0
 
 
-class RecipeError(ValueError):
+class RecipeError(FailAtlasError, ValueError):
     """A recipe step that does not fit the task (wrong body kind, unknown body); names the parameter."""
 
     def __init__(self, param: str, message: str) -> None:
