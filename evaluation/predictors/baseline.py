@@ -27,14 +27,15 @@ from evaluation.answers import template_answer
 from evaluation.items import EvalItem, EvaluationError
 from evaluation.parsing import parse_label
 from evaluation.predictors.base import PredictOutcome
+from evaluation.predictors.grid_layout import GridLayout, GridLayoutError, grid_layout
 from failgen_core.qa.templates import TemplateSet
 from failgen_core.vocabulary import FAILURE_TYPES
 from store.predictions import PredictionRecord
 
-__all__ = ["CLASSES", "BaselineSettings", "BaselinePredictor", "TrainReport", "grid_features", "train_baseline"]
+__all__ = ["CLASSES", "BaselineSettings", "BaselinePredictor", "CameraCountError", "TrainReport", "grid_features",
+           "item_layout", "train_baseline"]
 
 CLASSES: tuple[str, ...] = ("yes", "after_failure", *FAILURE_TYPES)
-GAP_PX = 2  # white separator between grid cells (failgen_core.grid default)
 _SUBTASK_RE = re.compile(r"sub-task (\d+) of (\d+)")
 
 
@@ -75,11 +76,39 @@ def _subtask_position(item: EvalItem) -> tuple[float, float]:
     return k / max(total, 1), float(k == total)
 
 
-def grid_features(item: EvalItem, *, cell_px: int) -> np.ndarray:
+class CameraCountError(GridLayoutError):
+    """A model asked to read grids of another number of cameras than it was trained on."""
+
+
+def _frames_hint(item: EvalItem) -> int | None:
+    """The grid's columns the question states (K + 1 for "sub-task k of K"), for generated grids only.
+
+    An imported question may count sub-tasks of its own; its grid's columns are read from the image.
+    """
+    match = _SUBTASK_RE.search(item.question) if item.camera_order else None
+    return int(match.group(2)) + 1 if match else None
+
+
+def item_layout(item: EvalItem, grid: np.ndarray) -> GridLayout:
+    """The cells of an item's grid: camera rows and frames from the dataset when it says, else from the image."""
+    return grid_layout(grid, rows=len(item.camera_order) or None, columns=_frames_hint(item),
+                       where=f"QA {item.qa_id}: grid {item.image_path}")
+
+
+def grid_features(item: EvalItem, *, cell_px: int, rows: int | None = None) -> np.ndarray:
     """The CNN input of one item: (rows * 12, cell_px, cell_px) uint8 (frames 0, k, k+1 and |k+1 - k|).
 
+    The cells are found by :func:`item_layout` (any cell size and aspect, separators of any width
+    and colour) and resized to ``cell_px`` x ``cell_px``.
+
+    Args:
+        item: the QA item.
+        cell_px: the model's cell size.
+        rows: the camera rows the model reads; None for any.
+
     Raises:
-        EvaluationError: the grid image is missing, unreadable or not a grid of square cells.
+        EvaluationError: the grid image is missing or unreadable.
+        GridLayoutError: its cells cannot be found, or it has another number of camera rows than ``rows``.
     """
     from PIL import Image, UnidentifiedImageError
 
@@ -88,20 +117,23 @@ def grid_features(item: EvalItem, *, cell_px: int) -> np.ndarray:
             grid = np.asarray(img.convert("RGB"))
     except (OSError, UnidentifiedImageError) as exc:
         raise EvaluationError(f"QA {item.qa_id}: cannot read grid image {item.image_path}: {exc}") from None
-    rows = max(1, len(item.camera_order))
-    height, width = grid.shape[:2]
-    cell = (height - GAP_PX * (rows - 1)) // rows
-    if cell <= 0 or (width + GAP_PX) % (cell + GAP_PX):
-        raise EvaluationError(f"QA {item.qa_id}: {item.image_path} ({width}x{height}) is not a grid of {rows} rows")
-    columns = (width + GAP_PX) // (cell + GAP_PX)
-    k = min(item.subtask, columns - 2)
-    # Drop the white gaps, then shrink the whole grid at once (one box filter per item).
-    keep_y = np.concatenate([np.arange(r * (cell + GAP_PX), r * (cell + GAP_PX) + cell) for r in range(rows)])
-    keep_x = np.concatenate([np.arange(f * (cell + GAP_PX), f * (cell + GAP_PX) + cell) for f in (0, k, k + 1)])
-    cells = grid[np.ix_(keep_y, keep_x)]
-    small = np.asarray(Image.fromarray(cells).resize((3 * cell_px, rows * cell_px), Image.BOX), dtype=np.int16)
+    layout = item_layout(item, grid)
+    if rows is not None and layout.rows.count != rows:
+        raise CameraCountError(f"QA {item.qa_id}: grid {item.image_path} has {layout.rows.count} camera row(s); "
+                               f"the model reads grids of {rows}")
+    if layout.columns.count < 2:
+        raise GridLayoutError(f"QA {item.qa_id}: grid {item.image_path} shows {layout.columns.count} frame; a grid "
+                              "needs frame 0 and the sub-task's frames (columns separated by uniform lines)")
+    k = min(item.subtask, layout.columns.count - 2)
+    # Drop the separators, then shrink the whole grid at once (one box filter per item).
+    rl, cl = layout.rows, layout.columns
+    keep_y = np.concatenate([np.arange(rl.start(r), rl.start(r) + rl.cell) for r in range(rl.count)])
+    keep_x = np.concatenate([np.arange(cl.start(f), cl.start(f) + cl.cell) for f in (0, k, k + 1)])
+    cells = np.ascontiguousarray(grid[np.ix_(keep_y, keep_x)])
+    n_rows = rl.count
+    small = np.asarray(Image.fromarray(cells).resize((3 * cell_px, n_rows * cell_px), Image.BOX), dtype=np.int16)
     planes = []
-    for r in range(rows):
+    for r in range(n_rows):
         row = small[r * cell_px : (r + 1) * cell_px]
         frames = [row[:, i * cell_px : (i + 1) * cell_px] for i in range(3)]
         for c in (*frames, np.abs(frames[2] - frames[1])):
@@ -132,19 +164,27 @@ def _network(in_channels: int, width: int, classes: int) -> Any:
     return GridNet()
 
 
-def _tensors(items: Sequence[EvalItem], cell_px: int, progress: Callable[[int], None] | None = None) -> tuple[Any, Any]:
+def _tensors(items: Sequence[EvalItem], cell_px: int, progress: Callable[[int], None] | None = None,
+             rows: int | None = None) -> tuple[Any, Any]:
     import torch
 
     feats, pos = [], []
     for i, item in enumerate(items):
-        feats.append(grid_features(item, cell_px=cell_px))
+        feats.append(grid_features(item, cell_px=cell_px, rows=rows))
         pos.append(_subtask_position(item))
         if progress is not None:
             progress(i + 1)
-    shapes = {f.shape for f in feats}
-    if len(shapes) > 1:
-        raise EvaluationError(f"grids of different camera counts in one set: {sorted(shapes)}")
+    counts = sorted({f.shape[0] // 12 for f in feats})
+    if len(counts) > 1:
+        raise GridLayoutError(f"grids of different camera counts in one set ({', '.join(map(str, counts))} rows): "
+                              "train and predict on data of one camera set")
     return torch.from_numpy(np.stack(feats)), torch.tensor(pos, dtype=torch.float32)
+
+
+def _training_class(item: EvalItem) -> str:
+    """The class an item is learnt as; a failure of unknown type (imported data) is the generic "no" class."""
+    target = item.target_class
+    return target if target in CLASSES else "after_failure"
 
 
 def _seed_everything(seed: int, threads: int) -> None:
@@ -183,7 +223,7 @@ def train_baseline(
     x, pos = _tensors(items, settings.cell_px, (lambda n: bar.update(1)) if bar else None)
     if bar:
         bar.close()
-    y = torch.tensor([CLASSES.index(it.target_class) for it in items], dtype=torch.long)
+    y = torch.tensor([CLASSES.index(_training_class(it)) for it in items], dtype=torch.long)
     counts = torch.bincount(y, minlength=len(CLASSES)).float()
     # Inverse-frequency class weights (to a power): the 11 failure types are rare next to yes / after_failure.
     weights = torch.where(counts > 0, (counts.sum() / counts.clamp(min=1)) ** settings.class_weight_power,
@@ -234,7 +274,8 @@ def train_baseline(
         "settings": asdict(settings),
         "classes": list(CLASSES),
         "in_channels": int(x.shape[1]),
-        "rows": len(items[0].camera_order),
+        "rows": int(x.shape[1]) // 12,
+        "cameras": list(items[0].camera_order),
         "trained_on": {"split": split, "items": len(items), "class_counts": class_counts,
                        "tasks": sorted({it.task for it in items}), "templates": templates_name},
     }
@@ -266,7 +307,10 @@ class BaselinePredictor:
         self.settings = BaselineSettings(**ckpt["settings"])
         self.classes = tuple(ckpt["classes"])
         self.trained_on = ckpt.get("trained_on", {})
-        self.model = _network(ckpt["in_channels"], self.settings.width, len(self.classes))
+        self.in_channels = int(ckpt["in_channels"])
+        self.rows = self.in_channels // 12  # 4 planes of 3 colours per camera row
+        self.cameras = tuple(ckpt.get("cameras") or ())
+        self.model = _network(self.in_channels, self.settings.width, len(self.classes))
         self.model.load_state_dict(ckpt["state_dict"])
         self.model.eval()
         self.templates = templates
@@ -279,15 +323,37 @@ class BaselinePredictor:
             "templates": self.templates.name,
         }
 
+    def _refuse_other_cameras(self, items: Sequence[EvalItem]) -> None:
+        """Raise CameraCountError on the first item whose dataset names another number of cameras."""
+        for item in items:
+            if item.camera_order and len(item.camera_order) != self.rows:
+                raise CameraCountError(self._camera_message(item, len(item.camera_order),
+                                                            f" ({', '.join(item.camera_order)})"))
+
+    def _camera_message(self, item: EvalItem, found: int, names: str = "") -> str:
+        trained = f" ({', '.join(self.cameras)})" if self.cameras else ""
+        return (f"baseline checkpoint {self.path.name} reads grids of {self.rows} camera row(s){trained}; QA "
+                f"{item.qa_id} has {found}{names}: train a baseline on data of this camera set (failatlas train-baseline)")
+
     def classify(self, items: Sequence[EvalItem], *, batch: int = 128) -> list[str]:
-        """The predicted class of each item."""
+        """The predicted class of each item.
+
+        Raises:
+            CameraCountError: the data has another number of cameras than the checkpoint was trained on.
+            GridLayoutError: a grid whose cells cannot be found.
+        """
         import torch
 
+        self._refuse_other_cameras(items)
         torch.set_num_threads(self.settings.threads)
         out: list[str] = []
         with torch.no_grad():
             for i in range(0, len(items), batch):
-                x, pos = _tensors(items[i : i + batch], self.settings.cell_px)
+                try:
+                    x, pos = _tensors(items[i : i + batch], self.settings.cell_px, rows=self.rows)
+                except CameraCountError as exc:  # rows read from an image whose dataset names no cameras
+                    raise CameraCountError(f"baseline checkpoint {self.path.name}: {exc}: train a baseline on "
+                                           "data of this camera set (failatlas train-baseline)") from None
                 out.extend(self.classes[j] for j in self.model(x.float() / 255.0, pos).argmax(1).tolist())
         return out
 
