@@ -11,7 +11,6 @@ import threading
 import time
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
 from typing import TYPE_CHECKING, Any
@@ -22,6 +21,7 @@ import pyarrow as pa
 from store import items as _items
 from store import predictions as pred_store
 from store import queries
+from store.connection import STORE_FILENAME, SqlResult, connect, default_store_path, request_cursor
 from store.console import check_query
 from store.detail import EpisodeDetail, build_detail
 from store.errors import StoreError, StoreNotFoundError
@@ -34,59 +34,7 @@ from store.schema import SCHEMA_VERSION, current_version, migrate, point_conditi
 if TYPE_CHECKING:
     import pandas as pd
 
-STORE_FILENAME = "store.duckdb"
-
-# Extensions are never downloaded: parquet, json and icu are built in (without this, a query that needs a missing extension stalls trying to download it).
-# Python variables are never scanned by name (a console query "FROM secrets" must not read one).
-# Index scans are off: the optimizer otherwise probes current_label's primary-key index for the
-# key range of every joined page window, which made a first page 1.6x slower (benchmarks/store.py);
-# the tables it would help are small or clustered by qa_id, whose zonemaps prune row groups.
-CONNECT_CONFIG = {"autoinstall_known_extensions": False, "autoload_known_extensions": False,
-                  "python_enable_replacements": False, "index_scan_max_count": 0, "index_scan_percentage": 0.0}
-
-# The store file is attached under this name and made every cursor's default database.
-DATABASE_ALIAS = "store"
-
-# Rows per row group. DuckDB's default (122,880) makes every keyset page and point lookup
-# decompress a large slice of the clustered qa table; 16k rows made pages about 2x faster and
-# full-table facets no slower at 1M rows (benchmarks/store.py). ATTACH is the only way to set it.
-ROW_GROUP_SIZE = 16_384
-
-
-def _connect(path: Path) -> duckdb.DuckDBPyConnection:
-    """An in-memory DuckDB instance with the store file attached as the default database."""
-    conn = duckdb.connect(":memory:", config=dict(CONNECT_CONFIG))
-    try:
-        quoted = str(path).replace("'", "''")
-        conn.execute(f"ATTACH '{quoted}' AS {DATABASE_ALIAS} (ROW_GROUP_SIZE {ROW_GROUP_SIZE})")
-        conn.execute(f"USE {DATABASE_ALIAS}")
-    except BaseException:
-        conn.close()
-        raise
-    return conn
-
-
-def _cursor(conn: duckdb.DuckDBPyConnection) -> duckdb.DuckDBPyConnection:
-    cur = conn.cursor()
-    cur.execute(f"USE {DATABASE_ALIAS}")  # a cursor starts in the in-memory database
-    return cur
-
-
-@dataclass(frozen=True)
-class SqlResult:
-    """Rows of a read-only query."""
-
-    columns: list[str]
-    rows: list[tuple[Any, ...]]
-
-    def dicts(self) -> list[dict[str, Any]]:
-        """The rows as dicts keyed by column name."""
-        return [dict(zip(self.columns, row, strict=True)) for row in self.rows]
-
-
-def default_store_path(root: Path) -> Path:
-    """The default store file of a dataset root: ``ROOT/store.duckdb``."""
-    return Path(root) / STORE_FILENAME
+__all__ = ["STORE_FILENAME", "SqlResult", "Store", "default_store_path"]
 
 
 class Store:
@@ -133,7 +81,7 @@ class Store:
         conn: duckdb.DuckDBPyConnection | None = None
         try:
             try:
-                conn = _connect(path)
+                conn = connect(path)
             except duckdb.Error as exc:
                 raise StoreError(f"cannot open store {path}: {exc}") from None
             migrated_from = migrate(conn, path=str(path))
@@ -147,7 +95,7 @@ class Store:
 
     @staticmethod
     def _recorded_root(conn: duckdb.DuckDBPyConnection, path: Path) -> Path:
-        with _cursor(conn) as cur:
+        with request_cursor(conn) as cur:
             row = cur.execute("SELECT root FROM dataset LIMIT 1").fetchone()
         if row and row[0] and Path(row[0]).is_dir():
             return Path(row[0])
@@ -199,7 +147,7 @@ class Store:
         with self._lock:
             if self._conn is None:
                 raise StoreError(f"store {self.path} is closed")
-            cur = _cursor(self._conn)
+            cur = request_cursor(self._conn)
             try:
                 yield cur
             finally:
@@ -213,7 +161,7 @@ class Store:
         with self._lock:
             if self._conn is None:
                 raise StoreError(f"store {self.path} is closed")
-            cur = self._idle.pop() if self._idle else _cursor(self._conn)
+            cur = self._idle.pop() if self._idle else request_cursor(self._conn)
             clean = False
             try:
                 yield cur

@@ -10,8 +10,8 @@ import pytest
 
 from failgen_core.records import arrow_schema
 from store import SCHEMA_VERSION, QAFilter, Store, StoreVersionError
+from store.connection import CONNECT_CONFIG
 from store.schema import EXTRA_COLUMNS, RECORD_TABLES, duckdb_type, migrate
-from store.store import CONNECT_CONFIG
 
 MakeRoot = Callable[..., Path]
 
