@@ -25,6 +25,8 @@ if TYPE_CHECKING:
     from explorer.ui.state import ClientState
 
 GRID_WIDTH_PX = 720  # the pair panel's width less its margins
+EXPLANATION_MIN_HEIGHT = "7.5em"  # about six lines of the editor's text
+REVIEW_ACTIONS = ("Accept", "Reject", "Undo")
 SCORE_SKIP = {"run_id", "qa_id", "text", "label", "run_name", "model", "run_created_at", "settings"}
 
 
@@ -43,41 +45,42 @@ class PairPanel:
         self.row: dict[str, Any] | None = None
         self.conflict: ConflictError | None = None
         self.title = gui.add_markdown("Select a QA pair in **Browse**.")
-        self.grid = gui.add_image(images.placeholder("no pair selected", (640, 200)), label="Grid", format="png")
-        self.enlarge = gui.add_button("Enlarge grid", icon=None)
-        self.enlarge.on_click(self._enlarge)
+        self.grid = gui.add_image(images.placeholder("no pair selected", (640, 200)), label=None, format="png")
         self.question = gui.add_markdown("")
         self.truth = gui.add_markdown("")
-        with gui.add_folder("Generator parameters", expand_by_default=False):
-            self.params = gui.add_markdown("")
-        with gui.add_folder("Predictions"):
-            self.predictions = gui.add_markdown("No predictions yet.")
+        # The editor comes right after what it judges: at 1920x1080 its buttons are on screen
+        # without scrolling (an end-to-end test measures them); the rest is below it.
         with gui.add_folder("Correct the label"):
             self.status = gui.add_markdown("")
             self.conflict_md = gui.add_markdown("", visible=False)
             self.label = gui.add_dropdown("Label", ("yes", "no"), initial_value="yes")
             self.failure_type = gui.add_dropdown("Failure type", FAILURE_TYPES, initial_value=FAILURE_TYPES[0])
             self.explanation = gui.add_text("Explanation", "", multiline=True)
+            # viser's multi-line box starts two lines tall; this is the explorer's only one, so a
+            # page-wide rule makes it about six lines tall from the start (it still grows and scrolls)
+            gui.add_html(f"<style>textarea {{ min-height: {EXPLANATION_MIN_HEIGHT} !important; }}</style>")
             self.note = gui.add_text("Note", "", hint="optional, kept with the event")
             self.save = gui.add_button("Save", color="blue")
-            self.accept = gui.add_button("Accept", color="green")
-            self.reject = gui.add_button("Reject", color="red")
-            self.undo = gui.add_button("Undo", color="gray")
+            # one row for the three review actions: four full-width buttons would not fit above the fold
+            self.review = gui.add_button_group("Review", REVIEW_ACTIONS)
             self.reload = gui.add_button("Reload pair", color="gray", visible=False)
+        self.enlarge = gui.add_button("Enlarge grid", icon=None)
+        self.enlarge.on_click(self._enlarge)
+        with gui.add_folder("Predictions"):
+            self.predictions = gui.add_markdown("No predictions yet.")
+        with gui.add_folder("Generator parameters", expand_by_default=False):
+            self.params = gui.add_markdown("")
         with gui.add_folder("History", expand_by_default=False):
             self.history = gui.add_markdown("No changes yet.")
         self.save.on_click(lambda _e: self.do_save())
-        self.accept.on_click(lambda _e: self.do_review("accept"))
-        self.reject.on_click(lambda _e: self.do_review("reject"))
-        self.undo.on_click(lambda _e: self.do_review("undo"))
+        self.review.on_click(lambda e: self.do_review(str(e.target.value).lower()))
         self.reload.on_click(lambda _e: self.show(self.state.qa_id) if self.state.qa_id else None)
         self._set_editor_enabled(False)
 
     # ------------------------------------------------------------------ display
     def _set_editor_enabled(self, enabled: bool) -> None:
-        for h in (self.label, self.failure_type, self.explanation, self.note, self.save, self.accept, self.reject, self.undo,
-                  self.enlarge):
-            h.disabled = not enabled
+        for h in (self.label, self.failure_type, self.explanation, self.note, self.save, self.enlarge):
+            h.disabled = not enabled  # a button group cannot be disabled: do_review ignores it without a pair
 
     def show(self, qa_id: str) -> None:
         """Show pair ``qa_id``: its grid, texts, predictions, editor values and history."""

@@ -119,6 +119,21 @@ def _filter_and_select(page, session, failure_type: str) -> str:
     return first["qa_id"]
 
 
+def _assert_editor_above_the_fold(page, session) -> None:
+    """Save, Accept, Reject and Undo lie inside the 1920x1080 viewport without scrolling; the
+    explanation box is several lines tall."""
+    assert page.evaluate("window.scrollY") == 0
+    boxes = {"Save": page.locator(f"[id='{session.pair.save._impl.uuid}']").bounding_box()}
+    for name in ("Accept", "Reject", "Undo"):
+        boxes[name] = page.get_by_role("button", name=name, exact=True).bounding_box()
+    for name, box in boxes.items():
+        assert box is not None, f"{name} is not shown"
+        assert box["x"] >= 0 and box["y"] >= 0, (name, box)
+        assert box["x"] + box["width"] <= VIEWPORT["width"] and box["y"] + box["height"] <= VIEWPORT["height"], (name, box)
+    text = _field(page, "Explanation", "textarea").bounding_box()
+    assert text is not None and text["height"] >= 80, text  # viser's default is two lines (about 40 px)
+
+
 def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path) -> None:
     ctx_a, page, alice = _open(browser, app, 1)
     _fill(page, lambda: alice.state.annotator, "Annotator", "alice")
@@ -130,6 +145,7 @@ def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path)
                what="the grid image in the pair panel")
     _shot(page, tmp_path, "explorer_replay")
     assert os.path.getsize(tmp_path / "explorer_replay.png") > 50_000
+    _assert_editor_above_the_fold(page, alice)
 
     text = "No, the gripper closed <b>beside</b> the **cube** (edited in e2e)."
     _fill(page, lambda: alice.pair.explanation.value, "Explanation", text, tag="textarea")
