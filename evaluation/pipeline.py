@@ -20,7 +20,17 @@ from typing import Any
 
 from evaluation.answers import answer_parser, dataset_templates
 from evaluation.items import EvalItem, EvaluationError, SplitPart, load_items
-from evaluation.metrics import METRICS, aggregate, items_frame, score_items
+from evaluation.metrics import (
+    DECISIVE,
+    METRICS,
+    REFERENCES,
+    aggregate,
+    decisive_rows,
+    items_frame,
+    memo_embedder,
+    reference_rows,
+    score_items,
+)
 from evaluation.metrics.cosine import Embedder
 from evaluation.metrics.judge import LLMJudge
 from evaluation.predictors import make_predictor
@@ -54,7 +64,12 @@ class EvalResult:
     seconds: float = 0.0
 
     def summary(self) -> dict[str, Any]:
-        """The JSON of ``failatlas eval --json``: overall, by_failure_type, by_task, by_split_part, n."""
+        """The JSON of ``failatlas eval --json``: overall, by_failure_type, by_task, by_split_part, n.
+
+        Also ``decisive`` (the metrics on the decisive items, with their ``n``) and ``references``:
+        per reference (``always_no``, ``always_yes``, ``majority``) its ``overall``, ``decisive``,
+        ``by_failure_type`` and ``by_task`` on the same items (see :mod:`evaluation.metrics`).
+        """
         def scope(kind: str) -> dict[str, dict[str, Any]]:
             out: dict[str, dict[str, Any]] = {}
             for r in self.rows:
@@ -66,6 +81,12 @@ class EvalResult:
 
         overall = scope("overall").get("all", {"n": self.n})
         overall.pop("n", None)
+        references = {
+            name: {"overall": _without_n(scope(f"ref:{name}:overall").get("all", {})),
+                   "decisive": scope(f"ref:{name}:{DECISIVE}").get("all", {"n": 0}),
+                   "by_failure_type": scope(f"ref:{name}:failure_type"), "by_task": scope(f"ref:{name}:task")}
+            for name in REFERENCES
+        }
         return {
             "run": self.run.name,
             "predictor": self.run.predictor,
@@ -77,8 +98,15 @@ class EvalResult:
             "by_failure_mode": scope("failure_mode"),
             "by_task": scope("task"),
             "by_split_part": scope("split_part"),
+            # The same metrics on the decisive items, and for answers that look at no image.
+            "decisive": scope(DECISIVE).get("all", {"n": 0}),
+            "references": references,
             "settings": self.settings,
         }
+
+
+def _without_n(row: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in row.items() if k != "n"}
 
 
 @dataclass(frozen=True)
@@ -148,11 +176,15 @@ def evaluate_run(
     if not items:
         raise EvaluationError(f"run {run_name!r}: no QA items to evaluate")
     parser = answer_parser(dataset_templates(store.root))
-    scored = score_items(items, predictions, cosine=cosine, embedder=embedder, judge=judge, parser=parser)
+    shared = memo_embedder(embedder) if cosine else None  # the references reuse the run's embeddings
+    scored = score_items(items, predictions, cosine=cosine, embedder=shared, judge=judge, parser=parser)
     store.save_prediction_scores(run.run_id, scored.scores)
     metrics = [m for m in METRICS if m in scored.scores]
-    rows = aggregate(items_frame(items, scored.scores), metrics)
-    settings = {**scored.settings, "split": None if split is None else {"name": split.name, "part": split.part}}
+    frame = items_frame(items, scored.scores)
+    references, ref_settings = reference_rows(items, metrics, cosine=cosine, embedder=shared, parser=parser)
+    rows = [*aggregate(frame, metrics), *decisive_rows(frame, metrics), *references]
+    settings = {**scored.settings, "split": None if split is None else {"name": split.name, "part": split.part},
+                "references": ref_settings}
     store.save_metrics(run.run_id, rows, settings=settings)
     return EvalResult(run=run, n=len(items), missing=scored.missing, rows=rows, settings=settings,
                       seconds=time.perf_counter() - start)

@@ -2,7 +2,8 @@
 
 :func:`load_metrics` is what the explorer UI shows: one row per scope (overall, failure type, task,
 ...) with one column per metric. :func:`write_report` writes ``<store folder>/reports/<run>.md`` and
-``<run>.png`` (mean binary success, AHA ROUGE-L and failure-type accuracy per failure type).
+``<run>.png`` (mean binary success, AHA ROUGE-L and failure-type accuracy per failure type), with the
+references (always "No", always "Yes", majority label) beside each figure.
 """
 
 from __future__ import annotations
@@ -25,7 +26,9 @@ class MetricsTable:
 
     run: str
     metrics: tuple[str, ...]  # columns present
-    rows: list[dict[str, Any]]  # {"scope_kind", "scope_value", "n", <metric>: value or None}
+    rows: list[dict[str, Any]]  # {"scope_kind", "scope_value", "n", <metric>: value or None, "refs": {...}}
+    # Each row's "refs" maps a reference (always_no, always_yes, majority) to its values of the
+    # same metrics on the same items (evaluation.metrics.reference_rows); {} for older runs.
 
     def scope(self, kind: str) -> list[dict[str, Any]]:
         """The rows of one scope kind ("overall", "failure_type", "failure_mode", "task", "split_part")."""
@@ -43,7 +46,11 @@ def load_metrics(store: Store, run: str) -> MetricsTable:
         raise ValueError(f"no prediction run {run!r}")
     table: dict[tuple[str, str], dict[str, Any]] = {}
     present: list[str] = []
+    refs: list[Any] = []
     for r in store.metrics(info.run_id):
+        if r.scope_kind.startswith("ref:"):
+            refs.append(r)
+            continue
         row = table.setdefault((r.scope_kind, r.scope_value),
                                {"scope_kind": r.scope_kind, "scope_value": r.scope_value, "n": 0})
         row[r.metric] = r.value
@@ -52,7 +59,14 @@ def load_metrics(store: Store, run: str) -> MetricsTable:
             row["n"] = r.n
         if r.metric not in present:
             present.append(r.metric)
-    order = {"overall": 0, "failure_type": 1, "failure_mode": 2, "task": 3, "split_part": 4}
+    for row in table.values():
+        row["refs"] = {}
+    for r in refs:  # ref:<name>:<kind>
+        _, name, kind = r.scope_kind.split(":", 2)
+        base = table.get((kind, r.scope_value))
+        if base is not None:
+            base["refs"].setdefault(name, {})[r.metric] = r.value
+    order = {"overall": 0, "decisive": 1, "failure_type": 2, "failure_mode": 3, "task": 4, "split_part": 5}
     rows = sorted(table.values(), key=lambda r: (order.get(r["scope_kind"], 9), r["scope_value"]))
     metrics = tuple(m for m in TABLE_METRICS if m in present)
     return MetricsTable(run=info.name, metrics=metrics, rows=rows)
@@ -76,14 +90,36 @@ def _cell(row: dict[str, Any], column: str) -> str:
     return _fmt(value)
 
 
-def format_table(table: MetricsTable, kinds: tuple[str, ...] = ("overall", "failure_type", "task")) -> str:
-    """A plain-text table of the chosen scopes."""
+REFERENCE_NAMES = {"always_no": 'always "No"', "always_yes": 'always "Yes"', "majority": "majority label"}
+_REF_SCOPES = ("overall", "decisive")  # scopes whose references get a line of their own
+
+
+def _ref_binary(row: dict[str, Any]) -> str:
+    """The binary success of always-No / always-Yes / majority on the row's items, e.g. "0.79/0.21/0.79"."""
+    values = [row["refs"].get(name, {}).get("binary") for name in REFERENCE_NAMES]
+    return "-" if all(v is None for v in values) else "/".join(_fmt(v) for v in values)
+
+
+def format_table(table: MetricsTable,
+                 kinds: tuple[str, ...] = ("overall", "decisive", "failure_type", "task")) -> str:
+    """A plain-text table of the chosen scopes, the references beside the figures.
+
+    Under the overall and decisive rows, one line per reference (same metrics, same items); every
+    row ends with the binary success of always "No" / always "Yes" / the majority label.
+    """
     cols = _columns(table)
-    header = ["scope", "value", "n", *cols]
+    with_refs = any(r.get("refs") for r in table.rows)
+    header = ["scope", "value", "n", *cols, *(["binary No/Yes/maj"] if with_refs else [])]
     lines = [header]
     for kind in kinds:
         for r in table.scope(kind):
-            lines.append([kind, r["scope_value"], str(r["n"]), *(_cell(r, c) for c in cols)])
+            lines.append([kind, r["scope_value"], str(r["n"]), *(_cell(r, c) for c in cols),
+                          *([_ref_binary(r)] if with_refs else [])])
+            if kind in _REF_SCOPES:
+                for name, title in REFERENCE_NAMES.items():
+                    if name in r.get("refs", {}):
+                        ref = {**r["refs"][name], "n_failure_type_acc": r.get("n_failure_type_acc")}
+                        lines.append(["  ref", title, "", *(_cell(ref, c) for c in cols), *([""] if with_refs else [])])
     widths = [max(len(row[i]) for row in lines) for i in range(len(header))]
     return "\n".join("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in lines)
 
@@ -92,16 +128,28 @@ def _markdown(table: MetricsTable, info: dict[str, Any]) -> str:
     out = [f"# Evaluation of run `{table.run}`", ""]
     for key, value in info.items():
         out.append(f"- {key}: {value}")
-    for kind, title in (("overall", "Overall"), ("failure_type", "Per failure type"),
+    for kind, title in (("overall", "Overall"), ("decisive", "Decisive items"), ("failure_type", "Per failure type"),
                         ("failure_mode", "Per failure mode"), ("task", "Per task"), ("split_part", "Per split part")):
         rows = table.scope(kind)
         if not rows:
             continue
         cols = _columns(table)
-        out += ["", f"## {title}", "", "| " + " | ".join(["scope", "n", *cols]) + " |", "|" + "---|" * (2 + len(cols))]
+        out += ["", f"## {title}", "", "| " + " | ".join(["scope", "n", *cols, "binary No/Yes/maj"]) + " |",
+                "|" + "---|" * (3 + len(cols))]
         for r in rows:
-            out.append("| " + " | ".join([r["scope_value"], str(r["n"]), *(_cell(r, c) for c in cols)]) + " |")
-    out += ["", "failure_type_acc is scored on the failed sub-tasks only (their answers name the failure type); "
+            out.append("| " + " | ".join([r["scope_value"], str(r["n"]), *(_cell(r, c) for c in cols),
+                                          _ref_binary(r)]) + " |")
+            if kind in _REF_SCOPES:
+                for name, ref_title in REFERENCE_NAMES.items():
+                    if name in r["refs"]:
+                        ref = {**r["refs"][name], "n_failure_type_acc": r.get("n_failure_type_acc")}
+                        out.append("| " + " | ".join([f"ref: {ref_title}", "", *(_cell(ref, c) for c in cols), ""])
+                                   + " |")
+    out += ["", "References answer every item without looking at it: always \"No\", always \"Yes\", or the "
+            "items' majority label, with the constant texts named in the settings; a figure means something "
+            "where it beats them. Decisive items are the \"Yes\" pairs and each failure's first failed sub-task "
+            "(the pairs after an earlier failure, \"No\" by construction, are left out).",
+            "", "failure_type_acc is scored on the failed sub-tasks only (their answers name the failure type); "
             "n_failure_type_acc counts them.", "", "Cosine similarity is lenient (a wrong verdict with similar words scores high): read it next to "
             "binary success."]
     return "\n".join(out) + "\n"

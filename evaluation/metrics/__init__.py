@@ -14,6 +14,13 @@ Per-item metrics (names as stored in ``prediction_score``):
 
 An item of the evaluated set with no prediction is scored as the empty answer (0 everywhere), so
 a predictor that skips items cannot gain by it; the number of such items is reported.
+
+References (:func:`reference_rows`): every evaluation also scores, on the same items, three answers
+that look at no image: always "No" (:data:`REFERENCE_ANSWERS` ``["no"]``), always "Yes"
+(``["yes"]``) and the majority label of the items. A figure means something only where it beats
+them. The *decisive* items (:func:`is_decisive`) are the "yes" pairs and each failure's first
+failed sub-task: the pairs after an earlier failure are "no" by construction and are left out
+there, so a constant "No" cannot score on them.
 """
 
 from __future__ import annotations
@@ -30,10 +37,17 @@ from evaluation.parsing import LABEL_RULE, AnswerParser, parse_label
 from failgen_core.vocabulary import FAILURE_TYPES
 from store.predictions import MetricRow
 
-__all__ = ["METRICS", "Scored", "aggregate", "score_items"]
+__all__ = ["METRICS", "REFERENCES", "REFERENCE_ANSWERS", "Scored", "aggregate", "decisive_rows", "is_decisive",
+           "majority_label", "reference_rows", "score_items"]
 
 METRICS = ("binary", "rouge_l", "rouge_l_plain", "cosine", "failure_type_acc", "judge")
 SCOPES = ("overall", "failure_type", "failure_mode", "task", "split_part")
+REFERENCES = ("always_no", "always_yes", "majority")
+# The constant answers of the references: the label word, then a sentence that names no failure
+# (so text metrics see an answer of the usual shape that knows nothing about the images).
+REFERENCE_ANSWERS = {"no": "No, the robot did not complete the sub-task.",
+                     "yes": "Yes, the robot completed the sub-task."}
+DECISIVE = "decisive"  # scope kind of the decisive items (overall over them)
 
 
 @dataclass(frozen=True)
@@ -98,8 +112,85 @@ def score_items(
     return Scored(scores=scores, missing=missing, settings=settings, judge_unparseable=unparseable)
 
 
+def is_decisive(item: EvalItem) -> bool:
+    """A "yes" pair or a failure's first failed sub-task: not a "no" that follows an earlier failure."""
+    return item.label == "yes" or item.names_failure
+
+
+def majority_label(items: Sequence[EvalItem]) -> str:
+    """The more frequent label of the items ("no" on a tie)."""
+    yes = sum(1 for it in items if it.label == "yes")
+    return "yes" if yes > len(items) - yes else "no"
+
+
+class _MemoEmbedder:
+    """An embedder that embeds each text once (the references share the run's reference texts)."""
+
+    def __init__(self, inner: Embedder | None) -> None:
+        from evaluation.metrics.cosine import default_embedder
+
+        self.inner = inner or default_embedder()
+        self.vectors: dict[str, Any] = {}
+
+    def embed(self, texts: Sequence[str]) -> Any:
+        import numpy as np
+
+        new = [t for t in dict.fromkeys(texts) if t not in self.vectors]
+        if new:
+            self.vectors.update(zip(new, self.inner.embed(new), strict=True))
+        return np.stack([self.vectors[t] for t in texts])
+
+
+def memo_embedder(embedder: Embedder | None) -> Embedder:
+    """``embedder`` (default: the shared one) embedding each distinct text once across calls."""
+    return embedder if isinstance(embedder, _MemoEmbedder) else _MemoEmbedder(embedder)  # type: ignore[return-value]
+
+
+def decisive_rows(frame: Any, metrics: Sequence[str], *, kind: str = DECISIVE) -> list[MetricRow]:
+    """Means of each metric over the decisive items (scope ``kind``, value ``all``)."""
+    sub = frame[frame["decisive"]]
+    rows = []
+    for metric in metrics:
+        if metric in sub and sub[metric].count():
+            rows.append(MetricRow(metric, kind, "all", float(sub[metric].mean()), int(sub[metric].count())))
+    return rows
+
+
+def reference_rows(
+    items: Sequence[EvalItem], metrics: Sequence[str], *, cosine: bool = True, embedder: Embedder | None = None,
+    parser: AnswerParser | None = None,
+) -> tuple[list[MetricRow], dict[str, Any]]:
+    """The references' aggregates on ``items`` and how they were made.
+
+    Each reference answers every item with :data:`REFERENCE_ANSWERS` of its label (always "no",
+    always "yes", or the items' majority label); its rows have the scope kinds of
+    :func:`aggregate` and :data:`DECISIVE` prefixed with ``ref:<name>:`` (e.g.
+    ``ref:always_no:failure_type``). The judge is not asked about references.
+
+    Returns:
+        The rows, and the settings to record (the answers, the majority label, the decisive rule).
+    """
+    majority = majority_label(items)
+    labels = {"always_no": "no", "always_yes": "yes", "majority": majority}
+    rows: list[MetricRow] = []
+    wanted = [m for m in metrics if m != "judge"]
+    for name in REFERENCES:
+        answer = REFERENCE_ANSWERS[labels[name]]
+        predictions = {it.qa_id: {"text": answer, "label": labels[name], "failure_type": None} for it in items}
+        scored = score_items(items, predictions, cosine=cosine and "cosine" in wanted, embedder=embedder,
+                             parser=parser)
+        frame = items_frame(items, scored.scores)
+        for r in [*aggregate(frame, wanted), *decisive_rows(frame, wanted)]:
+            rows.append(MetricRow(r.metric, f"ref:{name}:{r.scope_kind}", r.scope_value, r.value, r.n))
+    settings = {"answers": {name: REFERENCE_ANSWERS[label] for name, label in labels.items()},
+                "majority_label": majority,
+                "decisive": "the 'yes' pairs and each failure's first failed sub-task (pairs after an earlier "
+                            "failure left out)"}
+    return rows, settings
+
+
 def items_frame(items: Sequence[EvalItem], scores: Mapping[str, Mapping[str, float | None]]) -> Any:
-    """A pandas DataFrame: one row per item (qa_id, task, failure_type, failure_mode, split_part, label) + scores."""
+    """A pandas DataFrame: one row per item (qa_id, task, failure_type, failure_mode, split_part, label, decisive) + scores."""
     import pandas as pd
 
     from failgen_core.vocabulary import FAILURE_MODES
@@ -112,6 +203,7 @@ def items_frame(items: Sequence[EvalItem], scores: Mapping[str, Mapping[str, flo
             "failure_mode": [FAILURE_MODES.get(it.failure_type, "none") for it in items],
             "split_part": [it.split_part or "all" for it in items],
             "label": [it.label for it in items],
+            "decisive": [is_decisive(it) for it in items],
         }
     )
     for metric, per_item in scores.items():

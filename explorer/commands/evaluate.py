@@ -158,9 +158,29 @@ def cmd_eval(args: argparse.Namespace) -> int:
         _print({**result.summary(), "report": str(md), "chart": str(png)})
     else:
         print(format_table(table))
+        for line in _constant_warnings(result.summary()):
+            print(line)
         print(f"run {args.run}: {result.n} items ({result.missing} without prediction) in {result.seconds:.1f} s; "
               f"wrote {md} and {png}")
     return 0
+
+
+def _constant_warnings(summary: dict[str, Any]) -> list[str]:
+    """One line per scope (overall, decisive) naming the metrics where an answer that looks at no image does as well."""
+    out = []
+    for scope in ("overall", "decisive"):
+        beaten = []
+        for metric, value in (summary.get(scope) or {}).items():
+            if metric == "n" or value is None:
+                continue
+            refs = [((ref.get(scope) or {}).get(metric), name) for name, ref in (summary.get("references") or {}).items()]
+            refs = [r for r in refs if r[0] is not None]
+            if refs and max(refs)[0] >= value:
+                best, name = max(refs)
+                beaten.append(f"{metric} {value:.3f} <= {name.replace('_', ' ')} {best:.3f}")
+        if beaten:
+            out.append(f"note: {scope}: no better than a constant answer on {'; '.join(beaten)}")
+    return out
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
