@@ -24,13 +24,14 @@ recorded before generator 0.2; a task recipe is missing), it is not a finding: t
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyarrow.parquet as pq
 
+from failgen_core.failures.spec import RegistryView
 from failgen_core.vocabulary import FAILURE_SPECS
 from store.protocols import StoreLike
 
@@ -42,10 +43,10 @@ RULES: dict[str, str] = {
     "physics_unexplained_motion": "a perturbed keyframe ended far from any intended pose with nothing in contact",
 }
 TABLE_TOP_Z_M = 0.0
-# The held-body rule of each failure type whose spec names one, and the discard reasons it reports.
-_HELD_BODY_RULES: dict[str, str] = {name: spec.held_body_rule for name, spec in FAILURE_SPECS.items()
-                                    if spec.held_body_rule}
-_HELD_BODY_REASONS = ("slip_nothing_held", "slip_before_lift", "wrong_object_held")
+# The held-body rule of each failure type whose spec names one (a view: follows later registrations);
+# the type's injection class says which of its discard reasons the held body gives.
+_HELD_BODY_RULES: Mapping[str, str] = RegistryView(lambda: {name: spec.held_body_rule for name, spec in
+                                                            FAILURE_SPECS.items() if spec.held_body_rule})
 _EPISODES_SQL = """
     SELECT e.episode_id, e.task, e.shard_id, e.failure_type, e.failure_keyframe, e.params
     FROM episode e ORDER BY e.shard_id, e.episode_id
@@ -147,7 +148,7 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
         saying on how many and why.
     """
     from annotations.checks import Finding
-    from failgen_core.outcomes import invalid_reason, measure
+    from failgen_core.outcomes import held_body_reason, invalid_reason, measure
     from failgen_core.qa.labels import label_for
 
     selected = set(selected) & set(RULES)
@@ -172,7 +173,7 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
     out: list[Any] = []
     for shard_id, eps in by_shard.items():
         recordings = _shard_recordings(root / "shards" / shard_id, tasks, eps)
-        for eid, _task, failure_type, failure_keyframe, params_text in eps:
+        for eid, _task, failure_type, _keyframe, params_text in eps:
             qas = sorted(qa_by_episode.get(eid, []), key=lambda t: t[1])
             if not qas:
                 continue
@@ -219,8 +220,8 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
                     params = json.loads(params_text or "{}")
                 except ValueError:
                     params = {}
-                reason = invalid_reason(rec, failure_type, params, int(failure_keyframe or 0))
-                rule = held_rule if reason in _HELD_BODY_REASONS else None
+                reason = held_body_reason(rec, failure_type, params)
+                rule = held_rule if reason is not None else None
                 if rule in selected:
                     out.append(Finding(rule, first_qa, f"{failure_type}: {reason}"))
             if "physics_unexplained_motion" in selected and failure_type != "none" and rec.finger_contacts is not None:

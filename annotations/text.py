@@ -12,8 +12,7 @@ import re
 import unicodedata
 
 from failgen_core.errors import FailAtlasError
-from failgen_core.vocabulary import FAILURE_MODES as _GENERATOR_MODES
-from failgen_core.vocabulary import NOMINAL, UNKNOWN
+from failgen_core.vocabulary import STORED_MODES, STORED_TYPES
 from store.effective import REVIEW_STATUSES
 
 MAX_EXPLANATION_CHARS = 2000  # longest explanation accepted (after sanitising)
@@ -24,10 +23,10 @@ LABELS = ("yes", "no")
 STATUSES = REVIEW_STATUSES  # defined once, in store.effective
 ACTIONS = ("edit", "accept", "reject", "undo", "import")
 
-# The 11 failure types in their 7 AHA modes, plus "none" (nominal) and
-# "unknown" (imported answers that name no known type).
-FAILURE_MODES: dict[str, str] = {NOMINAL: NOMINAL, **_GENERATOR_MODES, UNKNOWN: UNKNOWN}
-FAILURE_TYPES = tuple(FAILURE_MODES)
+# The registered failure types with their AHA modes, plus "none" (nominal) and "unknown" (imported
+# answers that name no known type): the vocabulary's views, so a type registered later is accepted.
+FAILURE_MODES = STORED_MODES
+FAILURE_TYPES = STORED_TYPES
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 

@@ -23,8 +23,10 @@ from failgen_core.failures.config import (
     dump_config,
     enumerate_variants,
     failure_config_for,
+    parse_config,
     sample_params,
 )
+from failgen_core.failures.spec import spec_of
 from failgen_core.failures.types import make_injection
 from failgen_core.parallel import map_unordered
 
@@ -81,22 +83,23 @@ class SweepResult:
 
 
 def _config_of(task: Any, variants: list[FailureVariant], rows: list[dict[str, Any]], min_rate: float) -> FailureConfig:
+    """The config of the variants that break often enough: one entry per type (per original object
+    for an alternatives-site type), listing its sites in the way its spec says."""
     by_type: dict[str, dict[str, Any]] = {}
     keep = [v for v, r in zip(variants, rows, strict=True) if r["break_rate"] >= min_rate and r["trials"] > 0]
-    entries: list[dict[str, Any]] = []
     for v in keep:
-        if v.failure_type == "wrong_sequence":
-            entry = by_type.setdefault("wrong_sequence", {"type": "wrong_sequence", "pairs": []})
+        site = spec_of(v.failure_type).site
+        if site == "pairs":
+            entry = by_type.setdefault(v.failure_type, {"type": v.failure_type, "pairs": []})
             entry["pairs"].append(list(v.pair or ()))
-        elif v.failure_type == "wrong_object":
-            key = f"wrong_object:{v.entry.original}"
-            entry = by_type.setdefault(key, {"type": "wrong_object", "original": v.entry.original, "alternatives": []})
+        elif site == "alternatives":
+            entry = by_type.setdefault(f"{v.failure_type}:{v.entry.original}", {
+                "type": v.failure_type, "original": v.entry.original, "alternatives": []})
             entry["alternatives"].append(v.alternative)
         else:
             entry = by_type.setdefault(v.failure_type, {"type": v.failure_type, "keyframes": []})
             entry["keyframes"].append(v.keyframe)
-    entries = list(by_type.values())
-    return FailureConfig.model_validate({"task": task.name, "failures": entries})
+    return parse_config({"task": task.name, "failures": list(by_type.values())})
 
 
 def run_sweep(

@@ -10,28 +10,43 @@ texts with the same definitions (:func:`answer_word`, :func:`named_failure_types
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 
-from failgen_core.failures.spec import REGISTRY
+from failgen_core.failures.spec import REGISTRY, RegistryNames, RegistryView, registry_version
 
 # Every failure type's spec, by name: the light packages (store, annotations, evaluation) read them here.
 FAILURE_SPECS = REGISTRY
-# The registered failure types and their AHA failure modes (failgen_core/failures/spec.py).
-FAILURE_MODES: dict[str, str] = {name: spec.mode for name, spec in REGISTRY.items()}
-FAILURE_TYPES: tuple[str, ...] = tuple(FAILURE_MODES)
-MODES: tuple[str, ...] = tuple(dict.fromkeys(FAILURE_MODES.values()))
 NOMINAL = "none"  # failure_type and failure_mode of a nominal episode
 # failure_type (and failure_mode) of a QA pair whose answer says "no" but names no failure type
 # this vocabulary knows: imported data (failgen_core/importers). Checks never read it as a contradiction.
 UNKNOWN = "unknown"
+
+# The tables below are views of the registry (failgen_core/failures/spec.py): they follow a type
+# registered after import. The registered failure types and their AHA failure modes:
+FAILURE_MODES: Mapping[str, str] = RegistryView(lambda: {name: spec.mode for name, spec in REGISTRY.items()})
+FAILURE_TYPES: RegistryNames = RegistryNames(lambda: tuple(REGISTRY))
+MODES: RegistryNames = RegistryNames(lambda: tuple(dict.fromkeys(spec.mode for spec in REGISTRY.values())))
 # Every failure type a stored row may carry, with its mode: "none" and "unknown" are their own mode.
-STORED_MODES: dict[str, str] = {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN}
+STORED_MODES: Mapping[str, str] = RegistryView(lambda: {NOMINAL: NOMINAL, **FAILURE_MODES, UNKNOWN: UNKNOWN})
+STORED_TYPES: RegistryNames = RegistryNames(lambda: tuple(STORED_MODES))
 
 # Phrases that clearly name a failure type in an answer text (lower-cased), from the specs: one
 # table for ``failatlas check``, the importers (failgen_core/importers) and ``failatlas eval``.
-TYPE_PATTERNS: dict[str, tuple[str, ...]] = {name: spec.patterns for name, spec in REGISTRY.items()}
+TYPE_PATTERNS: Mapping[str, tuple[str, ...]] = RegistryView(
+    lambda: {name: spec.patterns for name, spec in REGISTRY.items()})
 # When an answer names several types, the one read is the first of this order (the more specific first).
-TYPE_PRIORITY: tuple[str, ...] = tuple(sorted(REGISTRY, key=lambda t: REGISTRY[t].priority))
-_COMPILED = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
+TYPE_PRIORITY: RegistryNames = RegistryNames(lambda: sorted(REGISTRY, key=lambda t: REGISTRY[t].priority))
+_COMPILED_AT: list[tuple[int, dict[str, re.Pattern[str]]]] = []
+
+
+def _compiled() -> dict[str, re.Pattern[str]]:
+    """The phrase table compiled, one regex per type (recompiled when the registry changes)."""
+    version = registry_version()
+    if not _COMPILED_AT or _COMPILED_AT[0][0] != version:
+        compiled = {t: re.compile("|".join(f"(?:{p})" for p in ps)) for t, ps in TYPE_PATTERNS.items()}
+        _COMPILED_AT[:] = [(version, compiled)]
+    return _COMPILED_AT[0][1]
+
 
 # Sub-task texts are quoted or follow these verbs in answers ("failed to pick up the cube"); they
 # can contain words of a failure phrase ("let go of the cube"), so they are masked before looking
@@ -66,7 +81,7 @@ def named_failure_types(text: str, *, mask_subtasks: bool = False) -> set[str]:
             "managed to" (where answers quote sub-task texts).
     """
     lowered = mask_subtask_clauses(text) if mask_subtasks else text.lower()
-    return {t for t, rx in _COMPILED.items() if rx.search(lowered)}
+    return {t for t, rx in _compiled().items() if rx.search(lowered)}
 
 
 def keyword_failure_type(text: str) -> str | None:
@@ -75,7 +90,8 @@ def keyword_failure_type(text: str) -> str | None:
     When several types are named, the first of :data:`TYPE_PRIORITY` (the more specific) wins.
     """
     lowered = mask_subtask_clauses(text)
-    return next((t for t in TYPE_PRIORITY if _COMPILED[t].search(lowered)), None)
+    compiled = _compiled()
+    return next((t for t in TYPE_PRIORITY if compiled[t].search(lowered)), None)
 
 
 def answer_word(text: str) -> str:

@@ -13,9 +13,10 @@ samples from (``range_m: [0.03, 0.1]``). The packaged configs in ``library/`` ar
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import (
@@ -28,13 +29,13 @@ from pydantic import (
     model_validator,
 )
 
-from failgen_core.failures.spec import REGISTRY, RangeParam
+from failgen_core.failures.spec import REGISTRY, RangeParam, RegistryView, registry_version
 from failgen_core.failures.types import FAILURE_CLASSES
 from failgen_core.tasks.schema import TaskFileError, TaskSpec, format_validation_error, load_yaml_file
 
 LIBRARY_DIR = Path(__file__).with_name("library")
 # The sampled ranges of every registered type: FailureEntry field -> its spec (name, default).
-RANGES: dict[str, RangeParam] = {r.name: r for spec in REGISTRY.values() for r in spec.ranges}
+RANGES: Mapping[str, RangeParam] = RegistryView(lambda: {r.name: r for spec in REGISTRY.values() for r in spec.ranges})
 
 
 class _EntryFields(BaseModel):
@@ -57,10 +58,11 @@ class _EntryFields(BaseModel):
 
     @model_validator(mode="after")
     def _shape(self) -> _EntryFields:
-        for name in RANGES:
-            low, high = getattr(self, name)
-            if low < 0 or high < low:
-                raise ValueError(f"{name}: expected 0 <= low <= high, got {[low, high]}")
+        for name in type(self).model_fields:
+            if name in RANGES:
+                low, high = getattr(self, name)
+                if low < 0 or high < low:
+                    raise ValueError(f"{name}: expected 0 <= low <= high, got {[low, high]}")
         site = REGISTRY[self.type].site
         if site == "pairs":
             if not self.pairs:
@@ -76,21 +78,62 @@ class _EntryFields(BaseModel):
         return self
 
 
-FailureEntry = create_model(
-    "FailureEntry",
-    __base__=_EntryFields,
-    __doc__="One failure type and where / how it may be injected (range fields: the types' sampled ranges).",
-    **{r.name: (tuple[int, int] if r.integer else tuple[float, float], r.default) for r in RANGES.values()},
-)
-
-
-class FailureConfig(BaseModel):
-    """The failure config of one task."""
+class _ConfigFields(BaseModel):
+    """The failure config of one task: its name and its entries (the entry model follows the registry)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     task: str
-    failures: list[FailureEntry]
+
+
+_MODELS: dict[int, tuple[type[BaseModel], type[BaseModel]]] = {}
+
+
+def config_models() -> tuple[type[BaseModel], type[BaseModel]]:
+    """The ``FailureEntry`` and ``FailureConfig`` models of the registered types.
+
+    Built on first use and again whenever a type is registered or removed, so a config may name a
+    type (and set a range) that was registered after this module was imported.
+    """
+    version = registry_version()
+    if version not in _MODELS:
+        entry = create_model(
+            "FailureEntry",
+            __base__=_EntryFields,
+            __module__=__name__,
+            __doc__="One failure type and where / how it may be injected (range fields: the types' sampled ranges).",
+            **{r.name: (tuple[int, int] if r.integer else tuple[float, float], r.default) for r in RANGES.values()},
+        )
+        config = create_model("FailureConfig", __base__=_ConfigFields, __module__=__name__,
+                              __doc__="The failure config of one task.", failures=(list[entry], ...))
+        _MODELS.clear()
+        _MODELS[version] = (entry, config)
+    return _MODELS[version]
+
+
+def parse_config(data: Any) -> Any:
+    """A :class:`FailureConfig` validated against the registered types.
+
+    Raises:
+        pydantic.ValidationError: a field is unknown, missing or malformed.
+    """
+    return config_models()[1].model_validate(data)
+
+
+if TYPE_CHECKING:  # what readers and type checkers see; at run time the names are config_models()'s
+    FailureEntry = _EntryFields
+
+    class FailureConfig(_ConfigFields):
+        failures: list[_EntryFields]
+
+
+def __getattr__(name: str) -> Any:
+    # FailureEntry and FailureConfig are the models of the current registry (see config_models).
+    if name == "FailureEntry":
+        return config_models()[0]
+    if name == "FailureConfig":
+        return config_models()[1]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass(frozen=True)
@@ -160,7 +203,7 @@ def load_failure_config(path: str | Path, task: TaskSpec) -> FailureConfig:
     if not isinstance(data, dict):
         raise TaskFileError(f"{path}: <root>: expected a mapping with 'task' and 'failures'")
     try:
-        config = FailureConfig.model_validate(data)
+        config = parse_config(data)
     except ValidationError as exc:
         raise TaskFileError(format_validation_error(path, exc)) from None
     validate_against_task(config, task, path)
@@ -235,7 +278,7 @@ def default_config(task: TaskSpec) -> FailureConfig:
             entries.extend(_lookalike_entries(name, task))
         elif keyframes := _applies_at(spec.where, task):
             entries.append({"type": name, "keyframes": keyframes})
-    return FailureConfig.model_validate({"task": task.name, "failures": entries})
+    return parse_config({"task": task.name, "failures": entries})
 
 
 def enumerate_variants(config: FailureConfig, task: TaskSpec, types: set[str] | None = None) -> list[FailureVariant]:

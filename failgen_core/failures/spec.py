@@ -11,7 +11,10 @@ Everything else derives from :data:`REGISTRY`: the vocabulary lists and the mode
 (:mod:`failgen_core.vocabulary`), the failure-config schema (:mod:`failgen_core.failures.config`),
 the template keys and placeholders (:mod:`failgen_core.qa.templates`), answer parsing
 (:mod:`evaluation.parsing`) and the physics rules that need the held body. A new type is one more
-:func:`register_spec` call (and its injection class): no table elsewhere lists the types.
+:func:`register_spec` call (and its injection class, :func:`failgen_core.failures.types.register`):
+no table elsewhere lists the types. Those derived tables are read through :class:`RegistryView` and
+:class:`RegistryNames`, which recompute when the registry changes, so a type registered after import
+(a plug-in module, a test) is validated, generated, checked and parsed like the packaged ones.
 
 This module imports only the standard library, so the store, the curation checks and the
 evaluation read it without loading the simulator.
@@ -20,20 +23,24 @@ evaluation read it without loading the simulator.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Protocol
+from typing import Any, Generic, Literal, Protocol, TypeVar, overload
 
 __all__ = [
     "AXES",
     "REGISTRY",
     "FailureTypeSpec",
     "RangeParam",
+    "RegistryNames",
+    "RegistryView",
     "TemplateTools",
     "format_angle",
     "format_distance",
     "register_spec",
+    "registry_version",
     "spec_of",
+    "unregister_spec",
 ]
 
 AXES: tuple[str, ...] = ("x", "y", "z")
@@ -99,6 +106,9 @@ class FailureTypeSpec:
     held_body_rule: str | None = None
     label: Callable[[int, Mapping[str, Any]], str] = field(default=lambda k, params: "")  # keyframe label detail
     synthetic_phrase: str = "the sub-task failed near the {o}"  # benchmark data: {o} object, {n} a number
+    # The type's own answer templates ({"terse": ..., "descriptive": ...}), used by every template set
+    # that does not list the type; empty: each template file must list it.
+    templates: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def config_fields(self) -> tuple[str, ...]:
@@ -109,20 +119,43 @@ class FailureTypeSpec:
 
 
 REGISTRY: dict[str, FailureTypeSpec] = {}
+_VERSION = [0]  # bumped by every change of REGISTRY; the derived views recompute when it moves
+
+
+def registry_version() -> int:
+    """A number that changes whenever a type is registered or removed (a cache key for derived tables)."""
+    return _VERSION[0]
 
 
 def register_spec(spec: FailureTypeSpec) -> FailureTypeSpec:
     """Add a failure type to the registry (a later spec of the same name replaces it).
 
     Raises:
-        ValueError: a range field is declared with another default by an earlier type.
+        ValueError: a range field is declared with another default by an earlier type, or the spec's
+            ``templates`` are given without both variants.
     """
     for r in spec.ranges:
         for other in REGISTRY.values():
             for o in other.ranges:
                 if o.name == r.name and o != r and other.name != spec.name:
                     raise ValueError(f"failure type {spec.name}: range {r.name} differs from {other.name}'s ({o} vs {r})")
+    if spec.templates and set(spec.templates) != {"terse", "descriptive"}:
+        raise ValueError(f"failure type {spec.name}: templates must give 'terse' and 'descriptive', "
+                         f"got {', '.join(sorted(spec.templates))}")
     REGISTRY[spec.name] = spec
+    _VERSION[0] += 1
+    return spec
+
+
+def unregister_spec(name: str) -> FailureTypeSpec:
+    """Remove a registered failure type (a plug-in's or a test's); returns its spec.
+
+    Raises:
+        ValueError: the type is not registered.
+    """
+    spec = spec_of(name)
+    del REGISTRY[name]
+    _VERSION[0] += 1
     return spec
 
 
@@ -135,6 +168,106 @@ def spec_of(failure_type: str) -> FailureTypeSpec:
     if failure_type not in REGISTRY:
         raise ValueError(f"unknown failure type {failure_type!r}; known: {', '.join(REGISTRY)}")
     return REGISTRY[failure_type]
+
+
+# --------------------------------------------------------------------------------------------
+# Tables derived from the registry, recomputed when it changes
+
+V = TypeVar("V")
+
+
+class RegistryView(Mapping[str, V], Generic[V]):
+    """A read-only mapping computed from :data:`REGISTRY` by ``build``, recomputed after every change.
+
+    Module-level tables (the mode map, the phrase table, the placeholder names) are views, so code
+    that imported them once still sees a type registered later.
+    """
+
+    def __init__(self, build: Callable[[], Mapping[str, V]]) -> None:
+        self._build = build
+        self._version = -1
+        self._data: Mapping[str, V] = {}
+
+    def _current(self) -> Mapping[str, V]:
+        if self._version != _VERSION[0]:
+            self._data, self._version = dict(self._build()), _VERSION[0]
+        return self._data
+
+    def __getitem__(self, key: str) -> V:
+        return self._current()[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._current())
+
+    def __len__(self) -> int:
+        return len(self._current())
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._current()
+
+    def __repr__(self) -> str:
+        return repr(dict(self._current()))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return dict, (dict(self._current()),)  # pickled (to a worker) as the table it is now
+
+
+class RegistryNames(Sequence[str]):
+    """A read-only tuple of names computed from :data:`REGISTRY` by ``build``, recomputed after every change.
+
+    It compares, hashes, adds and pickles as the tuple it currently is.
+    """
+
+    def __init__(self, build: Callable[[], Sequence[str]]) -> None:
+        self._build = build
+        self._version = -1
+        self._names: tuple[str, ...] = ()
+        self._set: frozenset[str] = frozenset()
+
+    def _current(self) -> tuple[str, ...]:
+        if self._version != _VERSION[0]:
+            self._names = tuple(self._build())
+            self._set, self._version = frozenset(self._names), _VERSION[0]
+        return self._names
+
+    @overload
+    def __getitem__(self, index: int) -> str: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> tuple[str, ...]: ...
+
+    def __getitem__(self, index: int | slice) -> str | tuple[str, ...]:
+        return self._current()[index]
+
+    def __len__(self) -> int:
+        return len(self._current())
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._current())
+
+    def __contains__(self, name: object) -> bool:
+        self._current()
+        return name in self._set
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, RegistryNames):
+            return self._current() == other._current()
+        return self._current() == other if isinstance(other, tuple) else NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self._current())
+
+    def __add__(self, other: Sequence[str]) -> tuple[str, ...]:
+        return self._current() + tuple(other)
+
+    def __radd__(self, other: Sequence[str]) -> tuple[str, ...]:
+        return tuple(other) + self._current()
+
+    def __repr__(self) -> str:
+        return repr(self._current())
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return tuple, (self._current(),)
 
 
 # --------------------------------------------------------------------------------------------

@@ -31,12 +31,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from failgen_core.episode import PlannedKeyframe, Target
-from failgen_core.failures.spec import AXES, FailureTypeSpec, spec_of
+from failgen_core.failures.spec import AXES, FailureTypeSpec, spec_of, unregister_spec
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
 from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
 
-__all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "FailureType", "make_injection", "register"]
+__all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "FailureType", "make_injection", "register",
+           "unregister"]
 
 
 @dataclass
@@ -191,9 +192,10 @@ class FailureType(BaseInjection):
     """A registered failure type: its spec (:mod:`failgen_core.failures.spec`) and its simulator side.
 
     Its injection behaviour is inherited from one of the injection classes above; the class methods
-    say how its parameters are sampled, what the planned spec records and what the recorded state
-    says it really did (the outcome description used by the descriptive answers). Everything else
-    (mode, config fields, phrases, placeholders) is read from ``spec``.
+    say how its parameters are sampled, what the planned spec records, what the recorded state
+    says it really did (the outcome description used by the descriptive answers) and when a rollout
+    is no meaningful example of the type (its discard reasons). Everything else (mode, config fields,
+    phrases, placeholders) is read from ``spec``.
     """
 
     spec: ClassVar[FailureTypeSpec]
@@ -217,6 +219,21 @@ class FailureType(BaseInjection):
         """Realised quantities of the perturbed keyframe for the descriptive answer (measured)."""
         return {}
 
+    @classmethod
+    def invalid_reason(cls, rec: Any, params: dict[str, Any]) -> str | None:
+        """Why a recorded rollout (``failgen_core.outcomes.Recording``) is no meaningful example of this
+        type, or None; the reasons that need the held body come from :meth:`held_body_reason`."""
+        return cls.held_body_reason(rec, params) if rec.held is not None else None
+
+    @classmethod
+    def held_body_reason(cls, rec: Any, params: dict[str, Any]) -> str | None:
+        """A discard reason read from the recorded held body (only called when it was recorded), or None.
+
+        A type with such a reason names the ``failatlas check`` rule that reports it in its spec
+        (``held_body_rule``).
+        """
+        return None
+
 
 FAILURE_CLASSES: dict[str, type[FailureType]] = {}
 
@@ -234,6 +251,16 @@ def register(name: str, base: type[FailureType]) -> type[FailureType]:
                                 "__doc__": doc, "__module__": base.__module__})
     FAILURE_CLASSES[name] = cls
     return cls
+
+
+def unregister(name: str) -> None:
+    """Remove a registered failure type, its simulator side and its spec (a plug-in's or a test's).
+
+    Raises:
+        ValueError: the type is not registered.
+    """
+    unregister_spec(name)
+    FAILURE_CLASSES.pop(name, None)
 
 
 def _signed(rng: np.random.Generator, low: float, high: float) -> float:
@@ -257,6 +284,25 @@ class _Slip(SlipInjection, FailureType):
     def sample(cls, variant: Any, task: Any, rng: np.random.Generator, anchor: str | None) -> dict[str, Any]:
         lo, hi = variant.entry.fail_after
         return {"fail_after": int(rng.integers(lo, hi + 1)), "object": None}
+
+    @classmethod
+    def invalid_reason(cls, rec: Any, params: dict[str, Any]) -> str | None:
+        # It must fire while an object is held and off its support: never firing during its keyframe is
+        # one reason; a recording whose release fired anyway is re-checked from the held body.
+        if rec.slip_step is None:
+            return "slip_not_fired"
+        return super().invalid_reason(rec, params)
+
+    @classmethod
+    def held_body_reason(cls, rec: Any, params: dict[str, Any]) -> str | None:
+        if rec.slip_step is None:
+            return None
+        # The row of the release step was recorded just before the release, in the same step.
+        if rec.held_at(rec.slip_step) is None:
+            return "slip_nothing_held"
+        if rec.held_contacts is not None and rec.held_contacts[rec.row(rec.slip_step)]:
+            return "slip_before_lift"
+        return None
 
 
 class _Translation(TranslationInjection, FailureType):
@@ -319,6 +365,17 @@ class _WrongObject(WrongObjectInjection, FailureType):
         entry = variant.entry
         listed = entry.keyframes or [i for i, kf in enumerate(task.keyframes) if kf.anchor == entry.original]
         return {"original": entry.original, "alternative": variant.alternative, "keyframes": sorted(listed)}
+
+    @classmethod
+    def held_body_reason(cls, rec: Any, params: dict[str, Any]) -> str | None:
+        # The alternative must not be the body in the hand when the first re-anchored keyframe starts
+        # (later keyframes may legitimately carry it).
+        listed = params.get("keyframes") or []
+        first = min(listed) if listed else None
+        if first is not None and first < len(rec.keyframes) and \
+                rec.held_at(int(rec.keyframes[first]["step_index"]) - 1) == params.get("alternative"):
+            return "wrong_object_held"
+        return None
 
 
 # In the order of the spec registry (which fixes FAILURE_TYPES): the six axis types in one loop each.

@@ -45,12 +45,17 @@ from failgen_core.outcomes.rules import (
     graspable,
     holding,
 )
-from failgen_core.outcomes.validity import UNEXPLAINED_M, invalid_reason, realised_perturbation
+from failgen_core.outcomes.validity import (
+    UNEXPLAINED_M,
+    held_body_reason,
+    invalid_reason,
+    realised_perturbation,
+)
 
 __all__ = [
     "CLOSED_FINGER_M", "DISTURBED_M", "GRASPABLE_FIXTURE_POINTS", "GRASP_OFFSET_M", "REACH_TOLERANCE_M",
     "REACH_TOLERANCE_RAD", "TERM_SETTLE_STEPS", "UNEXPLAINED_M",
     "CheckResult", "EpisodeOutcome", "RecordedScene", "Recording", "Rule", "SubtaskOutcome", "body_geometry",
-    "expected_effects", "graspable", "holding", "invalid_reason", "measure", "realised_perturbation",
+    "expected_effects", "graspable", "held_body_reason", "holding", "invalid_reason", "measure", "realised_perturbation",
     "recording_from_rollout",
 ]

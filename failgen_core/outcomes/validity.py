@@ -13,33 +13,25 @@ UNEXPLAINED_M = 0.08  # a perturbed keyframe ending further than this from both 
 # expected pose with no contact that could have stopped it is an unexplainable rollout
 
 
+def _failure_class(failure_type: str) -> Any:
+    """The registered simulator side of a failure type, or None (nominal, or no such type)."""
+    from failgen_core.failures.types import FAILURE_CLASSES
+
+    return FAILURE_CLASSES.get(failure_type)
+
+
 def invalid_reason(rec: Recording, failure_type: str, params: dict[str, Any], injected_k: int) -> str | None:
     """Why a failure rollout is not a meaningful example of its type (a discard reason), or None.
 
-    * slip: it must fire while an object is held and off its support (``slip_not_fired`` when it never
-      could during its keyframe, ``slip_nothing_held`` / ``slip_before_lift`` for a recording whose
-      slip fired anyway);
-    * wrong_object: the alternative must not be the body in the hand (``wrong_object_held``);
+    * the type's own reasons, from its recording (``FailureType.invalid_reason``: a release that
+      never fired or let go of nothing, a wrong object that is already in the hand, ...);
     * every perturbed keyframe: ending far from both its commanded and its expected pose without a
       contact that stopped it is unexplainable (``unexplained_motion``).
     """
-    if failure_type == "slip":
-        if rec.slip_step is None:
-            return "slip_not_fired"
-        if rec.held is not None:
-            # The row of the slip step was recorded just before the release, in the same step.
-            held = rec.held_at(rec.slip_step)
-            if held is None:
-                return "slip_nothing_held"
-            if rec.held_contacts is not None and rec.held_contacts[rec.row(rec.slip_step)]:
-                return "slip_before_lift"
-    if failure_type == "wrong_object" and rec.held is not None:
-        alternative = params.get("alternative")
-        listed = params.get("keyframes") or []
-        first = min(listed) if listed else None  # later keyframes may legitimately carry the alternative
-        if first is not None and first < len(rec.keyframes) and \
-                rec.held_at(int(rec.keyframes[first]["step_index"]) - 1) == alternative:
-            return "wrong_object_held"
+    cls = _failure_class(failure_type)
+    reason = cls.invalid_reason(rec, params) if cls is not None else None
+    if reason is not None:
+        return reason
     for kf in rec.keyframes:
         if not kf.get("perturbed"):
             continue
@@ -61,10 +53,19 @@ def realised_perturbation(rec: Recording, failure_type: str, injected_k: int) ->
     kf = rec.keyframes[injected_k]
     reached, expected = np.array(kf["reached_pos"], float), np.array(kf["expected_pos"], float)
     out: dict[str, Any] = {"reached_offset_m": [round(float(v), 4) for v in reached - expected]}
-    from failgen_core.failures.types import FAILURE_CLASSES
-
     rq, eq = np.array(kf["reached_quat"], float), np.array(kf["expected_quat"], float)
     out["angle_rad"] = round(quat_angle(rq, eq), 4)
-    if failure_type in FAILURE_CLASSES:
-        out.update(FAILURE_CLASSES[failure_type].describe_outcome(reached - expected, rq, eq))
+    cls = _failure_class(failure_type)
+    if cls is not None:
+        out.update(cls.describe_outcome(reached - expected, rq, eq))
     return out
+
+
+def held_body_reason(rec: Recording, failure_type: str, params: dict[str, Any]) -> str | None:
+    """The discard reason a failure type reads from the recorded held body, or None.
+
+    None too when the held body was not recorded; ``failatlas check`` reports a reason under the
+    type's ``held_body_rule``.
+    """
+    cls = _failure_class(failure_type)
+    return cls.held_body_reason(rec, params) if cls is not None and rec.held is not None else None

@@ -2,7 +2,8 @@
 
 A template set gives, for each registered failure type (:mod:`failgen_core.failures.spec`), a ``terse`` and a ``descriptive``
 sentence, plus the answers for a successful sub-task (``success``) and for a sub-task that comes
-after the failed one (``after_failure``). Sentences are ``str.format`` templates with named
+after the failed one (``after_failure``). A type whose spec brings its own ``templates`` may be left
+out of a file; its spec's sentences are used (and checked the same way). Sentences are ``str.format`` templates with named
 placeholders; which names a template may use depends on its key (:data:`PLACEHOLDERS`), and a
 template naming anything else is refused when the file is loaded, not when the first answer is
 written.
@@ -34,7 +35,14 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, create_model
 
 from failgen_core.errors import FailAtlasError
-from failgen_core.failures.spec import REGISTRY, format_angle, format_distance
+from failgen_core.failures.spec import (
+    REGISTRY,
+    FailureTypeSpec,
+    RegistryView,
+    format_angle,
+    format_distance,
+    registry_version,
+)
 from failgen_core.qa._text import as_clause
 from failgen_core.qa.labels import answer_label
 from failgen_core.vocabulary import FAILURE_TYPES
@@ -67,11 +75,11 @@ _FALLBACK_OBJECT = "object"  # templates say "the {object}", so this reads "the 
 
 #: Placeholder names each template key may use. Failure types are keyed by name (each spec adds its
 #: own to the common ones); "success" and "after_failure" are the two non-failure answers.
-PLACEHOLDERS: Mapping[str, frozenset[str]] = {
+PLACEHOLDERS: Mapping[str, frozenset[str]] = RegistryView(lambda: {
     "success": frozenset(_COMMON),
     "after_failure": frozenset((*_FAILED, "failed_subtask_text")),
     **{name: frozenset((*_FAILED, *spec.placeholders)) for name, spec in REGISTRY.items()},
-}
+})
 # Words for the placeholders every failure answer has, when nothing about the episode is known.
 _NEUTRAL: Mapping[str, str] = {
     "object": _FALLBACK_OBJECT, "outcome": "the sub-task did not succeed",
@@ -229,21 +237,33 @@ class _VariantsModel(BaseModel):
     descriptive: str
 
 
-_FailuresModel = create_model(
-    "_FailuresModel",
-    __config__=ConfigDict(extra="forbid", strict=True),
-    **{name: (_VariantsModel, ...) for name in FAILURE_TYPES},
-)
+_FILE_MODELS: dict[int, type[BaseModel]] = {}
 
 
-class _TemplateFileModel(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True)
+def _file_model() -> type[BaseModel]:
+    """The schema of a template file for the registered types (rebuilt when a type is registered).
 
-    name: str
-    description: str = ""
-    success: _VariantsModel
-    after_failure: _VariantsModel
-    failures: _FailuresModel  # type: ignore[valid-type]
+    Every type needs its entry under ``failures`` unless its spec brings its own templates.
+    """
+    version = registry_version()
+    if version not in _FILE_MODELS:
+        failures = create_model(
+            "_FailuresModel",
+            __config__=ConfigDict(extra="forbid", strict=True),
+            **{name: ((_VariantsModel | None, None) if spec.templates else (_VariantsModel, ...))
+               for name, spec in REGISTRY.items()},
+        )
+        _FILE_MODELS.clear()
+        _FILE_MODELS[version] = create_model(
+            "_TemplateFileModel",
+            __config__=ConfigDict(extra="forbid", strict=True),
+            name=(str, ...),
+            description=(str, ""),
+            success=(_VariantsModel, ...),
+            after_failure=(_VariantsModel, ...),
+            failures=(failures, ...),
+        )
+    return _FILE_MODELS[version]
 
 
 _TOP_KEYS = ("name", "description", "success", "after_failure", "failures")
@@ -327,6 +347,23 @@ def _check_template(source: str, key_path: str, key: str, text: str) -> None:
         )
 
 
+_SPEC_VARIANTS: dict[str, tuple[FailureTypeSpec, Variants]] = {}
+
+
+def _spec_variants(key: str) -> Variants | None:
+    """The checked templates a registered type's spec brings, or None (no such type, or none given)."""
+    spec = REGISTRY.get(key)
+    if spec is None or not spec.templates:
+        return None
+    cached = _SPEC_VARIANTS.get(key)
+    if cached is None or cached[0] is not spec:
+        for variant in VARIANTS:
+            _check_template(f"failure type {key} (its spec)", f"templates.{variant}", key, spec.templates[variant])
+        cached = (spec, Variants(terse=spec.templates["terse"], descriptive=spec.templates["descriptive"]))
+        _SPEC_VARIANTS[key] = cached
+    return cached[1]
+
+
 @dataclass(frozen=True)
 class TemplateSet:
     """A validated set of answer templates (see the module docstring for the file layout)."""
@@ -336,7 +373,12 @@ class TemplateSet:
     source: str  # file it was loaded from
     success: Variants
     after_failure: Variants
-    failures: Mapping[str, Variants]  # one entry per failure type
+    failures: Mapping[str, Variants]  # one entry per failure type registered when it was loaded
+
+    def variants(self, failure_type: str) -> Variants | None:
+        """The templates of a failure type: the file's, else its spec's (also for a type registered
+        after this set was loaded); None for a type this set cannot answer."""
+        return self.failures.get(failure_type) or _spec_variants(failure_type)
 
     def template(self, key: str, variant: str = "descriptive") -> str:
         """The raw template of a key ("success", "after_failure" or a failure type) and variant."""
@@ -344,9 +386,10 @@ class TemplateSet:
             return self.success.get(variant)
         if key == "after_failure":
             return self.after_failure.get(variant)
-        if key not in self.failures:
+        variants = self.variants(key)
+        if variants is None:
             raise ValueError(f"unknown failure type {key!r} (known: {', '.join(FAILURE_TYPES)})")
-        return self.failures[key].get(variant)
+        return variants.get(variant)
 
     def answer(
         self, *, label: str, failure_type: str, context: AnswerContext, variant: str = "descriptive"
@@ -374,7 +417,7 @@ class TemplateSet:
         elif label == "no":
             if context.after_failure:
                 key = "after_failure"
-            elif failure_type in self.failures:
+            elif self.variants(failure_type) is not None:
                 key = failure_type
             else:
                 raise ValueError(
@@ -428,12 +471,16 @@ def load_templates(path: str | Path | None = None) -> TemplateSet:
     if not isinstance(raw, dict):
         raise TemplateError(f"{source}: <top level>: expected a mapping with keys {', '.join(_TOP_KEYS)}")
     try:
-        model = _TemplateFileModel.model_validate(raw)
+        model: Any = _file_model().model_validate(raw)
     except ValidationError as exc:
         problems = "; ".join(_describe_error(error) for error in exc.errors())
         raise TemplateError(f"{source}: {problems}") from None
 
-    def variants(key: str, key_path: str, value: _VariantsModel) -> Variants:
+    def variants(key: str, key_path: str, value: _VariantsModel | None) -> Variants:
+        if value is None:  # left out of the file: the type's spec brings its templates
+            spec_variants = _spec_variants(key)
+            assert spec_variants is not None
+            return spec_variants
         for variant in VARIANTS:
             _check_template(source, f"{key_path}.{variant}", key, getattr(value, variant))
         return Variants(terse=value.terse, descriptive=value.descriptive)
@@ -447,7 +494,7 @@ def load_templates(path: str | Path | None = None) -> TemplateSet:
         failures=MappingProxyType(
             {
                 name: variants(name, f"failures.{name}", getattr(model.failures, name))
-                for name in FAILURE_TYPES
+                for name in REGISTRY
             }
         ),
     )
