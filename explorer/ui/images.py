@@ -133,19 +133,29 @@ def framed(rgb: np.ndarray, *, border: int = 2, color: tuple[int, int, int] = (1
 PANEL_ASPECT = 1.8  # the pair panel's grid box: width / height
 
 
+def fit_box(rgb: np.ndarray, box: tuple[int, int]) -> np.ndarray:
+    """``rgb`` scaled (up or down, aspect kept) to the largest size inside ``box`` (width, height)."""
+    h, w = rgb.shape[:2]
+    scale = min(box[0] / w, box[1] / h)
+    size = (max(1, round(w * scale)), max(1, round(h * scale)))
+    if size == (w, h):
+        return rgb
+    return np.asarray(Image.fromarray(rgb[..., :3]).resize(size, Image.Resampling.LANCZOS))
+
+
 @functools.lru_cache(maxsize=64)
-def _panel_grid(path: str, mtime_ns: int, width: int) -> np.ndarray:
+def _panel_grid(path: str, mtime_ns: int, width: int, height: int) -> np.ndarray:
     rgb = _read(path, mtime_ns)
-    box = (width, round(width / PANEL_ASPECT))
+    box = (width, min(height, round(width / PANEL_ASPECT)))
     if fold_rows(rgb.shape, box) > 1:
         return framed(fold(rgb, box))
-    return framed(fit_width(rgb, width))
+    return framed(fit_box(rgb, (width, height)))
 
 
-def panel_grid(path: Path | str | None, width: int) -> np.ndarray | None:
-    """A grid enlarged to ``width`` (folded into rows when far wider than the panel) and framed, as
-    the pair panel shows it (cached); None if unreadable."""
-    return _cached(_panel_grid, path, width)
+def panel_grid(path: Path | str | None, width: int, height: int | None = None) -> np.ndarray | None:
+    """A grid as the pair panel shows it (cached; None if unreadable): scaled to fill ``width`` and at
+    most ``height`` pixels (folded into rows when far wider than the panel), framed."""
+    return _cached(_panel_grid, path, width, height or round(width / PANEL_ASPECT))
 
 
 def image_shape(path: Path | str | None) -> tuple[int, int] | None:

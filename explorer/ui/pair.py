@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from explorer.ui.state import ClientState
 
 GRID_WIDTH_PX = 720  # the pair panel's width less its margins
+GRID_HEIGHT_PX = 340  # the grid's box is at most this tall, so the editor's buttons stay above the fold
 EXPLANATION_MIN_HEIGHT = "7.5em"  # about six lines of the editor's text
 REVIEW_ACTIONS = ("Accept", "Reject", "Undo")
 SCORE_SKIP = {"run_id", "qa_id", "text", "label", "run_name", "model", "run_created_at", "settings"}
@@ -97,7 +98,7 @@ class PairPanel:
             f"### {escape_markdown(row['task'])} · {subtask_text(row['subtask'], total)} · "
             f"`{escape_markdown(short_id(qa_id, 12))}`"
         )
-        grid = images.panel_grid(self._grid_file(row), GRID_WIDTH_PX)
+        grid = images.panel_grid(self._grid_file(row), GRID_WIDTH_PX, GRID_HEIGHT_PX)
         self.grid.image = grid if grid is not None else images.placeholder("grid image missing", (640, 200))
         self.question.content = "**Question**  \n" + escape_markdown(row["question"].removeprefix("<image>\n"))
         self.truth.content = self._truth_md(row)

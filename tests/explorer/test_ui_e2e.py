@@ -119,6 +119,11 @@ def _filter_and_select(page, session, failure_type: str) -> str:
     return first["qa_id"]
 
 
+def _grid_shown(page) -> bool:
+    """An image fills the pair panel's grid box (720 px wide, or 340 px tall)."""
+    return any((b := img.bounding_box()) and (b["width"] >= 700 or b["height"] >= 330) for img in page.locator("img").all())
+
+
 def _assert_editor_above_the_fold(page, session) -> None:
     """Save, Accept, Reject and Undo lie inside the 1920x1080 viewport without scrolling; the
     explanation box is several lines tall."""
@@ -138,11 +143,10 @@ def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path)
     ctx_a, page, alice = _open(browser, app, 1)
     _fill(page, lambda: alice.state.annotator, "Annotator", "alice")
     qa_id = _filter_and_select(page, alice, "translation_x")
-    # the 3D canvas fills the space between the panels; the grid is legible (>= 700 px wide)
+    # the 3D canvas fills the space between the panels; the grid is legible (fills its 720x340 box)
     canvas = page.locator("canvas").first.bounding_box()
     assert canvas and canvas["width"] > 600 and canvas["height"] > 600
-    wait_until(lambda: any((b := img.bounding_box()) and b["width"] >= 700 for img in page.locator("img").all()),
-               what="the grid image in the pair panel")
+    wait_until(lambda: _grid_shown(page), what="the grid image in the pair panel")
     _shot(page, tmp_path, "explorer_replay")
     assert os.path.getsize(tmp_path / "explorer_replay.png") > 50_000
     _assert_editor_above_the_fold(page, alice)
@@ -203,7 +207,6 @@ def test_imported_dataset_shows_grid_without_replay(browser, tmp_path: Path) -> 
             context, page, session = _open(browser, app, 1)
             page.get_by_role("tab", name="Replay").click()
             page.get_by_text("No 3D replay was recorded").first.wait_for(state="visible", timeout=60_000)
-            wait_until(lambda: any((b := img.bounding_box()) and b["width"] >= 700 for img in page.locator("img").all()),
-                       what="the imported grid in the pair panel")
+            wait_until(lambda: _grid_shown(page), what="the imported grid in the pair panel")
             _shot(page, tmp_path, "e2e_imported")
             context.close()

@@ -86,7 +86,8 @@ def test_select_draws_episode_with_nominal_and_keyframes(store, server) -> None:
     assert perturbed and perturbed[0].label.startswith(f"k{perturbed[0].k} translation_x ") and "cm" in perturbed[0].label
     assert s.scene.nominal is not None and s.scene.nominal.failure_type == "none"
     assert s.scene.divergence_step is not None
-    assert s.pair.grid.image.shape[1] >= 720  # the grid fills the pair panel
+    h, w = s.pair.grid.image.shape[:2]
+    assert w >= 720 or h >= 340  # the grid fills its box in the pair panel
     assert "translation\\_x" in s.pair.truth.content
     assert s.last_switch_s < 5.0
 
