@@ -26,9 +26,9 @@ from typing import Any
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.parquet as pq
 
 from failgen_core import ids
+from failgen_core.dataset.shards import commit_shard, is_complete, temporary_shard_folder, write_shard
 from failgen_core.errors import GenerationError, InputFileError
 from failgen_core.executors import Executor, LocalExecutor
 from failgen_core.failures.config import (
@@ -48,8 +48,6 @@ from failgen_core.records import (
     StepRecord,
     columns_table,
     file_checksum,
-    parquet_write_options,
-    to_table,
 )
 from failgen_core.tasks.schema import TaskSpec
 
@@ -241,7 +239,7 @@ def _atomic_write(path: Path, text: str) -> None:
 
 def shard_done(root: Path, shard_id: str) -> bool:
     """Whether a complete shard is on disk (the rename happens only after everything is written)."""
-    return (root / "shards" / shard_id / "shard.json").exists()
+    return is_complete(root / "shards" / shard_id)
 
 
 # ----------------------------------------------------------------------------- one episode
@@ -288,21 +286,13 @@ class _ShardWriter:
         self.errors: list[dict[str, Any]] = []
 
     def write(self, tmp: Path, summary: ShardSummary) -> None:
-        tmp.mkdir(parents=True, exist_ok=True)
-        tables = {
-            "episodes.parquet": (EpisodeRecord, to_table(EpisodeRecord, self.episodes)),
-            "keyframes.parquet": (KeyframeRecord, to_table(KeyframeRecord, self.keyframes)),
-            "qa.parquet": (QARecord, to_table(QARecord, self.qa)),
-            "steps.parquet": (StepRecord, pa.concat_tables(self.steps) if self.steps else to_table(StepRecord, [])),
-            "objects.parquet": (ObjectPoseRecord,
-                                pa.concat_tables(self.objects) if self.objects else to_table(ObjectPoseRecord, [])),
-        }
-        for name, (record, table) in tables.items():
-            pq.write_table(table, tmp / name, **parquet_write_options(record))
-        with open(tmp / "errors.jsonl", "w") as fh:
-            for err in self.errors:
-                fh.write(json.dumps(err, sort_keys=True) + "\n")
-        (tmp / "shard.json").write_text(json.dumps(asdict(summary), indent=2, sort_keys=True))
+        write_shard(tmp, tables={
+            "episodes.parquet": self.episodes,
+            "keyframes.parquet": self.keyframes,
+            "qa.parquet": self.qa,
+            "steps.parquet": pa.concat_tables(self.steps) if self.steps else None,
+            "objects.parquet": pa.concat_tables(self.objects) if self.objects else None,
+        }, manifest=asdict(summary), errors=self.errors)
 
 
 def _keep_episode(
@@ -489,15 +479,9 @@ def _error_record(job: ShardJob, spec: dict[str, Any] | None, exc: BaseException
 
 def _commit_shard(root: Path, shard_id: str, writer: _ShardWriter, summary: ShardSummary) -> None:
     shards = root / "shards"
-    tmp = shards / f".tmp-{shard_id}-{os.getpid()}"
-    if tmp.exists():
-        shutil.rmtree(tmp)
+    tmp = temporary_shard_folder(shards, shard_id)
     writer.write(tmp, summary)
-    final = shards / shard_id
-    if final.exists():  # a half-written leftover cannot exist (rename is atomic); a finished twin wins
-        shutil.rmtree(tmp)
-        return
-    os.rename(tmp, final)
+    commit_shard(tmp, shards / shard_id)
 
 
 def clean_temporaries(root: Path) -> int:

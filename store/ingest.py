@@ -18,6 +18,7 @@ from typing import Any
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
+from failgen_core.dataset.shards import MANIFEST_FILE, is_complete, is_shard_folder_name
 from failgen_core.records import FILE_RECORDS, arrow_schema
 from store.effective import restore_from_events_sql
 from store.protocols import StoreLike
@@ -99,11 +100,6 @@ class IngestReport:
         }
 
 
-def is_shard_folder_name(name: str) -> bool:
-    """Whether a folder name under ``shards/`` may be a finished shard (not hidden, not a temp name)."""
-    return not name.startswith(".") and ".tmp" not in name
-
-
 def discover_shards(root: Path) -> tuple[list[Path], list[str]]:
     """Finished shard folders under ``root/shards`` (sorted by name) and the ignored incomplete ones."""
     base = root / "shards"
@@ -114,7 +110,7 @@ def discover_shards(root: Path) -> tuple[list[Path], list[str]]:
     for entry in sorted(base.iterdir()):
         if not entry.is_dir():
             continue
-        if is_shard_folder_name(entry.name) and (entry / "shard.json").is_file():
+        if is_shard_folder_name(entry.name) and is_complete(entry):
             ready.append(entry)
         else:
             incomplete.append(str(entry))
@@ -139,11 +135,11 @@ def _check_files(folder: Path) -> None:
 
 def _ingest_shard(store: StoreLike, folder: Path, rel: str) -> ShardResult:
     start = time.perf_counter()
-    manifest_text = (folder / "shard.json").read_text()
+    manifest_text = (folder / MANIFEST_FILE).read_text()
     try:
         json.loads(manifest_text)
     except ValueError as exc:
-        raise ValueError(f"{folder / 'shard.json'}: invalid JSON ({exc})") from None
+        raise ValueError(f"{folder / MANIFEST_FILE}: invalid JSON ({exc})") from None
     _check_files(folder)
     files = {table: str(folder / fname) for table, fname in TABLE_FILES.items()}
     counts: dict[str, int] = {}

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.parquet as pq
 
+from failgen_core.dataset.shards import write_shard
 from failgen_core.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
@@ -22,7 +22,6 @@ from failgen_core.records import (
     QARecord,
     StepRecord,
     columns_table,
-    parquet_write_options,
 )
 from failgen_core.vocabulary import FAILURE_MODES, FAILURE_SPECS
 
@@ -179,18 +178,10 @@ def write_synthetic_shard(
             "joint": np.full(ns, np.nan, dtype=np.float32),
         },
     )
-    tables = {
-        "episodes.parquet": (EpisodeRecord, episodes),
-        "keyframes.parquet": (KeyframeRecord, keyframes_t),
-        "qa.parquet": (QARecord, qa),
-        "steps.parquet": (StepRecord, steps),
-        "objects.parquet": (ObjectPoseRecord, objects),
-    }
-    for name, (record, table) in tables.items():
-        pq.write_table(table, folder / name, **parquet_write_options(record))
     manifest = {"shard_id": shard_id, "planned": n, "kept": n, "discarded": 0, "errored": 0,
                 "generator_version": GENERATOR_VERSION}
-    (folder / "shard.json").write_text(json.dumps(manifest))
+    write_shard(folder, tables={"episodes.parquet": episodes, "keyframes.parquet": keyframes_t, "qa.parquet": qa,
+                                "steps.parquet": steps, "objects.parquet": objects}, manifest=manifest)
     return {"episodes": n, "keyframes": m, "qa": m, "steps": ns, "objects": ns}
 
 

@@ -33,10 +33,10 @@ from datetime import UTC, datetime
 from pathlib import Path, PurePosixPath
 from typing import Any
 
-import pyarrow.parquet as pq
 from tqdm import tqdm
 
 from failgen_core import ids
+from failgen_core.dataset.shards import commit_shard, temporary_shard_folder, write_shard
 from failgen_core.importers.images import (
     THUMB_MAX_SIDE,
     VIEW_MAX_SIDE,
@@ -60,13 +60,8 @@ from failgen_core.importers.model import (
 from failgen_core.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
-    KeyframeRecord,
-    ObjectPoseRecord,
     QARecord,
-    StepRecord,
     file_checksum,
-    parquet_write_options,
-    to_table,
 )
 from failgen_core.vocabulary import NOMINAL, UNKNOWN
 
@@ -369,20 +364,7 @@ def _move(tmp: Path, img: PlacedImage, grid: str) -> PlacedImage:
 def _write_shard(tmp: Path, shard_id: str, episodes: list[EpisodeRecord], qa: list[QARecord],
                  issues: Sequence[ImportIssue], source: SourceInfo, start: float) -> None:
     shards = tmp / "shards"
-    folder = shards / f".tmp-{shard_id}-{os.getpid()}"
-    folder.mkdir(parents=True)
-    tables = {
-        "episodes.parquet": (EpisodeRecord, episodes),
-        "keyframes.parquet": (KeyframeRecord, []),
-        "steps.parquet": (StepRecord, []),
-        "objects.parquet": (ObjectPoseRecord, []),
-        "qa.parquet": (QARecord, qa),
-    }
-    for name, (record, rows) in tables.items():
-        pq.write_table(to_table(record, rows), folder / name, **parquet_write_options(record))
-    with open(folder / "errors.jsonl", "w", encoding="utf-8") as fh:
-        for issue in issues:
-            fh.write(json.dumps(issue.to_error_record(), sort_keys=True, ensure_ascii=False) + "\n")
+    folder = temporary_shard_folder(shards, shard_id)
     kept_by_type: dict[str, int] = {}
     for e in episodes:
         kept_by_type[e.failure_type] = kept_by_type.get(e.failure_type, 0) + 1
@@ -393,8 +375,9 @@ def _write_shard(tmp: Path, shard_id: str, episodes: list[EpisodeRecord], qa: li
         "warnings": len(issues) - errors, "episodes": len(episodes), "kept_by_type": kept_by_type,
         "seconds": round(time.perf_counter() - start, 3), "generator_version": GENERATOR_VERSION,
     }
-    (folder / "shard.json").write_text(json.dumps(manifest, indent=2, sort_keys=True))
-    folder.rename(shards / shard_id)
+    write_shard(folder, tables={"episodes.parquet": episodes, "qa.parquet": qa}, manifest=manifest,
+                errors=(issue.to_error_record() for issue in issues))
+    commit_shard(folder, shards / shard_id)
 
 
 def _write_dataset_json(tmp: Path, source: SourceInfo, shard_id: str, episodes: list[EpisodeRecord],
