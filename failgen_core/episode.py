@@ -4,7 +4,7 @@ The rollout runs without rendering; the state at every frame (frame 0 = initial 
 after sub-task k) is snapshotted with ``saveState`` so that a kept episode can be rendered
 afterwards and a discarded one costs no images. An optional failure injection changes the plan
 at episode start (order, anchors) and each keyframe's target when it starts, and may act on
-steps (slip).
+steps (a release during a carry).
 """
 
 from __future__ import annotations
@@ -87,8 +87,8 @@ class Rollout:
     sim_seconds: float
     world: World
     grasped: list[str | None] = field(default_factory=list)  # body attached after each keyframe
-    slip_step: int | None = None  # the step at which a slip injection released the object
-    discard_reason: str | None = None  # set by an injection that could not act meaningfully (e.g. slip with nothing held)
+    slip_step: int | None = None  # the step at which an injected release let go of the object
+    discard_reason: str | None = None  # set by an injection that could not act meaningfully (e.g. a release with nothing held)
 
     @property
     def num_steps(self) -> int:
@@ -446,10 +446,10 @@ def run_episode(
             target = injection.modify_target(k, target, previous)
             hook_k = k
 
-            def slip_hook(w: World, _k: int = hook_k, _start: int = start_step) -> None:
+            def step_hook(w: World, _k: int = hook_k, _start: int = start_step) -> None:
                 injection.on_step(w, _k, w.step_count - _start + 1)
 
-            world.step_hooks.append(slip_hook)
+            world.step_hooks.append(step_hook)
         ctrl.move_to(target.pos, target.quat, speed_mps=planned.spec.speed_mps)
         reached_pos, reached_quat = world.ee_pose()
         if target.gripper == "close":
@@ -459,7 +459,7 @@ def run_episode(
         else:
             ctrl.hold(5)
         if injection is not None:
-            world.step_hooks.remove(slip_hook)
+            world.step_hooks.remove(step_hook)
         # A close attaches after its last step: the held body "after" that step includes it.
         rec.rows_held[-1] = world.attached[0] if world.attached else None
         grasped.append(world.attached[0] if world.attached else None)

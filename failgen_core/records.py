@@ -57,7 +57,7 @@ class EpisodeRecord:
     generator_version: str  # failgen_core version
     sim_seconds: float  # wall-clock seconds spent simulating (without rendering)
     render_seconds: float  # wall-clock seconds spent rendering frames and grids
-    slip_step: int | None = None  # simulation step at which a slip released the held object; None otherwise
+    slip_step: int | None = None  # simulation step at which an injected release let go of the held object; None otherwise
     outcome: str = "{}"  # JSON: the measured outcome of every sub-task (failgen_core.outcomes.EpisodeOutcome)
 
 
@@ -67,7 +67,7 @@ class KeyframeRecord:
 
     episode_id: str
     k: int  # keyframe index 0..K-1 (in executed order)
-    source_k: int  # index of this keyframe in the task file (differs after wrong_sequence)
+    source_k: int  # index of this keyframe in the task file (differs after a swap of keyframes)
     anchor: str  # object / fixture link / "world" the pose is relative to
     nominal_pos: Vec3  # world target position of the unperturbed keyframe (m)
     nominal_quat: Quat  # world target orientation of the unperturbed keyframe (x, y, z, w)

@@ -1,4 +1,4 @@
-"""The recorded state of one episode as outcome rules read it: poses, held body, contacts, slip step."""
+"""The recorded state of one episode as outcome rules read it: poses, held body, contacts, release step."""
 
 from __future__ import annotations
 

@@ -13,7 +13,7 @@ from failgen_core.tasks.schema import TaskSpec
 
 REACH_TOLERANCE_M = 0.02  # default position tolerance of the reach rule
 REACH_TOLERANCE_RAD = 0.35  # orientation tolerance of the reach rule (20 degrees)
-GRASP_OFFSET_M = 0.02  # a close within this distance of an object's centre is a grasp of it
+GRASP_OFFSET_M = 0.02  # a close within this distance of an object's centre takes hold of it
 GRASPABLE_FIXTURE_POINTS = ("handle", "knob", "door_handle", "grip")
 
 
@@ -116,17 +116,17 @@ def expected_effects(task: TaskSpec) -> list[list[Rule]]:
     rules: list[list[Rule]] = []
     for k, kf in enumerate(task.keyframes):
         own: list[Rule] = []
-        grasp = graspable(task, k)
+        closes_on = graspable(task, k)
         has_term = any(r.kind == "term" for r in terms[k])
-        if grasp is not None:
-            own.append(Rule("holds", body=grasp))
+        if closes_on is not None:
+            own.append(Rule("holds", body=closes_on))
         elif kf.gripper == "close":
             own.append(Rule("closed"))
         elif held[k] is not None:
             own.append(Rule("holds", body=held[k]))
         if kf.gripper == "open" and k > 0 and held[k - 1] is not None:
             own.append(Rule("released", body=held[k - 1]))
-        if grasp is None and not has_term:
+        if closes_on is None and not has_term:
             tol = kf.reach_tolerance_m if kf.reach_tolerance_m is not None else REACH_TOLERANCE_M
             own.append(Rule("reach", tolerance_m=tol))
         own.extend(terms[k])

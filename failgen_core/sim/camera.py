@@ -76,7 +76,7 @@ def wrist_eye(world: World) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     pos = np.array(state[4])
     rot = np.array(world.client.getMatrixFromQuaternion(state[5])).reshape(3, 3)
     hand_x, hand_z = rot[:, 0], rot[:, 2]
-    # Mounted behind and beside the hand, looking along the fingers at the grasp area.
+    # Mounted behind and beside the hand, looking along the fingers at what they close on.
     eye = pos + hand_x * 0.1 + hand_z * 0.03
     target = pos + hand_z * 0.3 - hand_x * 0.02
     return eye, target, hand_x

@@ -32,8 +32,8 @@ ARM_REST = (0.0, -0.55, 0.0, -2.35, 0.0, 1.85, 0.785)
 FINGER_OPEN_M = 0.04
 FINGER_FORCE_N = 40.0
 ARM_FORCE_NM = (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0)
-TOP_DOWN = (math.pi, 0.0, 0.0)
-PINCH_COS = 0.7  # a pinch contact's normal is within ~45 degrees of the fingers' closing axis  # roll, pitch, yaw of a top-down grasp with yaw 0
+TOP_DOWN = (math.pi, 0.0, 0.0)  # roll, pitch, yaw of a top-down hand with yaw 0
+PINCH_COS = 0.7  # a pinch contact's normal is within ~45 degrees of the fingers' closing axis
 
 
 @contextlib.contextmanager
@@ -60,7 +60,7 @@ class Body:
     kind: str  # box, cylinder, sphere, drawer, lidbox, button, tray, plate, marker, shelf, socket
     description: str  # words for questions and answers, e.g. "red block"
     half_extents: tuple[float, float, float]  # axis-aligned half size of a free object (m)
-    yaw_symmetry_rad: float  # rotational symmetry about z used for grasp yaw (0 = none known)
+    yaw_symmetry_rad: float  # rotational symmetry about z used for the hand's yaw over it (0 = none known)
     points: dict[str, float] = field(default_factory=dict)  # named local points of fixtures
     joint: int | None = None  # the articulated joint of a fixture
     joint_link: int | None = None  # the child link of that joint
@@ -135,7 +135,7 @@ class World:
         for j in FINGER_JOINTS:
             c.resetJointState(self.robot, j, FINGER_OPEN_M)
             c.changeDynamics(self.robot, j, lateralFriction=1.5, spinningFriction=0.003)
-        # Couple the fingers (as the real Panda's rack does) so that a grasp closes symmetrically.
+        # Couple the fingers (as the real Panda's rack does) so that the hand closes symmetrically.
         gear = c.createConstraint(self.robot, FINGER_JOINTS[0], self.robot, FINGER_JOINTS[1], pb.JOINT_GEAR,
                                   (1, 0, 0), (0, 0, 0), (0, 0, 0))
         c.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50)

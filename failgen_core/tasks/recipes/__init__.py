@@ -74,7 +74,7 @@ class StepPlan:
     keyframes: list[dict[str, Any]]
     success: list[tuple[str, dict[str, Any]]]  # (subject body, predicate); a later step on the subject replaces it
     words: list[str]  # the success condition in words, per success term
-    subject: str  # the body the step acts on (for wrong_object)
+    subject: str  # the body the step acts on (what a wrong-object failure re-anchors)
     roles: dict[str, list[int]] = field(default_factory=dict)  # grasp/carry/place/contact -> local keyframe indices
     placements: dict[str, dict[str, Any]] = field(default_factory=dict)  # body -> place it needs
     joints: dict[str, float] = field(default_factory=dict)  # fixture -> starting joint (when first used)
