@@ -156,3 +156,35 @@ def test_failure_type_accuracy_leaves_out_unknown_references(tmp_path: Path) -> 
                    "3": {"text": "No, the gripper never closed on the cube."}}
     scored = score_items(items, predictions, cosine=False)
     assert scored.scores["failure_type_acc"] == {"1": 1.0, "2": None, "3": 1.0}
+
+
+def test_derived_tables_behave_as_the_tuples_and_dicts_they_replace() -> None:
+    import pickle
+
+    from failgen_core.vocabulary import STORED_MODES, STORED_TYPES
+
+    names = tuple(REGISTRY)
+    assert FAILURE_TYPES == names and hash(FAILURE_TYPES) == hash(names) and FAILURE_TYPES[:2] == names[:2]
+    assert ("yes", *FAILURE_TYPES) == ("yes", *names) and FAILURE_TYPES + ("x",) == (*names, "x")
+    assert pickle.loads(pickle.dumps(FAILURE_TYPES)) == names and "slip" in FAILURE_TYPES and "none" not in FAILURE_TYPES
+    assert pickle.loads(pickle.dumps(FAILURE_MODES)) == dict(FAILURE_MODES) and {**FAILURE_MODES} == FAILURE_MODES
+    assert STORED_TYPES == (NOMINAL, *names, UNKNOWN) and STORED_MODES[UNKNOWN] == UNKNOWN
+    assert repr(FAILURE_TYPES) == repr(names)
+
+
+def test_a_sweep_config_lists_each_site_the_way_its_spec_says() -> None:
+    from failgen_core.failures.config import default_config, enumerate_variants
+    from failgen_core.sweep import _config_of
+    from failgen_core.tasks.library import get_task
+
+    task = get_task("pick_and_lift")
+    variants = enumerate_variants(default_config(task), task)
+    assert {REGISTRY[v.failure_type].site for v in variants} == {"keyframes", "pairs", "alternatives"}
+    rows = [{"break_rate": 1.0 if i % 2 == 0 else 0.0, "trials": 2} for i in range(len(variants))]
+    config = _config_of(task, variants, rows, 0.5)
+    kept = [v.key() for i, v in enumerate(variants) if i % 2 == 0]
+    assert [v.key() for v in enumerate_variants(config, task)] == sorted(
+        kept, key=lambda k: [e.type for e in config.failures].index(k["type"]))
+    for entry in config.failures:
+        site = REGISTRY[entry.type].site
+        assert bool(entry.pairs) == (site == "pairs") and bool(entry.alternatives) == (site == "alternatives")
