@@ -17,7 +17,7 @@ from pathlib import Path
 
 from failgen_core.executors import LocalExecutor, RayExecutor
 from failgen_core.failures.types import FAILURE_TYPES
-from failgen_core.generate import GenerationOptions, run_generation
+from failgen_core.generation import GenerationOptions, run_generation
 
 
 def main() -> None:

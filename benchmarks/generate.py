@@ -39,7 +39,7 @@ from pathlib import Path
 from _worktree import revision_tree
 
 from failgen_core.failures.types import FAILURE_TYPES
-from failgen_core.generate import GenerationOptions, run_generation
+from failgen_core.generation import GenerationOptions, run_generation
 
 DEFAULT_TASKS = "pick_and_lift,push_button,open_drawer,stack_two_blocks,place_in_tray,close_lid"
 
@@ -70,7 +70,10 @@ import json, sys, tempfile, time
 from pathlib import Path
 import failgen_core
 from failgen_core.failures.types import FAILURE_TYPES
-from failgen_core.generate import GenerationOptions, run_generation
+try:
+    from failgen_core.generation import GenerationOptions, run_generation
+except ImportError:  # a revision from before the generation package
+    from failgen_core.generate import GenerationOptions, run_generation
 a = json.loads(sys.argv[1])
 with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
     options = GenerationOptions(root=Path(tmp) / "ds", tasks=tuple(a["tasks"]), seeds=a["seeds"],

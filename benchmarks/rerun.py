@@ -98,7 +98,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="failatlas-bench-rerun-") as tmp:
         root = args.root
         if root is None:
-            from failgen_core.generate import GenerationOptions, run_generation
+            from failgen_core.generation import GenerationOptions, run_generation
 
             root = Path(tmp) / "ds"
             run_generation(GenerationOptions(root=root, tasks=tuple(t for t in args.tasks.split(",") if t),

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from failgen_core.generate import GenerationOptions, run_generation
+from failgen_core.generation import GenerationOptions, run_generation
 
 
 def main() -> None:

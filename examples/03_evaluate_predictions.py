@@ -17,7 +17,7 @@ from pathlib import Path
 from annotations.splits import create_split
 from evaluation.items import SplitPart, load_items
 from evaluation.pipeline import evaluate_run, predict_run, train_predict_eval
-from failgen_core.generate import GenerationOptions, run_generation
+from failgen_core.generation import GenerationOptions, run_generation
 from store import Store
 
 

@@ -76,7 +76,7 @@ def run_demo(root: Path, *, workers: int = 2, log: Callable[[str], None] = print
     """
     from annotations.checks import run_checks
     from annotations.splits import create_split
-    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.generation import GenerationOptions, run_generation
     from store import Store, default_store_path
 
     result = DemoResult(root=root)

@@ -21,13 +21,13 @@ from typing import Any
 
 from failgen_core.errors import FailAtlasError
 from failgen_core.executors import Executor, LocalExecutor
-from failgen_core.generate import (
+from failgen_core.generation import (
     GenerationOptions,
     RunSummary,
     ShardJob,
     ShardSummary,
-    _task,
     generate_shard,
+    load_task,
     plan_shards,
     prepare_root,
     select,
@@ -97,7 +97,7 @@ def run_generation_to_url(
     """
     t0 = time.perf_counter()
     fs, base = _fs(url)
-    tasks = [_task(n) for n in options.tasks]
+    tasks = [load_task(n) for n in options.tasks]
     with tempfile.TemporaryDirectory(prefix="failatlas-root-") as tmp:
         local = replace(options, root=Path(tmp))
         prepare_root(local, tasks)

@@ -67,7 +67,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from failgen_core.failures.types import FAILURE_TYPES
-    from failgen_core.generate import GenerationOptions, check_options, run_generation
+    from failgen_core.generation import GenerationOptions, check_options, run_generation
     from failgen_core.sim.camera import CAMERAS
     from failgen_core.tasks.library import select_tasks
 

@@ -11,7 +11,7 @@ import pytest
 
 from annotations import checks, corrections
 from annotations.physics_checks import RULES as PHYSICS_RULES
-from failgen_core.generate import GenerationOptions, run_generation
+from failgen_core.generation import GenerationOptions, run_generation
 from store import Store
 
 

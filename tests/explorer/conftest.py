@@ -12,7 +12,7 @@ import pytest
 @pytest.fixture(scope="session")
 def generated_root(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A real dataset (pybullet): pick_and_lift, seed 0, nominal + translation_x + grasp, 96 px images."""
-    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.generation import GenerationOptions, run_generation
 
     root = tmp_path_factory.mktemp("explorer_ds") / "ds"
     run = run_generation(GenerationOptions(root=root, tasks=("pick_and_lift",), seeds=1,
@@ -25,7 +25,7 @@ def generated_root(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def multi_task_root(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A real dataset of three tasks with different bodies and keyframe counts (pick_and_lift,
     stack_two_blocks, open_drawer), seed 0, nominal + translation_x, 64 px images, ingested."""
-    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.generation import GenerationOptions, run_generation
     from store import Store
 
     root = tmp_path_factory.mktemp("explorer_tasks") / "ds"

@@ -97,7 +97,7 @@ def test_rerun_does_no_new_work_and_keeps_ids(dataset: Path) -> None:
 # under its temporary name, and the rename that would publish it never happens.
 _KILLED_AT_RENAME = """
 import os, signal, sys
-import failgen_core.generate as g
+import failgen_core.dataset.shards as g
 g.os.rename = lambda src, dst: os.kill(os.getpid(), signal.SIGKILL)
 from explorer.cli import main
 sys.exit(main(sys.argv[1:]))
@@ -198,7 +198,7 @@ def test_an_item_that_raises_is_recorded_and_the_rest_completes(tmp_path: Path) 
 
 
 def test_array_jobs_split_the_plan_disjointly(tmp_path: Path) -> None:
-    from failgen_core.generate import GenerationOptions, plan_shards, select
+    from failgen_core.generation import GenerationOptions, plan_shards, select
 
     options = GenerationOptions(root=tmp_path, tasks=("pick_and_lift", "push_button"), seeds=3)
     plan = plan_shards(options)

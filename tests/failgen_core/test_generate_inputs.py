@@ -8,7 +8,7 @@ import pytest
 
 from explorer.cli import main
 from failgen_core.errors import FailAtlasError, GenerationError, InputFileError
-from failgen_core.generate import GenerationOptions, check_options, run_generation, select
+from failgen_core.generation import GenerationOptions, check_options, run_generation, select
 from failgen_core.sim.camera import MAX_IMAGE_SIZE, Renderer
 from failgen_core.tasks.library import get_task
 from failgen_core.tasks.schema import TaskFileError

@@ -133,7 +133,7 @@ def test_a_new_type_generates_checks_evaluates_and_exports(plugin: ModuleType, t
     from evaluation.items import load_items
     from evaluation.metrics import score_items
     from evaluation.parsing import parse_failure_type
-    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.generation import GenerationOptions, run_generation
     from store import Store
 
     failures = tmp_path / "failures"

@@ -18,7 +18,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from failgen_core.executors import LocalExecutor, RayExecutor, make_executor
-from failgen_core.generate import GenerationOptions, RunSummary, run_generation
+from failgen_core.generation import GenerationOptions, RunSummary, run_generation
 
 ray = pytest.importorskip("ray")
 
@@ -146,7 +146,7 @@ def test_backend_choice_errors_are_clear() -> None:
 
 
 def test_importing_failgen_core_does_not_import_ray() -> None:
-    code = ("import sys, failgen_core, failgen_core.generate, failgen_core.executors; "
+    code = ("import sys, failgen_core, failgen_core.generation, failgen_core.executors; "
             "assert 'ray' not in sys.modules, 'ray imported'")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 

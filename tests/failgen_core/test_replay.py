@@ -25,7 +25,7 @@ from failgen_core.replay import (
 @pytest.fixture(scope="module")
 def dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """open_drawer (a fixture) and pick_and_lift, one seed, a few failure types, 64 px, three cameras."""
-    from failgen_core.generate import GenerationOptions, run_generation
+    from failgen_core.generation import GenerationOptions, run_generation
 
     root = tmp_path_factory.mktemp("replay") / "ds"
     run = run_generation(GenerationOptions(
@@ -228,7 +228,7 @@ def test_missing_or_corrupt_files_name_the_file(dataset: Path, tmp_path: Path) -
 @pytest.mark.parametrize("task_name", ["open_lid", "push_button"])
 def test_fixture_link_poses_match_pybullet(world, task_name: str) -> None:  # noqa: ANN001 - the conftest World
     from failgen_core.episode import run_episode
-    from failgen_core.generate import _objects_table
+    from failgen_core.generation.keep import _objects_table
     from failgen_core.replay import body_tracks
     from failgen_core.scene_record import build_scene_record
     from failgen_core.tasks.library import get_task
