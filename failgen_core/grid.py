@@ -2,7 +2,7 @@
 
 For an episode with K sub-tasks there are K + 1 frames (frame 0 = initial scene, frame k + 1 =
 state after sub-task k) and K grids. The grid of sub-task k shows frames 0..k+1 as real images and
-paints the remaining columns white (DESIGN.md section 2). Each real cell carries its frame number in
+paints the remaining columns white. Each real cell carries its frame number in
 a small dark box in its top-left corner, drawn with a built-in bitmap font so that rendering needs
 no font files and looks the same on every machine.
 

@@ -1,6 +1,6 @@
 """``llava:DIR``: transformers' LLaVA on a local llava-hf checkpoint folder; batched greedy decoding.
 
-Processor settings (PITFALLS, transformers 5.x): ``num_additional_image_tokens=1`` (the CLS token
+Processor settings (transformers 5.x): ``num_additional_image_tokens=1`` (the CLS token
 of the vision tower, else 575 vs 576 image tokens) and ``do_pad=True`` (a wide grid is padded to a
 square, not centre-cropped, so the outer keyframe columns stay in view); left padding for batches.
 A question that already starts with ``<image>\\n`` has it stripped before the prompt adds the image.

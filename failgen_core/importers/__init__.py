@@ -1,6 +1,6 @@
 """Importers: dataset folders made from failure data FailAtlas did not generate.
 
-Like the generator, an importer is a producer of dataset folders (DESIGN.md section 3); ``ingest``
+Like the generator, an importer is a producer of dataset folders; ``ingest``
 and everything after it read them as they read generated ones. Imported episodes carry no
 trajectory (``dataset.json`` says ``"source": "import"`` and ``"has_trajectory": false``).
 

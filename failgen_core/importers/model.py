@@ -3,7 +3,7 @@
 An importer (LLaVA JSON, a Hugging Face folder) turns each item of its source into a
 :class:`SourceItem` or into an :class:`ImportIssue` of severity ``error`` (the item is left out);
 an item imported with a remark gets an issue of severity ``warning``. :mod:`.writer` turns the
-items into an ordinary dataset folder (DESIGN.md section 3).
+items into an ordinary dataset folder (docs/ARCHITECTURE.md, the dataset folder).
 """
 
 from __future__ import annotations

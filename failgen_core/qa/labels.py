@@ -6,7 +6,7 @@ __all__ = ["answer_label", "label_for"]
 
 
 def label_for(subtask: int, failed_subtask: int | None) -> str:
-    """The label of sub-task ``subtask`` of an episode (DESIGN.md section 2).
+    """The label of sub-task ``subtask`` of an episode.
 
     Every sub-task at or after the failed one is "no" (a failure is not undone later); the ones
     before it, and all sub-tasks of a nominal episode, are "yes".

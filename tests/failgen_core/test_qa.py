@@ -37,7 +37,7 @@ SUBTASK_TEXTS = [
 ]
 DESCRIPTIONS = {"red_block": "red block", "blue_cube": "small blue cube"}
 
-# Parameters as the generator passes them (DESIGN.md failure table); the failure is at sub-task 1.
+# Parameters as the generator passes them (the failure-type table of docs/ARCHITECTURE.md); the failure is at sub-task 1.
 REALISTIC_PARAMS: dict[str, dict[str, Any]] = {
     "grasp": {"object": "red_block"},
     "slip": {"fail_after": 15, "object": "red_block"},
