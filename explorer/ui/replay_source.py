@@ -127,6 +127,10 @@ class EpisodeCache:
         self._lock = threading.Lock()
         self._load = functools.lru_cache(maxsize=size)(self._load_uncached)
 
+    def loaded(self) -> int:
+        """How many episodes the cache holds (benchmarks tell first loads from cached ones by it)."""
+        return int(self._load.cache_info().currsize)
+
     def get(self, episode_id: str) -> LoadedEpisode | None:
         """The episode (cached), or None when the store does not know it."""
         with self._lock:

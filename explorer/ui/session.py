@@ -33,6 +33,7 @@ class ClientSession:
         self.ctx, self.client = ctx, client
         self.state = ClientState(annotator=ctx.user)
         self.last_switch_s = 0.0
+        self.switches = 0  # pairs shown so far (benchmarks wait for the next one)
         gui = client.gui
         gui.configure_theme(control_width="large", show_share_button=False, brand_color=(40, 90, 160))
         gui.set_panel_label("FailAtlas explorer")
@@ -77,8 +78,12 @@ class ClientSession:
             self.state.showing_nominal = False
         self.pair.show(qa_id)
         self.browse.mark_selected(qa_id)
+        flush = getattr(self.client, "flush", None)
+        if flush is not None:  # the grid leaves now, ahead of the scene's batch (built next, sent as one)
+            flush()
         self._show_episode(row["episode_id"], subtask=int(row["subtask"]))
         self.last_switch_s = time.perf_counter() - start
+        self.switches += 1
 
     def _show_episode(self, episode_id: str, *, subtask: int | None) -> None:
         loaded = self.ctx.episodes.get(episode_id)
