@@ -58,11 +58,6 @@ class _EntryFields(BaseModel):
 
     @model_validator(mode="after")
     def _shape(self) -> _EntryFields:
-        for name in type(self).model_fields:
-            if name in RANGES:
-                low, high = getattr(self, name)
-                if low < 0 or high < low:
-                    raise ValueError(f"{name}: expected 0 <= low <= high, got {[low, high]}")
         site = REGISTRY[self.type].site
         if site == "pairs":
             if not self.pairs:
@@ -89,6 +84,13 @@ class _ConfigFields(BaseModel):
 _MODELS: dict[int, tuple[type[BaseModel], type[BaseModel]]] = {}
 
 
+def _ordered_range(cls: type[BaseModel], v: tuple[float, float]) -> tuple[float, float]:
+    """A range field's check (a field validator, so an error names ``failures[i].<field>``)."""
+    if v[0] < 0 or v[1] < v[0]:
+        raise ValueError(f"expected 0 <= low <= high, got {list(v)}")
+    return v
+
+
 def config_models() -> tuple[type[BaseModel], type[BaseModel]]:
     """The ``FailureEntry`` and ``FailureConfig`` models of the registered types.
 
@@ -97,10 +99,13 @@ def config_models() -> tuple[type[BaseModel], type[BaseModel]]:
     """
     version = registry_version()
     if version not in _MODELS:
+        range_names = [r.name for r in RANGES.values()]
+        validators = {"_ordered": field_validator(*range_names)(classmethod(_ordered_range))} if range_names else {}
         entry = create_model(
             "FailureEntry",
             __base__=_EntryFields,
             __module__=__name__,
+            __validators__=validators,
             __doc__="One failure type and where / how it may be injected (range fields: the types' sampled ranges).",
             **{r.name: (tuple[int, int] if r.integer else tuple[float, float], r.default) for r in RANGES.values()},
         )
