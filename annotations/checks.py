@@ -121,11 +121,10 @@ def image_problem(path: Path, mode: str = "quick", *, sha256: str | None = None)
     return None if problem is None else (problem.rule, problem.message)
 
 
-_EFF = effective_sql("q", "c")
+_EFF = effective_sql("q")
 _BASE = f"""
     FROM qa q
     JOIN episode e ON e.episode_id = q.episode_id
-    {_EFF.join}
     WHERE {_EFF.included}
 """
 

@@ -55,8 +55,8 @@ def _labels_sql() -> str:
     """Every included QA pair's effective label (the one rule of store.effective)."""
     from store.effective import effective_sql
 
-    e = effective_sql("q", "cl")
-    return f"SELECT q.qa_id, q.episode_id, q.subtask, {e.label} AS label FROM qa q {e.join} WHERE {e.included}"
+    e = effective_sql("q")
+    return f"SELECT q.qa_id, q.episode_id, q.subtask, {e.label} AS label FROM qa q WHERE {e.included}"
 
 
 def _task_specs(root: Path) -> dict[str, Any]:

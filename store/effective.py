@@ -84,22 +84,19 @@ class EffectiveSql:
     updated_at: str  # when (NULL when never touched)
     included: str  # true when the pair may be exported / checked (not rejected)
     untouched: str  # true for a pair never touched: its effective values are the generator's columns
-    join: str  # empty: the label lives in qa (kept so that readers written for a join keep working)
 
 
-def effective_sql(qa: str = "q", cl: str = "cl", *, stored_mode: bool = True) -> EffectiveSql:
+def effective_sql(qa: str = "q", *, stored_mode: bool = True) -> EffectiveSql:
     """The effective-value expressions for the alias ``qa`` of table ``qa``.
 
     Args:
         qa: alias of the ``qa`` table in the caller's query.
-        cl: unused; the alias of the ``current_label`` join readers used before the label moved into ``qa``.
         stored_mode: read the mode from :data:`MODE_COLUMN`; False maps ``cl_failure_type`` in SQL
             instead (the same values: what migration 7's views did, before the column existed).
 
     Returns:
         The expressions (they read ``qa``'s own columns only).
     """
-    del cl
     status = f"coalesce({qa}.cl_status, '{UNREVIEWED}')"
     mode = (f"coalesce({qa}.{MODE_COLUMN}, {qa}.failure_mode)" if stored_mode else
             f"CASE WHEN {qa}.cl_failure_type IS NULL THEN {qa}.failure_mode "
@@ -116,7 +113,6 @@ def effective_sql(qa: str = "q", cl: str = "cl", *, stored_mode: bool = True) ->
         updated_at=f"{qa}.cl_updated_at",
         included=f"{status} <> '{REJECTED}'",
         untouched=f"{qa}.cl_status IS NULL",
-        join="",
     )
 
 

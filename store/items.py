@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 
     from store.protocols import StoreLike
 
-_EFF = effective_sql("q", "cl")
+_EFF = effective_sql("q")
 
 # (column, SQL expression, Arrow type) of an item table, in order.
 _COLUMNS: tuple[tuple[str, str, pa.DataType], ...] = (
