@@ -1,6 +1,6 @@
 """Label corrections and review: append-only events plus the current label, one transaction each.
 
-Every change of a QA pair (edit, accept, reject, undo, import) appends one ``annotation_event``
+Every change of a QA pair (edit, annotate, accept, reject, undo, import, adjudicate) appends one ``annotation_event``
 row with the old and new values and stores the pair's new current label (in its ``qa`` row,
 :mod:`store.effective`; the ``current_label`` view shows it) in the same transaction. A pair's *revision* is the id of its last event (0 while it
 has none); every single-item save carries the revision it was based on and a stale one is refused
@@ -12,6 +12,14 @@ resulting values differ from the generator's, else ``accepted`` (so ``accepted``
 ``unreviewed`` always carry the generator's values); undo restores the values and status from
 before the latest event not yet undone (undos stack: undo twice reverts two events). What a pair
 *shows* is defined once, in :mod:`store.effective`, for every reader.
+
+Team curation adds two actions: ``annotate`` (an annotator's full version of a pair, recorded
+even when it equals the current values: agreeing is a judgement too) and ``adjudicate`` (a
+reviewer's settled version of a pair the annotators disagreed on; being the pair's latest event,
+it is what the pair shows). A write that names the writer's ``role`` is refused with
+:class:`annotations.users.PermissionDenied`, before anything is written, unless the role may
+write that action (:func:`annotations.users.check_action`); ``role=None`` is the single-user
+explorer without users, where every action is allowed.
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ from annotations.text import (
     clean_label,
     clean_note,
 )
+from annotations.users import check_action
 from store.effective import (
     ACCEPTED,
     CORRECTED,
@@ -231,7 +240,8 @@ def _write(cur: duckdb.DuckDBPyConnection, events: Sequence[AnnotationEvent], ro
 
 def apply_changes(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool = True,
                   now: datetime | None = None,
-                  conflicts: list[tuple[int, ConflictError]] | None = None) -> list[AnnotationEvent]:
+                  conflicts: list[tuple[int, ConflictError]] | None = None,
+                  role: str | None = None) -> list[AnnotationEvent]:
     """Apply changes in order, in one transaction: all or nothing.
 
     Revisions are checked inside the write transaction (under the write lock), against the
@@ -245,22 +255,29 @@ def apply_changes(store: StoreLike, changes: Sequence[Change], *, author: str, s
         now: Event time (defaults to the current UTC time).
         conflicts: With ``strict``, collect ``(index, ConflictError)`` of stale changes here and
             apply the others, instead of raising on the first.
+        role: The writer's role: every action must be allowed to it (None: no check).
 
     Returns:
         The events written (changes that changed nothing write none).
 
     Raises:
         AnnotationError: Unknown pair, nothing to change or undo, or (ConflictError) a stale base.
+        PermissionDenied: ``role`` may not write one of the actions (nothing is written).
         TextError: A value is invalid.
     """
-    return _apply(store, changes, author=author, strict=strict, now=now, conflicts=conflicts)[0]
+    return _apply(store, changes, author=author, strict=strict, now=now, conflicts=conflicts, role=role)[0]
 
 
 def _apply(store: StoreLike, changes: Sequence[Change], *, author: str, strict: bool = True,
            now: datetime | None = None, conflicts: list[tuple[int, ConflictError]] | None = None,
-           ) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
+           role: str | None = None) -> tuple[list[AnnotationEvent], dict[str, LabelState]]:
     """See :func:`apply_changes`; also returns the new states of the touched pairs."""
     author = clean_author(author)
+    if role is not None:
+        for action in sorted({c.action for c in changes}):
+            check_action(role, action, who=author)
+    elif any(c.action == "adjudicate" for c in changes):
+        check_action(None, "adjudicate", who=author)  # settling a disagreement always needs a reviewer
     created_at = (now or _now()).replace(tzinfo=None)
     with _WRITE_LOCK:
         known = _NEXT_EVENT_ID.pop(store, None)  # put back only after a commit
@@ -343,14 +360,15 @@ def _apply_locked(store: StoreLike, changes: Sequence[Change], *, author: str, s
     return written, states, next_id
 
 
-def _single(store: StoreLike, change: Change, author: str, now: datetime | None) -> LabelState:
-    _, states = _apply(store, [change], author=author, now=now)
+def _single(store: StoreLike, change: Change, author: str, now: datetime | None,
+            role: str | None = None) -> LabelState:
+    _, states = _apply(store, [change], author=author, now=now, role=role)
     return states[change.qa_id]
 
 
 def edit(store: StoreLike, qa_id: str, *, author: str, base_revision: int, label: str | None = None,
          failure_type: str | None = None, explanation: str | None = None, note: str | None = None,
-         now: datetime | None = None) -> LabelState:
+         now: datetime | None = None, role: str | None = None) -> LabelState:
     """Correct a pair's label, failure type and/or explanation.
 
     Args:
@@ -363,12 +381,14 @@ def edit(store: StoreLike, qa_id: str, *, author: str, base_revision: int, label
         explanation: New explanation (plain text, sanitised, at most 2,000 characters), or None.
         note: Optional note kept with the event.
         now: Event time (defaults to now, UTC).
+        role: The author's role (:mod:`annotations.users`); None: no role check.
 
     Returns:
         The pair's new state.
 
     Raises:
         ConflictError: ``base_revision`` is stale.
+        PermissionDenied: ``role`` may not edit.
         TextError: A value is invalid or too long.
         AnnotationError: Unknown pair, or nothing would change.
     """
@@ -379,37 +399,85 @@ def edit(store: StoreLike, qa_id: str, *, author: str, base_revision: int, label
         explanation=None if explanation is None else clean_explanation(explanation),
         note=clean_note(note), base_revision=int(base_revision),
     )
-    return _single(store, change, author, now)
+    return _single(store, change, author, now, role)
+
+
+def _full_change(action: str, qa_id: str, *, label: str, failure_type: str, explanation: str, note: str | None,
+                 base_revision: int | None) -> Change:
+    return Change(qa_id=qa_id, action=action, label=clean_label(label),
+                  failure_type=clean_failure_type(failure_type), explanation=clean_explanation(explanation),
+                  note=clean_note(note), base_revision=None if base_revision is None else int(base_revision))
+
+
+def annotate(store: StoreLike, qa_id: str, *, author: str, base_revision: int, label: str, failure_type: str,
+             explanation: str, note: str | None = None, now: datetime | None = None,
+             role: str | None = None) -> LabelState:
+    """Record an annotator's full version of a pair, even when it equals the current values.
+
+    The team workflow's save: in an assignment batch, each annotator's version of a pair is their
+    last ``edit``, ``annotate`` or ``accept`` of it (:mod:`annotations.agreement`), so agreeing
+    with what the pair shows must write an event too. Arguments as for :func:`edit`, but every
+    value is required.
+    """
+    change = _full_change("annotate", qa_id, label=label, failure_type=failure_type, explanation=explanation,
+                          note=note, base_revision=base_revision)
+    return _single(store, change, author, now, role)
+
+
+def adjudicate(store: StoreLike, qa_id: str, *, author: str, role: str, label: str, failure_type: str,
+               explanation: str, note: str | None = None, base_revision: int | None = None,
+               now: datetime | None = None) -> LabelState:
+    """Settle a pair the annotators disagreed on: a reviewer's version becomes what the pair shows.
+
+    Args:
+        store: An open :class:`store.Store`.
+        qa_id: The pair.
+        author: The reviewer.
+        role: The reviewer's role: ``reviewer`` or ``admin`` (anything else is refused).
+        label: The settled label; failure_type and explanation likewise.
+        failure_type: The settled failure type.
+        explanation: The settled explanation.
+        note: Kept with the event (e.g. which annotator's version was picked).
+        base_revision: Checked when given (a stale one raises :class:`ConflictError`).
+        now: Event time.
+
+    Raises:
+        PermissionDenied: ``role`` may not adjudicate.
+    """
+    change = _full_change("adjudicate", qa_id, label=label, failure_type=failure_type, explanation=explanation,
+                          note=note, base_revision=base_revision)
+    return _single(store, change, author, now, role)
 
 
 def accept(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
-           now: datetime | None = None) -> LabelState:
+           now: datetime | None = None, role: str | None = None) -> LabelState:
     """Mark the pair's current label as reviewed and right (see :func:`edit` for the arguments)."""
     change = Change(qa_id=qa_id, action="accept", note=clean_note(note), base_revision=int(base_revision))
-    return _single(store, change, author, now)
+    return _single(store, change, author, now, role)
 
 
 def reject(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
-           now: datetime | None = None) -> LabelState:
+           now: datetime | None = None, role: str | None = None) -> LabelState:
     """Mark the pair as rejected: exports leave it out (see :func:`edit` for the arguments)."""
     change = Change(qa_id=qa_id, action="reject", note=clean_note(note), base_revision=int(base_revision))
-    return _single(store, change, author, now)
+    return _single(store, change, author, now, role)
 
 
 def undo(store: StoreLike, qa_id: str, *, author: str, base_revision: int, note: str | None = None,
-         now: datetime | None = None) -> LabelState:
+         now: datetime | None = None, role: str | None = None) -> LabelState:
     """Append an event restoring the values from before the latest event not yet undone.
 
     Raises:
         AnnotationError: The pair has nothing left to undo.
         ConflictError: ``base_revision`` is stale.
+        PermissionDenied: ``role`` may not undo.
     """
     change = Change(qa_id=qa_id, action="undo", note=clean_note(note), base_revision=int(base_revision))
-    return _single(store, change, author, now)
+    return _single(store, change, author, now, role)
 
 
 def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author: str, note: str | None = None,
-                now: datetime | None = None) -> list[AnnotationEvent]:
+                now: datetime | None = None, role: str | None = None) -> list[AnnotationEvent]:
     """Accept or reject many pairs in one transaction; pairs already in that state are skipped.
 
     Args:
@@ -419,12 +487,15 @@ def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author:
         author: Who makes the change.
         note: Optional note kept with each event.
         now: Event time.
+        role: The author's role (None: no role check).
 
     Returns:
         The events written.
     """
     if action not in ("accept", "reject"):
         raise TextError(f"bulk action must be 'accept' or 'reject', got {action!r}")
+    if role is not None:
+        check_action(role, action, who=author)
     ids = sorted(set(qa_ids))
     note = clean_note(note)
     with _WRITE_LOCK:
@@ -439,7 +510,7 @@ def bulk_review(store: StoreLike, qa_ids: Iterable[str], *, action: str, author:
             target = REJECTED if action == "reject" else _derive_status(state.values, state)
             if state.status != target:
                 changes.append(Change(qa_id=qa_id, action=action, note=note, base_revision=state.revision))
-        return apply_changes(store, changes, author=author, now=now) if changes else []
+        return apply_changes(store, changes, author=author, now=now, role=role) if changes else []
 
 
 def status_counts(store: StoreLike) -> dict[str, int]:

@@ -82,7 +82,7 @@ class AnnotationEvent:
     author: str
     created_at: datetime
     base_revision: int
-    action: str  # edit / accept / reject / undo / import
+    action: str  # edit / annotate / accept / reject / undo / import / adjudicate
     old_label: str
     new_label: str
     old_failure_type: str
@@ -99,7 +99,7 @@ class Change:
     """A requested change of one QA pair; ``None`` values keep the current value."""
 
     qa_id: str
-    action: str  # edit / accept / reject / undo / import
+    action: str  # edit / annotate / accept / reject / undo / import / adjudicate
     label: str | None = None
     failure_type: str | None = None
     explanation: str | None = None

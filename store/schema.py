@@ -310,9 +310,45 @@ def _v9_grid_checksums(cur: duckdb.DuckDBPyConnection) -> None:
     _add_record_columns(cur, _V9_COLUMNS)
 
 
+_V10_TEAM = [
+    # Who may sign in to the explorer: the token itself is never stored, only its SHA-256 (hex).
+    """CREATE TABLE users (
+  name VARCHAR PRIMARY KEY,
+  role VARCHAR NOT NULL,           -- 'viewer', 'annotator', 'reviewer', 'admin'
+  token_sha256 VARCHAR NOT NULL UNIQUE,
+  created_at TIMESTAMP NOT NULL,
+  created_by VARCHAR
+)""",
+    """CREATE TABLE assignment_batch (
+  name VARCHAR PRIMARY KEY,
+  where_sql VARCHAR NOT NULL,      -- the filter over qa_effective that chose the pairs
+  users VARCHAR NOT NULL,          -- JSON list of the annotators, in the order given
+  overlap INTEGER NOT NULL,        -- annotators per pair
+  max_pairs BIGINT,                -- --limit (NULL: every matching pair)
+  after_event BIGINT NOT NULL,     -- the last annotation event before the batch: later events count for it
+  created_at TIMESTAMP NOT NULL,
+  created_by VARCHAR
+)""",
+    """CREATE TABLE assignment (
+  batch VARCHAR NOT NULL,
+  user_name VARCHAR NOT NULL,
+  position INTEGER NOT NULL,       -- order of the pair in the user's queue (0-based)
+  qa_id VARCHAR NOT NULL,
+  PRIMARY KEY (batch, user_name, qa_id)
+)""",
+]
+
+
+def _v10_team(cur: duckdb.DuckDBPyConnection) -> None:
+    """Team curation: users (roles, token digests), assignment batches and per-user queues."""
+    for ddl in _V10_TEAM:
+        cur.execute(ddl)
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
 MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [
     _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa, _v8_stored_mode, _v9_grid_checksums,
+    _v10_team,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 

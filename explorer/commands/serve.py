@@ -10,7 +10,7 @@ import sys
 import threading
 from pathlib import Path
 
-from explorer.commands.errors import fail, open_store
+from explorer.commands.errors import UserError, fail, open_store
 from store import Store
 
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
@@ -64,20 +64,26 @@ def _listen_for_ctrl_c() -> None:
 def serve_store(st: Store, *, host: str, port: int, user: str, light_robot: bool = False,
                 stop: threading.Event | None = None) -> int:
     """Run the explorer over an open store until Ctrl-C (or ``stop`` is set); returns the exit code."""
+    from annotations.users import has_users
     from explorer.ui import ExplorerApp
     from explorer.ui.access import TOKEN_ENV
 
+    signed_in = has_users(st)
     if host not in LOOPBACK:
-        print(f"failatlas: warning: serving on {host} over plain HTTP: anyone who can reach this address "
-              "and has the token in the URL below can read and change labels", file=sys.stderr)
+        if not signed_in:
+            raise UserError(f"refusing to serve on {host} without users: add them first with "
+                            "`failatlas users ROOT add NAME --role ROLE`, or serve on 127.0.0.1")
+        print(f"failatlas: warning: serving on {host} over plain HTTP: tokens and labels cross the network "
+              "unencrypted", file=sys.stderr)
     _listen_for_ctrl_c()
     app = ExplorerApp(st, host=host, port=port, user=user, robot_kind="collision" if light_robot else "visual",
                       token=os.environ.get(TOKEN_ENV) or None)
     try:
         if app.port != port and port != 0:
             print(f"failatlas: warning: port {port} is busy; serving on port {app.port} instead", file=sys.stderr)
-        print(f"FailAtlas explorer: {app.url}  (store {st.path}; open this address, token included; "
-              "Ctrl-C stops)", flush=True)
+        how = ("replace <your token> with the token `failatlas users ROOT add` printed for you" if signed_in
+               else "open this address, token included")
+        print(f"FailAtlas explorer: {app.url}  (store {st.path}; {how}; Ctrl-C stops)", flush=True)
         waiter = stop or threading.Event()
         while not waiter.wait(0.5):
             pass

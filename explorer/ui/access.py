@@ -14,6 +14,11 @@ therefore refuses, for the page and for the socket alike:
 Only a SHA-256 digest of the token is kept; presented tokens are hashed and compared with
 :func:`hmac.compare_digest`; the token is never logged.
 
+With users (a store that has some, :mod:`annotations.users`), the guard is given a function that
+maps a presented token to its user instead of one server token: only user tokens are accepted,
+and the guard records on each accepted connection (``connection.failatlas_user``) whose token it
+presented, so that the explorer can sign that tab in as that user (:meth:`AccessGuard.user_of`).
+
 viser builds its websocket server inside ``ViserServer.__init__`` and offers no request hook, so
 :func:`guarded_viser_server` hands the guard to the one ``websockets`` ``serve`` call that viser
 makes while the server starts; every other ``serve`` call in the process is left as it is.
@@ -49,20 +54,32 @@ def _digest(token: str) -> bytes:
     return hashlib.sha256(token.encode("utf-8")).digest()
 
 
+USER_ATTRIBUTE = "failatlas_user"  # set on each accepted connection: the user its token belongs to
+
+
 class AccessGuard:
     """Decides, per HTTP request or websocket handshake, whether the explorer answers it.
 
     Args:
-        token: the secret (kept only as its SHA-256 digest).
+        token: the secret (kept only as its SHA-256 digest); ignored when ``users`` is given.
         port: the server's port; names the cookie, since cookies do not separate ports.
+        users: maps a presented token to its user, or None for a token of no one (it must compare
+            in constant time); when given, only user tokens are accepted.
     """
 
-    def __init__(self, token: str, *, port: int = 0) -> None:
-        if not token:
+    def __init__(self, token: str | None = None, *, port: int = 0,
+                 users: Callable[[str], Any | None] | None = None) -> None:
+        if users is None and not token:
             raise ValueError("the explorer's access token must not be empty")
-        self._digest = _digest(token)
+        self._digest = _digest(token) if token and users is None else None
+        self._users = users
         self.port = port
         self.refused = 0  # requests refused so far (tests, diagnostics)
+
+    @property
+    def signs_in_users(self) -> bool:
+        """Whether tokens are users' tokens (else the one server token)."""
+        return self._users is not None
 
     @property
     def cookie_name(self) -> str:
@@ -70,8 +87,27 @@ class AccessGuard:
         return f"failatlas_token_{self.port}"
 
     def accepts(self, token: str | None) -> bool:
-        """Whether ``token`` is this server's token (constant-time comparison of digests)."""
-        return bool(token) and hmac.compare_digest(_digest(token), self._digest)
+        """Whether ``token`` is this server's token, or a user's (constant-time comparison of digests)."""
+        if not token:
+            return False
+        if self._users is not None:
+            return self._users(token) is not None
+        return self._digest is not None and hmac.compare_digest(_digest(token), self._digest)
+
+    def user_for(self, path: str, headers: Any) -> Any | None:
+        """The user whose token the request presents (the first valid one: query, header, cookie), or None."""
+        if self._users is None:
+            return None
+        for _where, token in self.presented_tokens(path, headers):
+            user = self._users(token)
+            if user is not None:
+                return user
+        return None
+
+    @staticmethod
+    def user_of(connection: Any) -> Any | None:
+        """The user recorded on an accepted connection (None without users, or for an unknown connection)."""
+        return getattr(connection, USER_ATTRIBUTE, None)
 
     # --- reading a request -------------------------------------------------------------------
 
@@ -137,6 +173,11 @@ class AccessGuard:
                 return Response(int(status), http.HTTPStatus(status).phrase,
                                 Headers({"Content-Type": "text/plain; charset=utf-8",
                                          "Content-Length": str(len(body))}), body)
+            if guard._users is not None:
+                try:
+                    setattr(connection, USER_ATTRIBUTE, guard.user_for(request.path, request.headers))
+                except AttributeError:  # a connection object that takes no attributes: no user known
+                    pass
             response = inner(connection, request) if inner is not None else None
             if response is not None and set_cookie:
                 token = next(t for where, t in guard.presented_tokens(request.path, request.headers)

@@ -2,6 +2,12 @@
 
 The store is the only thing the tabs share (plus a cache of loaded episodes and the list of
 known filter values); each tab's filter, selection and annotator live in its session.
+
+Sign-in: a store without users is served Jupyter-style, with one random token printed in the URL,
+and each tab records the annotator name typed in it. A store with users (``failatlas users ROOT
+add``) accepts only users' tokens; each tab is signed in as the user whose token its websocket
+presented, every save records that user, and the user's role decides what the server lets the tab
+write (a viewer's Save is refused by the server, :mod:`annotations.users`).
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+from annotations import users as team
 from explorer.ui.access import AccessGuard, guarded_viser_server, new_token
 from explorer.ui.replay_source import EpisodeCache
 from explorer.ui.robot import MeshKind, load_panda
@@ -104,9 +111,10 @@ class ServerTarget:
 class ExplorerContext:
     """What every tab shares: the store, the default annotator, the robot mesh kind, caches."""
 
-    def __init__(self, store: Any, *, user: str, robot_kind: MeshKind = "visual") -> None:
+    def __init__(self, store: Any, *, user: str, robot_kind: MeshKind = "visual", sign_in: bool = False) -> None:
         self.store = store
         self.user = user
+        self.sign_in = sign_in  # tabs are signed-in users: a tab not (yet) signed in may write nothing
         self.robot_kind: MeshKind = robot_kind
         self.episodes = EpisodeCache(store)
         self._known_lock = threading.Lock()
@@ -140,12 +148,14 @@ class ExplorerApp:
             robot_kind: "visual" Panda meshes, or light "collision" meshes (tests).
             verbose: let viser print its own banner and logs.
             token: the secret a browser must present (a fresh random one when None); the page and
-                the websocket refuse requests without it and requests from a foreign Origin.
+                the websocket refuse requests without it and requests from a foreign Origin. When
+                the store has users, only their tokens are accepted and ``token`` is not used.
         """
         import viser
 
         load_panda(robot_kind)  # parse the URDF once before the first tab connects
-        self.ctx = ExplorerContext(store, user=user, robot_kind=robot_kind)
+        lookup = team.user_lookup(store) if team.has_users(store) else None
+        self.ctx = ExplorerContext(store, user=user, robot_kind=robot_kind, sign_in=lookup is not None)
         self.ctx.known()
         self.host = host
         self.requested_port = port
@@ -154,8 +164,8 @@ class ExplorerApp:
         self._connected = threading.Condition(self._lock)
         self.errors: list[str] = []
         self.verbose = verbose
-        self._token = token or new_token()
-        self.guard = AccessGuard(self._token, port=port)
+        self._token = None if lookup is not None else (token or new_token())
+        self.guard = AccessGuard(self._token, port=port, users=lookup)
         with _quiet(not verbose), guarded_viser_server(self.guard):  # viser prints its banner whatever ``verbose`` says
             self.server = viser.ViserServer(host=host, port=port, label="FailAtlas", verbose=verbose)
         self.port = int(self.server.get_port())
@@ -172,12 +182,31 @@ class ExplorerApp:
 
     @property
     def url(self) -> str:
-        """The address to open in a browser: :attr:`base_url` with the access token."""
-        return f"{self.base_url}?token={self._token}"
+        """The address to open in a browser: :attr:`base_url` with the access token.
+
+        With users there is no server token: the address asks for the user's own (a placeholder).
+        """
+        return f"{self.base_url}?token={self._token if self._token else '<your token>'}"
+
+    def user_of(self, client: Any) -> team.User | None:
+        """The user a tab signed in as: the one whose token its websocket handshake presented.
+
+        viser registers each connection under the client id before it calls the connect
+        callbacks, and the access guard recorded the user on that connection.
+        """
+        live = getattr(getattr(self.server, "_websock_server", None), "_live_connections", {})
+        connection = live.get(client.client_id)
+        return AccessGuard.user_of(connection) if connection is not None else None
 
     def _on_connect(self, client: Any) -> None:
+        user = self.user_of(client) if self.ctx.sign_in else None
+        if self.ctx.sign_in and user is None:
+            log.warning("explorer tab %s presented no user's token; not served", client.client_id)
+            return
         try:
             session = ClientSession(self.ctx, client)
+            if user is not None:
+                _sign_in(session, user)
         except Exception as exc:  # a broken tab must not take the server down
             self.errors.append("".join(traceback.format_exception(exc)))
             log.exception("cannot build the explorer for client %s", client.client_id)
@@ -216,3 +245,16 @@ class ExplorerApp:
 
     def __exit__(self, *exc: object) -> None:
         self.stop()
+
+
+def _sign_in(session: ClientSession, user: team.User) -> None:
+    """Make ``user`` the tab's author and role; its annotator field shows the name and cannot change it.
+
+    Until this runs the tab's role is unset, which a signed-in server treats as a viewer's.
+    """
+    with session.state.lock:
+        session.state.user, session.state.role, session.state.annotator = user.name, user.role, user.name
+    field = getattr(session.browse, "annotator", None)
+    if field is not None:
+        field.value = user.name
+        field.disabled = True

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 from annotations import corrections
 from annotations.corrections import AnnotationError, ConflictError, LabelState
 from annotations.text import FAILURE_TYPES, TextError
+from annotations.users import VIEWER
 from explorer.ui import images
 from explorer.ui.text import escape_markdown, format_value, md_table, pretty_params, short_id, when
 from explorer.viewing.numbering import subtask_text
@@ -212,7 +213,12 @@ class PairPanel:
     # ------------------------------------------------------------------ writing
     def _author(self) -> str:
         with self.state.lock:
-            return self.state.annotator or self.ctx.user
+            return self.state.user or self.state.annotator or self.ctx.user
+
+    def _role(self) -> str | None:
+        """The role the server checks each write against (None: no users, every write allowed)."""
+        with self.state.lock:
+            return self.state.role or (VIEWER if self.ctx.sign_in else None)
 
     def do_save(self) -> LabelState | None:
         """Save the editor's label, failure type and explanation (based on the revision shown)."""
@@ -220,12 +226,18 @@ class PairPanel:
             return None
         base = self.label_state
         label, ftype, text = self.label.value, self.failure_type.value, self.explanation.value
+        if self.state.user is not None and (label, ftype, text) == base.values:
+            # A signed-in annotator who agrees with what the pair shows records that too.
+            return self._write(lambda: corrections.annotate(
+                self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision, label=label,
+                failure_type=ftype, explanation=text, note=self.note.value or None, role=self._role(),
+            ), "Saved")
         return self._write(lambda: corrections.edit(
             self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision,
             label=label if label != base.label else None,
             failure_type=ftype if ftype != base.failure_type else None,
             explanation=text if text != base.explanation else None,
-            note=self.note.value or None,
+            note=self.note.value or None, role=self._role(),
         ), "Saved")
 
     def do_review(self, action: str) -> LabelState | None:
@@ -235,7 +247,7 @@ class PairPanel:
         fn = {"accept": corrections.accept, "reject": corrections.reject, "undo": corrections.undo}[action]
         base = self.label_state
         return self._write(lambda: fn(self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision,
-                                      note=self.note.value or None), action.capitalize() + "ed" if action != "undo" else "Undone")
+                                      note=self.note.value or None, role=self._role()), action.capitalize() + "ed" if action != "undo" else "Undone")
 
     def _write(self, op: Callable[[], LabelState], done: str) -> LabelState | None:
         try:

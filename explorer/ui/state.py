@@ -64,6 +64,8 @@ class ClientState:
     qa_id: str | None = None  # the selected pair
     episode_id: str | None = None  # the episode shown in the scene (the pair's or its nominal)
     showing_nominal: bool = False
+    user: str | None = None  # the signed-in user (None without users: the typed annotator is recorded)
+    role: str | None = None  # the signed-in user's role (annotations.users.ROLES)
     lock: threading.RLock = field(default_factory=threading.RLock, repr=False)
 
     @property

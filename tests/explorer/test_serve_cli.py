@@ -125,16 +125,24 @@ def test_serve_refuses_a_missing_store(tmp_path: Path) -> None:
     assert res.returncode == 2 and "failatlas ingest" in res.stderr
 
 
-def test_serve_warns_when_not_loopback(dataset_copy: Path, tmp_path: Path) -> None:
+def test_serve_refuses_a_shared_host_without_users_and_warns_with_them(dataset_copy: Path, tmp_path: Path) -> None:
     root = _ingested(dataset_copy)
     port = _free_port()
+    res = subprocess.run([sys.executable, "-m", "explorer", "serve", str(root), "--port", str(port), "--host",
+                          "0.0.0.0", "--light-robot"], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and "without users" in res.stderr and "failatlas users" in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and res.stdout == ""
+    added = subprocess.run([sys.executable, "-m", "explorer", "users", str(root), "add", "ann", "--role", "annotator"],
+                           capture_output=True, text=True, timeout=60)
+    assert added.returncode == 0, added.stderr
+    token = added.stdout.strip().splitlines()[-1].split()[-1]
     err_path = tmp_path / "serve.err"
     proc = _serve([str(root), "--port", str(port), "--host", "0.0.0.0", "--light-robot"], err_path)
     try:
         line = proc.stdout.readline()
-        assert "http://" in line and "?token=" in line
+        assert "http://" in line and "?token=<your token>" in line and token not in line
         _stop_with_ctrl_c(proc, err_path)
-        assert "over plain HTTP" in err_path.read_text() and "token" in err_path.read_text()
+        assert "over plain HTTP" in err_path.read_text() and token not in err_path.read_text()
     finally:
         if proc.poll() is None:
             proc.kill()
