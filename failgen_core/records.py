@@ -136,9 +136,10 @@ class QARecord:
 
 @dataclass(frozen=True)
 class ErrorRecord:
-    """A generation item that raised: a line of ``errors.jsonl``."""
+    """An item that could not be used (a generation item that raised, a bad import item): a line of
+    ``errors.jsonl``."""
 
-    spec: dict[str, Any]
+    spec: dict[str, Any] | None  # what the item was (a failure variant's key; an import item's index and id)
     exception: str
     traceback_tail: str
     extra: dict[str, Any] = field(default_factory=dict)

@@ -14,6 +14,7 @@ import json
 import os
 import shutil
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +22,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from failgen_core.errors import InputFileError
-from failgen_core.records import FILE_RECORDS, parquet_write_options, to_table
+from failgen_core.records import FILE_RECORDS, ErrorRecord, parquet_write_options, to_table
 
 __all__ = ["ERRORS_FILE", "MANIFEST_FILE", "SHARD_FILES", "ShardFormatError", "commit_shard", "is_complete",
            "is_shard_folder_name", "read_manifest", "read_shard_table", "temporary_shard_folder", "write_shard"]
@@ -65,7 +66,7 @@ def _as_table(name: str, value: pa.Table | Sequence[Any] | None) -> pa.Table:
 
 
 def write_shard(folder: Path, *, tables: Mapping[str, pa.Table | Sequence[Any] | None],
-                manifest: Mapping[str, Any], errors: Iterable[Mapping[str, Any]] = ()) -> None:
+                manifest: Mapping[str, Any], errors: Iterable[ErrorRecord] = ()) -> None:
     """Write a shard's files into ``folder`` (a temporary folder; see :func:`commit_shard`).
 
     Args:
@@ -73,7 +74,7 @@ def write_shard(folder: Path, *, tables: Mapping[str, pa.Table | Sequence[Any] |
         tables: file name (one of :data:`SHARD_FILES`) -> an Arrow table of that file's record
             schema, or a sequence of records; a file left out is written empty.
         manifest: the ``shard.json`` object; it must name its ``shard_id``.
-        errors: the lines of ``errors.jsonl``.
+        errors: the items that could not be used, one line of ``errors.jsonl`` each.
 
     Raises:
         ValueError: an unknown file name, or a manifest without ``shard_id``.
@@ -89,7 +90,7 @@ def write_shard(folder: Path, *, tables: Mapping[str, pa.Table | Sequence[Any] |
         pq.write_table(_as_table(name, tables.get(name)), folder / name, **parquet_write_options(FILE_RECORDS[name]))
     with open(folder / ERRORS_FILE, "w", encoding="utf-8") as fh:
         for line in errors:
-            fh.write(json.dumps(dict(line), sort_keys=True, ensure_ascii=False) + "\n")
+            fh.write(json.dumps(asdict(line), sort_keys=True, ensure_ascii=False) + "\n")
     (folder / MANIFEST_FILE).write_text(json.dumps(dict(manifest), indent=2, sort_keys=True), encoding="utf-8")
 
 

@@ -19,6 +19,7 @@ from failgen_core.generation.resources import renderer_for, templates_for
 from failgen_core.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
+    ErrorRecord,
     KeyframeRecord,
     ObjectPoseRecord,
     QARecord,
@@ -69,7 +70,7 @@ class ShardWriter:
         self.qa: list[QARecord] = []
         self.steps: list[pa.Table] = []
         self.objects: list[pa.Table] = []
-        self.errors: list[dict[str, Any]] = []
+        self.errors: list[ErrorRecord] = []
 
     def write(self, tmp: Path, summary: ShardSummary) -> None:
         write_shard(tmp, tables={

@@ -21,9 +21,7 @@ from failgen_core.generation.keep import KeptEpisode, ShardWriter, keep_episode
 from failgen_core.generation.options import ShardJob, ShardSummary
 from failgen_core.generation.plan import load_task
 from failgen_core.generation.resources import world_for
-from failgen_core.records import (
-    GENERATOR_VERSION,
-)
+from failgen_core.records import GENERATOR_VERSION, ErrorRecord
 
 
 def shard_done(root: Path, shard_id: str) -> bool:
@@ -123,10 +121,10 @@ def generate_shard(job: ShardJob) -> ShardSummary:
     return summary
 
 
-def _error_record(job: ShardJob, spec: dict[str, Any] | None, exc: BaseException) -> dict[str, Any]:
+def _error_record(job: ShardJob, spec: dict[str, Any] | None, exc: BaseException) -> ErrorRecord:
     tail = "".join(traceback.format_exception(exc)[-4:])[-3000:]
-    return {"shard_id": job.shard_id, "task": job.task, "seed": job.seed, "spec": spec,
-            "exception": f"{type(exc).__name__}: {exc}", "traceback_tail": tail}
+    return ErrorRecord(spec=spec, exception=f"{type(exc).__name__}: {exc}", traceback_tail=tail,
+                       extra={"shard_id": job.shard_id, "task": job.task, "seed": job.seed})
 
 
 def _commit_shard(root: Path, shard_id: str, writer: ShardWriter, summary: ShardSummary) -> None:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from failgen_core.errors import FailAtlasError
+from failgen_core.records import ErrorRecord
 from failgen_core.vocabulary import (
     NOMINAL,
     UNKNOWN,
@@ -69,14 +70,11 @@ class ImportIssue:
         prefix = f"{self.where}: " if self.where else ""
         return f"{prefix}item {self.index}{ident}: {self.severity}: {self.message}"
 
-    def to_error_record(self) -> dict[str, Any]:
-        """The line of ``errors.jsonl`` (the :class:`failgen_core.records.ErrorRecord` shape)."""
-        return {
-            "spec": {"index": self.index, "id": self.item_id, "where": self.where},
-            "exception": f"{self.kind}: {self.message}",
-            "traceback_tail": "",
-            "extra": {"severity": self.severity, "kind": self.kind, "message": self.located()},
-        }
+    def to_error_record(self) -> ErrorRecord:
+        """The issue as a line of ``errors.jsonl``."""
+        return ErrorRecord(spec={"index": self.index, "id": self.item_id, "where": self.where},
+                           exception=f"{self.kind}: {self.message}", traceback_tail="",
+                           extra={"severity": self.severity, "kind": self.kind, "message": self.located()})
 
 
 @dataclass(frozen=True)

@@ -190,7 +190,7 @@ def test_an_item_that_raises_is_recorded_and_the_rest_completes(tmp_path: Path) 
     (shard,) = (tmp_path / "ds" / "shards").iterdir()
     errors = [json.loads(line) for line in (shard / "errors.jsonl").read_text().splitlines()]
     assert len(errors) == 1
-    assert errors[0]["spec"]["type"] == "wrong_object" and "drawer" in errors[0]["exception"]
+    assert errors[0]["spec"]["type"] == "wrong_object" and errors[0]["extra"]["shard_id"] == shard.name and "drawer" in errors[0]["exception"]
     kept = {e["failure_type"] for e in pq.read_table(shard / "episodes.parquet").to_pylist()}
     assert kept == {"none", "grasp"}
     manifest = json.loads((shard / "shard.json").read_text())
