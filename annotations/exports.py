@@ -59,6 +59,7 @@ from store.queries import QAFilter
 
 FORMATS = ("llava", "vqa", "parquet", "hf")
 IMAGE_MODES = ("link", "copy", "none")
+REQUIREMENTS = ("adjudicated",)
 HF_SPLIT_NAMES = {"train": "train", "val": "validation", "test": "test"}
 MANIFEST_VERSION = 1
 
@@ -75,6 +76,7 @@ class ExportOptions:
     split: str  # NAME, NAME:PART, NAME@VERSION or NAME@VERSION:PART
     images: str = "link"  # link (fall back to copy), copy, none; ignored by hf (images are embedded)
     with_image_bytes: bool = False  # parquet: add an image_bytes column
+    require: str | None = None  # "adjudicated": leave out batch disagreements no reviewer settled
 
 
 @dataclass(frozen=True)
@@ -349,6 +351,8 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
         raise ExportError(f"unknown export format {options.format!r}; expected one of {', '.join(FORMATS)}")
     if options.images not in IMAGE_MODES:
         raise ExportError(f"unknown image mode {options.images!r}; expected one of {', '.join(IMAGE_MODES)}")
+    if options.require is not None and options.require not in REQUIREMENTS:
+        raise ExportError(f"unknown requirement {options.require!r}; expected one of {', '.join(REQUIREMENTS)}")
     try:
         ref = parse_split_ref(options.split)
     except SplitError as exc:
@@ -364,6 +368,15 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
                                         [ref.name, version]).fetchall()[0][0])
         say(f"selecting split {ref.name}@{version}{':' + ref.part if ref.part else ''}")
         rows, rejected, sums = _select(cur, ref.name, version, ref.part)
+        unsettled = rows.slice(0, 0)
+        if options.require == "adjudicated":
+            from annotations.agreement import unsettled_ids
+
+            # Pairs whose annotators disagreed in a batch and that no reviewer has settled (read
+            # under the same store lock as the selection: the store's lock is re-entrant).
+            open_ids = pa.array(sorted(unsettled_ids(store)), pa.string())
+            out = pc.is_in(rows.column("qa_id"), value_set=open_ids)
+            unsettled, rows = rows.filter(out), rows.filter(pc.invert(out))
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
         revision = store.revision()  # under the same store lock as the selection: no write in between
     tmp = _prepare_out(out_dir, force)
@@ -424,6 +437,9 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
                 "missing_image": dropped.num_rows,
                 "image_problems": {k: dropped_why.count(k) for k in IMAGE_PROBLEMS},
                 "missing_image_examples": sorted(dropped.column("qa_id").to_pylist())[:20],
+                # --require adjudicated: disagreements of assignment batches without an adjudication
+                "unadjudicated": {p: int(pc.sum(pc.equal(unsettled.column("split"), p)).as_py() or 0)
+                                  for p in parts},
             },
             "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},
         }

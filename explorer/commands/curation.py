@@ -110,15 +110,17 @@ def _split(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     """Export a split (or one part) of the curated labels as llava, vqa, parquet or hf."""
     options = exports.ExportOptions(format=args.format, split=args.split, images=args.images,
-                                    with_image_bytes=args.with_image_bytes)
+                                    with_image_bytes=args.with_image_bytes, require=args.require)
     with _open_store(args) as store:
         result = exports.export(store, options, Path(args.out), force=args.force,
                                 progress=lambda msg: print(msg, file=sys.stderr))
     m = result.manifest
     parts = ", ".join(f"{p} {n:,}" for p, n in m["counts"]["per_split"].items())
     rejected = sum(m["left_out"]["rejected"].values())
+    unsettled = sum(m["left_out"]["unadjudicated"].values())
+    also = f", {unsettled:,} disagreements not adjudicated" if args.require else ""
     print(f"exported {result.rows:,} QA pairs ({parts}) as {args.format} to {result.out_dir}; left out "
-          f"{rejected:,} rejected, {m['left_out']['missing_image']:,} with a missing or unreadable image",
+          f"{rejected:,} rejected, {m['left_out']['missing_image']:,} with a missing or unreadable image{also}",
           file=sys.stderr)
     return 0
 
@@ -249,6 +251,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help="grids under DIR: link (hard link, copy when impossible), copy, none (default link)")
     p.add_argument("--with-image-bytes", action="store_true", help="parquet: add an image_bytes column")
     p.add_argument("--force", action="store_true", help="replace a previous export in DIR")
+    p.add_argument("--require", choices=exports.REQUIREMENTS, default=None,
+                   help="adjudicated: leave out pairs an assignment batch's annotators disagree on and no "
+                        "reviewer has settled (failatlas adjudicate)")
     p.set_defaults(func=_run(_export))
 
     p = subparsers.add_parser("corrections", help="import or export label corrections as JSONL")
