@@ -32,8 +32,8 @@ REVIEW_STATUS = _EFF.review_status
 # The columns of a QA row as returned by pages, qa() and episode_detail() (from ``qa q`` alone).
 ROW_COLUMNS = f"""q.qa_id, q.episode_id, q.task, q.seed, q.subtask, q.question,
   {EFF_LABEL} AS label, {EFF_FAILURE_TYPE} AS failure_type, {EFF_EXPLANATION} AS explanation,
-  q.terse_explanation, {EFF_FAILURE_MODE} AS failure_mode, q.failure_keyframe, q.grid_path, q.camera_order, q.shard_id,
-  q.label AS original_label, q.failure_type AS original_failure_type,
+  q.terse_explanation, {EFF_FAILURE_MODE} AS failure_mode, q.failure_keyframe, q.grid_path, q.grid_sha256, q.camera_order,
+  q.shard_id, q.label AS original_label, q.failure_type AS original_failure_type,
   q.explanation AS original_explanation, q.failure_mode AS original_failure_mode,
   {REVIEW_STATUS} AS review_status, {_EFF.revision} AS label_revision, {_EFF.updated_by} AS updated_by,
   {_EFF.updated_at} AS updated_at"""

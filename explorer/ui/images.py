@@ -17,6 +17,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from failgen_core.importers import thumbnail_path, view_path
+from store.integrity import check_image
 
 PLACEHOLDER_RGB = (235, 235, 235)
 _CACHE_LOCK = threading.Lock()
@@ -273,3 +274,28 @@ def dataset_image(store: Any, grid_path: str, *, variant: str) -> Path | None:
         return path if path.is_file() else store.resolve_path(grid_path)
     except ValueError:
         return None
+
+
+# What the pair panel shows instead of a grid it must not show, by problem kind.
+GRID_PROBLEM_TEXT = {"missing": "grid image missing", "checksum": "grid image damaged (checksum mismatch)",
+                     "unreadable": "grid image unreadable", "escape": "grid path outside the dataset"}
+
+
+@functools.lru_cache(maxsize=4096)
+def _grid_problem(path: str, mtime_ns: int, size: int, sha256: str | None) -> str | None:
+    problem = check_image(Path(path), "quick", sha256=sha256)
+    return None if problem is None else GRID_PROBLEM_TEXT.get(problem.kind, "grid image unreadable")
+
+
+def grid_problem(store: Any, grid_path: str, sha256: str | None) -> str | None:
+    """Why a pair's grid must not be shown (missing, escaping the root, or not the bytes its writer
+    recorded: :func:`store.integrity.check_image`, no decoding), or None. Cached per file version."""
+    try:
+        path = store.resolve_path(grid_path)
+    except ValueError:
+        return GRID_PROBLEM_TEXT["escape"]
+    try:
+        st = path.stat()
+    except OSError:
+        return GRID_PROBLEM_TEXT["missing"]
+    return _grid_problem(str(path), st.st_mtime_ns, st.st_size, sha256)

@@ -99,8 +99,9 @@ class PairPanel:
             f"### {escape_markdown(row['task'])} · {subtask_text(row['subtask'], total)} · "
             f"`{escape_markdown(short_id(qa_id, 12))}`"
         )
-        grid = images.panel_grid(self._grid_file(row), GRID_WIDTH_PX, GRID_HEIGHT_PX)
-        self.grid.image = grid if grid is not None else images.placeholder("grid image missing", (640, 200))
+        problem = images.grid_problem(store, row["grid_path"], row.get("grid_sha256"))
+        grid = None if problem else images.panel_grid(self._grid_file(row), GRID_WIDTH_PX, GRID_HEIGHT_PX)
+        self.grid.image = grid if grid is not None else images.placeholder(problem or "grid image missing", (640, 200))
         self.question.content = "**Question**  \n" + escape_markdown(row["question"].removeprefix("<image>\n"))
         self.truth.content = self._truth_md(row)
         self.params.content = self._params_md(row, episode)
@@ -198,7 +199,7 @@ class PairPanel:
         self.history.content = md_table(["#", "when", "who", "action", "status", "label", "explanation", "note"], rows)
 
     def _enlarge(self, _event: Any) -> None:
-        if self.row is None:
+        if self.row is None or images.grid_problem(self.ctx.store, self.row["grid_path"], self.row.get("grid_sha256")):
             return
         grid = images.read_rgb(self._grid_file(self.row))
         if grid is None:

@@ -242,3 +242,24 @@ def test_a_wide_strip_is_folded_into_readable_rows() -> None:
     assert sheet.shape[1] == 180 + 12
     normal = np.zeros((288, 672, 3), np.uint8)  # a generated 3x7 grid keeps one row
     assert images.fold_rows(normal.shape, (180, 120)) == 1 and images.fold(normal, (180, 120)).shape == (77, 180, 3)
+
+
+def test_a_damaged_grid_is_not_shown(store, server) -> None:
+    """A grid whose bytes no longer match the checksum its writer recorded (valid PNG signature and
+    end marker, damaged body) is replaced by a notice in the pair panel, without decoding it."""
+    row = store.qa(_failure_qa(store, "grasp")["qa_id"])
+    assert row["grid_sha256"]
+    s = _session(store, server)
+    s.select(row["qa_id"])
+    shown = np.asarray(s.pair.grid.image)
+    assert shown.shape != images.placeholder("grid image missing", (640, 200)).shape  # the real grid
+    path = store.resolve_path(row["grid_path"])
+    data = bytearray(path.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 64] = bytes(b ^ 0x5A for b in data[middle:middle + 64])
+    path.write_bytes(bytes(data))
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[-8:-4] == b"IEND"  # passes a header/trailer check
+    s.select(row["qa_id"])
+    expected = images.placeholder("grid image damaged (checksum mismatch)", (640, 200))
+    assert np.array_equal(np.asarray(s.pair.grid.image), expected)
+    assert images.grid_problem(store, row["grid_path"], None) is None  # without a checksum: the quick check
