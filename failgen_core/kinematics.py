@@ -21,7 +21,6 @@ ROBOT_JOINT_NAMES = (
     "panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6",
     "panda_joint7", "panda_finger_joint1", "panda_finger_joint2",
 )  # the order of steps.parquet's 9 joint positions (7 arm, 2 fingers)
-ACTUATED_JOINT_NAMES = ROBOT_JOINT_NAMES[:8]  # yourdfpy / ViserUrdf: finger_joint2 mimics finger_joint1
 EE_LINK_NAME = "panda_grasptarget"  # the link whose pose steps.parquet records as ee_pos / ee_quat
 
 
@@ -148,7 +147,6 @@ class RobotModel:
 
     urdf_path: Path  # pybullet_data's franka_panda/panda.urdf
     joint_names: tuple[str, ...] = ROBOT_JOINT_NAMES  # order of the 9 recorded joint positions
-    actuated_joint_names: tuple[str, ...] = ACTUATED_JOINT_NAMES  # order of ViserUrdf.update_cfg's 8 values
 
     @cached_property
     def _tree(self) -> dict[str, Any]:
@@ -200,13 +198,9 @@ class RobotModel:
             poses[link] = poses[joint["parent"]] @ joint["origin"] @ joint_motions(joint["type"], joint["axis"], values)
         return poses
 
-    def filename_handler(self, fname: str) -> str:
-        """yourdfpy ``filename_handler``: maps pybullet's ``package://meshes/...`` to the URDF folder."""
+    def mesh_path(self, fname: str) -> str:
+        """A mesh file the URDF names (pybullet's ``package://meshes/...``), resolved in the URDF's folder."""
         return _resolve_mesh(fname, self.urdf_path.parent)
-
-    def viser_cfg(self, q: np.ndarray) -> np.ndarray:
-        """The 8 values ``ViserUrdf.update_cfg`` takes (7 arm joints, finger 1) from 9 recorded ones."""
-        return np.asarray(q, dtype=float)[..., :8]
 
 
 def _resolve_mesh(fname: str, folder: Path) -> str:
@@ -261,6 +255,6 @@ def _parse_robot_urdf(path: Path) -> dict[str, Any]:
 
 
 __all__ = [
-    "ACTUATED_JOINT_NAMES", "EE_LINK_NAME", "ROBOT_JOINT_NAMES", "RobotModel", "joint_motion", "joint_motions",
+    "EE_LINK_NAME", "ROBOT_JOINT_NAMES", "RobotModel", "joint_motion", "joint_motions",
     "matrix_to_quat", "origin_matrix", "pose_matrix", "quat_to_matrix", "quats_to_matrices", "rpy_to_matrix",
 ]

@@ -32,7 +32,6 @@ import pyarrow.parquet as pq
 from failgen_core.errors import FailAtlasError
 from failgen_core.failures.spec import REGISTRY
 from failgen_core.kinematics import (  # re-exported: the replay model's public names
-    ACTUATED_JOINT_NAMES,
     EE_LINK_NAME,
     ROBOT_JOINT_NAMES,
     RobotModel,
@@ -293,10 +292,6 @@ class EpisodeReplay:
             return k
         started = [kf.k for kf in self.keyframes if kf.step_index <= int(self.steps[i])]
         return started[-1] if started else 0
-
-    def robot_cfg(self, i: int) -> np.ndarray:
-        """ViserUrdf's 8 joint values at row ``i``."""
-        return self.robot.viser_cfg(self.q[i])
 
 
 # ----------------------------------------------------------------------------- reading
@@ -575,7 +570,7 @@ def divergence_step(episode: EpisodeReplay, nominal: EpisodeReplay, *, threshold
 
 
 __all__ = [
-    "ACTUATED_JOINT_NAMES", "BodyTrack", "CameraModel", "EE_LINK_NAME", "EpisodeReplay", "Joint", "KeyframeMarker",
+    "BodyTrack", "CameraModel", "EE_LINK_NAME", "EpisodeReplay", "Joint", "KeyframeMarker",
     "Link", "QAItem", "ROBOT_JOINT_NAMES", "ROBOT_URDF_REF", "ReplayError", "RobotModel", "SCENE_FILE", "SCENE_FORMAT",
     "Visual", "body_tracks", "divergence_step", "failure_label", "find_shard", "joint_motion", "joint_motions",
     "matrix_to_quat", "origin_matrix", "pose_matrix", "pybullet_data_dir", "quat_to_matrix", "quats_to_matrices",

@@ -14,7 +14,6 @@ import pyarrow.parquet as pq
 import pytest
 
 from failgen_core.replay import (
-    ACTUATED_JOINT_NAMES,
     ReplayError,
     divergence_step,
     find_shard,
@@ -65,7 +64,6 @@ def test_joint_configs_and_ee_poses_equal_steps_parquet(dataset: Path) -> None:
         assert np.array_equal(replay.q, np.array([r["q"] for r in rows], dtype=np.float32).astype(float))
         assert np.array_equal(replay.ee_pos, np.array([r["ee_pos"] for r in rows], dtype=np.float32).astype(float))
         assert np.array_equal(replay.active_keyframe, [r["active_keyframe"] for r in rows])
-        assert replay.robot_cfg(0).shape == (8,)
 
 
 def test_forward_kinematics_reproduces_the_recorded_end_effector(dataset: Path) -> None:
@@ -184,16 +182,12 @@ def test_urdf_paths_and_joint_names_for_the_ui(dataset: Path) -> None:
     replay = read_episode(dataset, episodes(dataset)[0]["episode_id"])
     robot = replay.robot
     assert robot.urdf_path.name == "panda.urdf" and robot.urdf_path.exists()
-    assert robot.actuated_joint_names == ACTUATED_JOINT_NAMES and len(ACTUATED_JOINT_NAMES) == 8
     text = robot.urdf_path.read_text()
     meshes = re.findall(r'filename="([^"]+)"', text)
-    assert len(meshes) >= 20 and all(Path(robot.filename_handler(m)).exists() for m in meshes)
-    # yourdfpy's actuated joints (ViserUrdf's update_cfg order): movable, not mimicking, in file order.
+    assert len(meshes) >= 20 and all(Path(robot.mesh_path(m)).exists() for m in meshes)
     import xml.etree.ElementTree as ET
 
     joints = ET.parse(robot.urdf_path).getroot().findall("joint")
-    actuated = [j.get("name") for j in joints if j.get("type") != "fixed" and j.find("mimic") is None]
-    assert tuple(actuated) == ACTUATED_JOINT_NAMES
     movable = [j.get("name") for j in joints if j.get("type") != "fixed"]
     assert tuple(movable) == robot.joint_names
     visual = robot.mesh_files(kind="visual")
