@@ -31,8 +31,8 @@ import pyarrow as pa
 
 from annotations import physics_checks
 from annotations._files import PathResolver, parallel_map
+from failgen_core.dataset.vocabulary import TYPE_PATTERNS, UNKNOWN, answer_word, named_failure_types  # noqa: F401 (re-exported)
 from failgen_core.errors import FailAtlasError
-from failgen_core.vocabulary import TYPE_PATTERNS, UNKNOWN, answer_word, named_failure_types  # noqa: F401 (re-exported)
 from store.effective import effective_sql
 from store.integrity import IMAGE_CHECK_MODES, check_image
 from store.protocols import StoreLike

@@ -31,8 +31,8 @@ from typing import Any
 import numpy as np
 import pyarrow.parquet as pq
 
+from failgen_core.dataset.vocabulary import FAILURE_SPECS
 from failgen_core.failures.spec import RegistryView
-from failgen_core.vocabulary import FAILURE_SPECS
 from store.protocols import StoreLike
 
 RULES: dict[str, str] = {

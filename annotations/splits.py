@@ -4,7 +4,7 @@ Assignment is per episode *group*: a nominal episode and all its perturbations s
 the seed, so the group key is ``f"{task}:{seed}"`` and the whole group lands in one part.
 Held-out tasks go to ``test`` entirely (as AHA holds out tasks); every other group goes to
 ``val`` when ``split_bucket(key) < val_percent`` and to ``train`` otherwise, where
-:func:`failgen_core.ids.split_bucket` is the first 32 bits of the key's md5 modulo 100 (the same
+:func:`failgen_core.dataset.ids.split_bucket` is the first 32 bits of the key's md5 modulo 100 (the same
 value DuckDB computes in SQL, which is where the assignment runs). A ``seed`` salts the key
 (``f"{seed}:{task}:{seed_of_episode}"``) to draw a different but equally reproducible split.
 
@@ -22,8 +22,8 @@ from typing import Any
 
 import duckdb
 
+from failgen_core.dataset.ids import split_bucket
 from failgen_core.errors import FailAtlasError
-from failgen_core.ids import split_bucket
 from store.protocols import StoreLike
 
 PARTS = ("train", "val", "test")

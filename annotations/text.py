@@ -11,8 +11,8 @@ from __future__ import annotations
 import re
 import unicodedata
 
+from failgen_core.dataset.vocabulary import STORED_MODES, STORED_TYPES
 from failgen_core.errors import FailAtlasError
-from failgen_core.vocabulary import STORED_MODES, STORED_TYPES
 from store.effective import REVIEW_STATUSES
 
 MAX_EXPLANATION_CHARS = 2000  # longest explanation accepted (after sanitising)

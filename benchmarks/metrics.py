@@ -31,8 +31,8 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 from evaluation.answers import template_answer  # noqa: E402
 from evaluation.metrics.rouge import aha_rouge_l, rouge_l_f1  # noqa: E402
 from evaluation.parsing import parse_label  # noqa: E402
+from failgen_core.dataset.vocabulary import FAILURE_TYPES  # noqa: E402
 from failgen_core.qa.templates import load_templates  # noqa: E402
-from failgen_core.vocabulary import FAILURE_TYPES  # noqa: E402
 
 CLAUSES = ["pick up the red block", "open the drawer by its handle", "place the cylinder on the plate",
            "push the green button", "stack the blue block on the red one", "lift the lid off the box",

@@ -60,7 +60,7 @@ def measure(root: Path, ids: list[str], options: RerunOptions, out: Path) -> dic
 def scene_record_cost(root: Path) -> dict:
     """Per kept episode: the scene record's build + write time against the shard's seconds per episode."""
     from failgen_core.episode import run_episode
-    from failgen_core.scene_record import build_scene_record, write_scene_record
+    from failgen_core.generation.scene_record import build_scene_record, write_scene_record
     from failgen_core.sim.world import World
     from failgen_core.tasks.library import get_task
 

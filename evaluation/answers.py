@@ -12,8 +12,8 @@ import re
 from pathlib import Path
 
 from evaluation.parsing import AnswerParser
+from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from failgen_core.qa.templates import TemplateError, TemplateSet, load_templates, neutral_values
-from failgen_core.vocabulary import FAILURE_TYPES
 
 __all__ = ["answer_parser", "dataset_templates", "subtask_clause", "template_answer"]
 

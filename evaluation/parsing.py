@@ -5,7 +5,7 @@ Label (AHA's rule): the text before the first comma, stripped and lower-cased;
 first by matching the dataset's own answer templates (a predictor trained on them answers in their
 words), then by the failure-type specs' phrases over the text with sub-task clauses masked out (sub-task
 texts such as "let go of the cube" contain failure words): the same phrases ``failatlas check`` and
-the importers read (:func:`failgen_core.vocabulary.keyword_failure_type`).
+the importers read (:func:`failgen_core.dataset.vocabulary.keyword_failure_type`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-from failgen_core.vocabulary import keyword_failure_type
+from failgen_core.dataset.vocabulary import keyword_failure_type
 
 __all__ = ["LABEL_RULE", "AnswerParser", "aha_word", "parse_label", "parse_failure_type"]
 

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
+from failgen_core.dataset.replay import divergence_step, read_episode
 from failgen_core.generation import GenerationOptions, run_generation
-from failgen_core.replay import divergence_step, read_episode
 
 
 def main() -> None:

@@ -16,7 +16,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from failgen_core.records import ObjectPoseRecord, StepRecord, arrow_schema
+from failgen_core.dataset.records import ObjectPoseRecord, StepRecord, arrow_schema
 from store.errors import PathEscapeError
 
 

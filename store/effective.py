@@ -34,7 +34,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from failgen_core.vocabulary import STORED_MODES, failure_mode_of
+from failgen_core.dataset.vocabulary import STORED_MODES, failure_mode_of
 
 UNREVIEWED = "unreviewed"  # no review yet: the generator's values
 ACCEPTED = "accepted"  # reviewed, the generator's values are right

@@ -18,8 +18,8 @@ from typing import Any
 import pyarrow.parquet as pq
 from tqdm import tqdm
 
+from failgen_core.dataset.records import FILE_RECORDS, arrow_schema
 from failgen_core.dataset.shards import MANIFEST_FILE, is_complete, is_shard_folder_name
-from failgen_core.records import FILE_RECORDS, arrow_schema
 from store.effective import restore_from_events_sql
 from store.protocols import StoreLike
 from store.schema import ADDED_RECORD_COLUMNS, TABLE_FILES, qa_key_sql, record_columns, record_table_ddl

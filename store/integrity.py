@@ -1,7 +1,7 @@
 """One integrity rule for a dataset's images, used by ``check``, the exports and every other reader.
 
 A grid's writer records the checksum of the file it wrote (``qa.grid_sha256``,
-:func:`failgen_core.records.image_checksum`). A reader that is about to ship or show the image:
+:func:`failgen_core.dataset.records.image_checksum`). A reader that is about to ship or show the image:
 
 * ``quick`` (the default): the file must exist, a PNG must start with the PNG signature and end
   with the end marker, and when a checksum was recorded the file's bytes must match it. Nothing
@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from failgen_core.records import image_checksum
+from failgen_core.dataset.records import image_checksum
 
 __all__ = ["IMAGE_CHECK_MODES", "IMAGE_PROBLEM_KINDS", "ImageProblem", "check_image"]
 

@@ -1,7 +1,7 @@
-"""The store's schema: derived from :mod:`failgen_core.records` in one place, plus forward migrations.
+"""The store's schema: derived from :mod:`failgen_core.dataset.records` in one place, plus forward migrations.
 
 The ``episode``, ``keyframe`` and ``qa`` tables take their columns from the record dataclasses
-(through :func:`failgen_core.records.arrow_schema` and :func:`duckdb_type`); the store adds a few
+(through :func:`failgen_core.dataset.records.arrow_schema` and :func:`duckdb_type`); the store adds a few
 columns of its own (:data:`EXTRA_COLUMNS`). Every schema change is a new entry of
 :data:`MIGRATIONS`; the ``schema_version`` table records which have run. A store whose version
 is newer than :data:`SCHEMA_VERSION` is refused; an older one is migrated forward, one
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import duckdb
 import pyarrow as pa
 
-from failgen_core.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
-from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
+from failgen_core.dataset.records import EpisodeRecord, KeyframeRecord, QARecord, arrow_schema
+from failgen_core.dataset.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
 from store.effective import (
     LABEL_COLUMNS,
     MODE_COLUMN,
@@ -56,7 +56,7 @@ _V1_EXTRA_COLUMNS: dict[str, list[tuple[str, str]]] = {
 def qa_key_sql(column: str) -> str:
     """SQL for the integer key of a qa_id column.
 
-    A 16-hex-digit id (the generator's format, :func:`failgen_core.ids.qa_id`) maps exactly to its
+    A 16-hex-digit id (the generator's format, :func:`failgen_core.dataset.ids.qa_id`) maps exactly to its
     value; any other id to the first 64 bits of its md5. Joins on the key are exact for generator
     ids; for other ids a collision would need two ids with equal 64-bit md5 prefixes.
     """

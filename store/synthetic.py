@@ -1,6 +1,6 @@
 """Synthetic shards of the real record schemas, made fast; for tests and benchmarks of the store.
 
-The rows follow the dataset-folder contract (:mod:`failgen_core.records`): one episode has K
+The rows follow the dataset-folder contract (:mod:`failgen_core.dataset.records`): one episode has K
 keyframes, K QA pairs (sub-task k is "no" from the failed sub-task on), a few steps and object
 poses. Values are random but reproducible from ``seed``; no simulation runs.
 """
@@ -13,8 +13,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from failgen_core.dataset.shards import write_shard
-from failgen_core.records import (
+from failgen_core.dataset.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
     KeyframeRecord,
@@ -23,7 +22,8 @@ from failgen_core.records import (
     StepRecord,
     columns_table,
 )
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_SPECS
+from failgen_core.dataset.shards import write_shard
+from failgen_core.dataset.vocabulary import FAILURE_MODES, FAILURE_SPECS
 
 TASKS = ("pick_cube", "stack_blocks", "open_drawer", "put_in_tray", "push_button", "lift_lid", "slide_block", "sort_colors")
 FAILURE_TYPES = ("none", *FAILURE_MODES)

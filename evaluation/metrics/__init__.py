@@ -34,7 +34,7 @@ from evaluation.metrics.cosine import EMBEDDER_NAME, Embedder, cosine_similariti
 from evaluation.metrics.judge import JUDGE_PROMPT_VERSION, LLMJudge
 from evaluation.metrics.rouge import ROUGE_SETTINGS, aha_rouge_l, rouge_l_f1
 from evaluation.parsing import LABEL_RULE, AnswerParser, parse_label
-from failgen_core.vocabulary import FAILURE_TYPES
+from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from store.predictions import MetricRow
 
 __all__ = ["METRICS", "REFERENCES", "REFERENCE_ANSWERS", "Scored", "aggregate", "decisive_rows", "is_decisive",
@@ -193,7 +193,7 @@ def items_frame(items: Sequence[EvalItem], scores: Mapping[str, Mapping[str, flo
     """A pandas DataFrame: one row per item (qa_id, task, failure_type, failure_mode, split_part, label, decisive) + scores."""
     import pandas as pd
 
-    from failgen_core.vocabulary import FAILURE_MODES
+    from failgen_core.dataset.vocabulary import FAILURE_MODES
 
     frame = pd.DataFrame(
         {

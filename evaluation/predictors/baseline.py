@@ -28,8 +28,8 @@ from evaluation.items import EvalItem, EvaluationError
 from evaluation.parsing import parse_label
 from evaluation.predictors.base import PredictOutcome
 from evaluation.predictors.grid_layout import GridLayout, GridLayoutError, grid_layout
+from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from failgen_core.qa.templates import TemplateSet
-from failgen_core.vocabulary import FAILURE_TYPES
 from store.predictions import PredictionRecord
 
 __all__ = ["CLASSES", "BaselineSettings", "BaselinePredictor", "CameraCountError", "TrainReport", "grid_features",

@@ -3,7 +3,7 @@
 Each line is a JSON object with an id and an answer:
 
 - id: ``qa_id`` (ours), else ``question_id`` (LLaVA's ``model_vqa`` copies it from the questions
-  file). Either is read by :func:`failgen_core.ids.external_id`: a QA id is a string, and an integer
+  file). Either is read by :func:`failgen_core.dataset.ids.external_id`: a QA id is a string, and an integer
   means its text (``5`` is the QA pair ``"5"``, as AHA's files number them and as the importers
   store them), never a position. ``failatlas export --format vqa`` writes the qa_id itself as
   ``question_id``, so the answers of a model run on an export come back to the same pairs.
@@ -26,7 +26,7 @@ from typing import Any
 from evaluation.items import EvalItem, EvaluationError
 from evaluation.parsing import AnswerParser, parse_label
 from evaluation.predictors.base import PredictOutcome
-from failgen_core.ids import external_id
+from failgen_core.dataset.ids import external_id
 from store.predictions import PredictionRecord
 
 __all__ = ["JsonlPredictor", "normalise_id"]

@@ -113,7 +113,7 @@ def _run(args: argparse.Namespace, store: Any, options: Any) -> int:
     import duckdb
 
     from explorer.rerun import ViewerUnreachableError, read_with_nominal, save_episode, stream_episode
-    from failgen_core.replay import ReplayError
+    from failgen_core.dataset.replay import ReplayError
 
     try:
         targets = _targets(args, store)

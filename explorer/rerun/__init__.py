@@ -1,4 +1,4 @@
-"""Rerun recordings of episodes: a thin drawer over the replay model (:mod:`failgen_core.replay`),
+"""Rerun recordings of episodes: a thin drawer over the replay model (:mod:`failgen_core.dataset.replay`),
 in the colours, numbering and robot of the viewing layer (:mod:`explorer.viewing`) that the
 browser explorer uses too.
 

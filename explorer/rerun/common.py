@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from failgen_core.dataset.replay import EpisodeReplay, matrix_to_quat
 from failgen_core.errors import FailAtlasError
-from failgen_core.replay import EpisodeReplay, matrix_to_quat
 
 INSTALL_HINT = "Rerun is not installed: pip install 'failatlas[rerun]' (rerun-sdk==0.41.0)"
 APPLICATION_ID = "failatlas"

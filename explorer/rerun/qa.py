@@ -10,7 +10,7 @@ import numpy as np
 
 from explorer.rerun.common import EpisodeExtras, RerunOptions, jpeg, set_step, time_indexes
 from explorer.viewing.numbering import keyframe_text, subtask_text
-from failgen_core.replay import EpisodeReplay
+from failgen_core.dataset.replay import EpisodeReplay
 
 
 def qa_texts(episode: EpisodeReplay, k: int, extras: EpisodeExtras) -> dict[str, str]:

@@ -18,7 +18,7 @@ from explorer.rerun.common import (
 from explorer.rerun.qa import log_qa, log_scalars
 from explorer.rerun.world import log_bodies, log_cameras, log_keyframes, log_paths, log_robot
 from explorer.viewing.episodes import read_with_nominal
-from failgen_core.replay import EpisodeReplay
+from failgen_core.dataset.replay import EpisodeReplay
 
 
 def log_episode(

@@ -24,7 +24,7 @@ from explorer.rerun.common import (
 from explorer.viewing import palette
 from explorer.viewing.numbering import keyframe_text, step_text, subtask_text
 from explorer.viewing.robot import robot_meshes
-from failgen_core.replay import EpisodeReplay, Link, divergence_step
+from failgen_core.dataset.replay import EpisodeReplay, Link, divergence_step
 
 PERTURBED_RGBA = opaque(palette.PERTURBED_RGB)
 NOMINAL_RGBA = opaque(palette.GHOST_RGB, palette.GHOST_ALPHA)

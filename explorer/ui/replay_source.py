@@ -1,9 +1,9 @@
 """Episodes to draw: the replay model of the dataset folder, or a robot-only fallback from the store.
 
-:func:`failgen_core.replay.read_episode` reads everything the scene needs from the dataset folder
+:func:`failgen_core.dataset.replay.read_episode` reads everything the scene needs from the dataset folder
 (geometry, poses, cameras). Datasets written before scene records existed, and the synthetic
 stores of the benchmarks, have no ``scene.json``: for those :func:`load_episode` builds the same
-:class:`~failgen_core.replay.EpisodeReplay` from the store's rows and ``steps.parquet`` with the
+:class:`~failgen_core.dataset.replay.EpisodeReplay` from the store's rows and ``steps.parquet`` with the
 robot, the end-effector path, the keyframes and the table, and says why in ``problems``.
 """
 
@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from failgen_core import replay as rp
+from failgen_core.dataset import replay as rp
 from failgen_core.importers import is_imported
 
 # The table of failgen_core/sim/world.py: a box of half extents (0.55, 0.75, 0.025) at (0.45, 0, -0.025).
@@ -56,7 +56,7 @@ def _vec(values: Any, width: int) -> np.ndarray:
 
 def _episode_rows(store: Any, episode_id: str) -> tuple[dict[str, Any], list[dict[str, Any]], Any, dict[str, Path]] | None:
     """(episode row, keyframe rows, steps table, images) from the store and the shard's steps.parquet."""
-    from failgen_core.records import StepRecord, arrow_schema
+    from failgen_core.dataset.records import StepRecord, arrow_schema
     from store.detail import read_episode_rows
 
     ep = store.episode(episode_id)

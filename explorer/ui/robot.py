@@ -1,6 +1,6 @@
 """The Franka Panda in one tab's scene, drawn from the replay model's robot.
 
-The link frames are posed by :meth:`failgen_core.kinematics.RobotModel.link_poses` (the forward
+The link frames are posed by :meth:`failgen_core.dataset.kinematics.RobotModel.link_poses` (the forward
 kinematics the Rerun recordings use too) and carry the meshes :func:`explorer.viewing.robot_meshes`
 lists for that model, in the palette's link colours: both viewers show the same robot.
 
@@ -16,9 +16,9 @@ from typing import Any, Literal
 import numpy as np
 
 from explorer.viewing.robot import RobotMesh, robot_meshes
+from failgen_core.dataset.kinematics import RobotModel
+from failgen_core.dataset.replay import ReplayError, matrix_to_quat, robot_urdf_path
 from failgen_core.errors import FailAtlasError
-from failgen_core.kinematics import RobotModel
-from failgen_core.replay import ReplayError, matrix_to_quat, robot_urdf_path
 
 MeshKind = Literal["visual", "collision"]
 REST_Q = np.array([0.0, -0.5, 0.0, -2.2, 0.0, 1.8, 0.8, 0.04, 0.04])  # shown before an episode is chosen

@@ -1,6 +1,6 @@
 """The 3D replay of one episode in one tab's scene: robot, table, bodies, paths, keyframes, cameras.
 
-Drawn from a :class:`failgen_core.replay.EpisodeReplay`, in the palette, numbering and robot of
+Drawn from a :class:`failgen_core.dataset.replay.EpisodeReplay`, in the palette, numbering and robot of
 :mod:`explorer.viewing` (the Rerun recordings use the same). The robot is built once per tab (it is
 the expensive part). Every node an episode adds is kept, and all of them are removed before the
 next episode is drawn: re-adding a parent node would keep children whose names the next episode
@@ -19,7 +19,7 @@ from explorer.ui import images
 from explorer.ui.robot import MeshKind, RobotDrawer
 from explorer.viewing import palette
 from explorer.viewing.numbering import keyframe_text, step_text, subtask_text
-from failgen_core import replay as rp
+from failgen_core.dataset import replay as rp
 
 EPISODE_ROOT = "/episode"  # every node of the drawn episode lies under it
 SUBTASK_COLORS = np.array(palette.SUBTASK_RGB, dtype=np.uint8)

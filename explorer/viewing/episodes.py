@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from failgen_core.replay import EpisodeReplay, read_episode
+from failgen_core.dataset.replay import EpisodeReplay, read_episode
 
 
 def nominal_of(episode: EpisodeReplay, read: Callable[[str], EpisodeReplay | None]) -> EpisodeReplay | None:

@@ -1,4 +1,4 @@
-"""The Panda as both viewers draw it: the replay model's :class:`~failgen_core.kinematics.RobotModel`
+"""The Panda as both viewers draw it: the replay model's :class:`~failgen_core.dataset.kinematics.RobotModel`
 (its URDF's links, forward kinematics and mesh files) and the palette's link colours.
 
 The browser poses its link frames with :meth:`RobotModel.link_poses`, Rerun logs
@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 
 from explorer.viewing.palette import robot_link_rgb
-from failgen_core.kinematics import RobotModel
+from failgen_core.dataset.kinematics import RobotModel
 
 MeshKind = Literal["visual", "collision"]
 

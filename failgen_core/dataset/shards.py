@@ -1,7 +1,7 @@
 """The one shard writer and reader of a dataset folder.
 
 A shard is ``ROOT/shards/<shard_id>/``: the five Parquet files of :data:`SHARD_FILES` (schemas
-from :mod:`failgen_core.records`), ``errors.jsonl`` (one JSON object a line: the items that could
+from :mod:`failgen_core.dataset.records`), ``errors.jsonl`` (one JSON object a line: the items that could
 not be used) and ``shard.json`` (the manifest). It is written under a temporary name and renamed
 when complete, so a shard exists, for a rerun and for ingest, only once it is whole. Generation,
 import and the synthetic benchmark data all write through :func:`write_shard`; every reader opens
@@ -21,8 +21,8 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from failgen_core.dataset.records import FILE_RECORDS, ErrorRecord, parquet_write_options, to_table
 from failgen_core.errors import InputFileError
-from failgen_core.records import FILE_RECORDS, ErrorRecord, parquet_write_options, to_table
 
 __all__ = ["ERRORS_FILE", "MANIFEST_FILE", "SHARD_FILES", "ShardFormatError", "commit_shard", "is_complete",
            "is_shard_folder_name", "read_manifest", "read_shard_table", "temporary_shard_folder", "write_shard"]

@@ -8,7 +8,7 @@ perturbed keyframe. The simulator side (the injection, the sampler and the measu
 in :mod:`failgen_core.failures.types` and attaches to a spec by its name.
 
 Everything else derives from :data:`REGISTRY`: the vocabulary lists and the mode map
-(:mod:`failgen_core.vocabulary`), the failure-config schema (:mod:`failgen_core.failures.config`),
+(:mod:`failgen_core.dataset.vocabulary`), the failure-config schema (:mod:`failgen_core.failures.config`),
 the template keys and placeholders (:mod:`failgen_core.qa.templates`), answer parsing
 (:mod:`evaluation.parsing`) and the physics rules that need the held body. A new type is one more
 :func:`register_spec` call (and its injection class, :func:`failgen_core.failures.types.register`):

@@ -30,11 +30,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from failgen_core.dataset.vocabulary import FAILURE_MODES, FAILURE_TYPES
 from failgen_core.episode import PlannedKeyframe, Target
 from failgen_core.failures.spec import AXES, FailureTypeSpec, spec_of, unregister_spec
 from failgen_core.sim.motion import euler_to_quat, quat_to_euler
 from failgen_core.sim.world import FINGER_OPEN_M, World
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES
 
 __all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "FailureType", "make_injection", "register",
            "unregister"]

@@ -11,12 +11,8 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from failgen_core import ids
-from failgen_core.dataset.shards import write_shard
-from failgen_core.failures.types import FAILURE_MODES
-from failgen_core.generation.options import GenerationOptions, ShardJob, ShardSummary
-from failgen_core.generation.resources import renderer_for, templates_for
-from failgen_core.records import (
+from failgen_core.dataset import ids
+from failgen_core.dataset.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
     ErrorRecord,
@@ -27,6 +23,10 @@ from failgen_core.records import (
     columns_table,
     file_checksum,
 )
+from failgen_core.dataset.shards import write_shard
+from failgen_core.failures.types import FAILURE_MODES
+from failgen_core.generation.options import GenerationOptions, ShardJob, ShardSummary
+from failgen_core.generation.resources import renderer_for, templates_for
 from failgen_core.tasks.schema import TaskSpec
 
 
@@ -107,7 +107,7 @@ def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: 
 
     t0 = time.perf_counter()
     root = options.root
-    from failgen_core.scene_record import CalibrationLog, record_episode_scene
+    from failgen_core.generation.scene_record import CalibrationLog, record_episode_scene
 
     calib_log = CalibrationLog(renderer_for(options.image_size, options.renderer))
     frames, calib = rollout.render(calib_log, tuple(options.cameras))

@@ -8,7 +8,10 @@ import shutil
 from datetime import UTC, datetime
 from pathlib import Path
 
-from failgen_core import ids
+from failgen_core.dataset import ids
+from failgen_core.dataset.records import (
+    GENERATOR_VERSION,
+)
 from failgen_core.errors import GenerationError, InputFileError
 from failgen_core.failures.config import (
     dump_config,
@@ -17,9 +20,6 @@ from failgen_core.failures.config import (
 from failgen_core.failures.types import FAILURE_TYPES
 from failgen_core.generation.options import GenerationOptions, ShardJob
 from failgen_core.generation.resources import templates_for
-from failgen_core.records import (
-    GENERATOR_VERSION,
-)
 from failgen_core.tasks.schema import TaskSpec
 
 

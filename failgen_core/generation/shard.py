@@ -8,7 +8,8 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from failgen_core import ids
+from failgen_core.dataset import ids
+from failgen_core.dataset.records import GENERATOR_VERSION, ErrorRecord
 from failgen_core.dataset.shards import commit_shard, is_complete, temporary_shard_folder
 from failgen_core.failures.config import (
     FailureConfig,
@@ -21,7 +22,6 @@ from failgen_core.generation.keep import KeptEpisode, ShardWriter, keep_episode
 from failgen_core.generation.options import ShardJob, ShardSummary
 from failgen_core.generation.plan import load_task
 from failgen_core.generation.resources import world_for
-from failgen_core.records import GENERATOR_VERSION, ErrorRecord
 
 
 def shard_done(root: Path, shard_id: str) -> bool:

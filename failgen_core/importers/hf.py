@@ -25,6 +25,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from failgen_core.dataset.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
 from failgen_core.importers.llava import GPT_ROLES, HUMAN_ROLES, strip_image_token
 from failgen_core.importers.model import (
     DatasetImportError,
@@ -35,7 +36,6 @@ from failgen_core.importers.model import (
     classify_answer,
 )
 from failgen_core.importers.writer import assign_missing_ids, check_out, file_sha256, safe_name, write_dataset
-from failgen_core.vocabulary import FAILURE_MODES, NOMINAL, UNKNOWN
 
 QUESTION_COLUMNS = ("question", "text", "prompt", "query")
 ANSWER_COLUMNS = ("answer", "explanation", "response", "output")

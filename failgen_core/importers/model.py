@@ -13,15 +13,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from failgen_core.errors import FailAtlasError
-from failgen_core.records import ErrorRecord
-from failgen_core.vocabulary import (
+from failgen_core.dataset.records import ErrorRecord
+from failgen_core.dataset.vocabulary import (
     NOMINAL,
     UNKNOWN,
     answer_word,
     failure_mode_of,  # noqa: F401 (the importers write modes with it)
     named_failure_types,
 )
+from failgen_core.errors import FailAtlasError
 
 IMPORTER_VERSION = "1"
 
@@ -89,7 +89,7 @@ class SourceItem:
     question: str  # the question without the <image> token
     answer: str  # the answer text, exactly as given
     label: str  # "yes" / "no"
-    failure_type: str  # a type of failgen_core.vocabulary, "none" or "unknown"
+    failure_type: str  # a type of failgen_core.dataset.vocabulary, "none" or "unknown"
     task: str  # task name of the episode (the dataset name unless the source says)
     episode_key: str  # items with equal (task, episode_key) form one episode
     subtask_hint: int | str | None = None  # the source's sub-task (a number or a name); None: order of appearance

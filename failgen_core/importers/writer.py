@@ -35,8 +35,15 @@ from typing import Any
 
 from tqdm import tqdm
 
-from failgen_core import ids
+from failgen_core.dataset import ids
+from failgen_core.dataset.records import (
+    GENERATOR_VERSION,
+    EpisodeRecord,
+    QARecord,
+    file_checksum,
+)
 from failgen_core.dataset.shards import commit_shard, temporary_shard_folder, write_shard
+from failgen_core.dataset.vocabulary import NOMINAL, UNKNOWN
 from failgen_core.importers.images import (
     THUMB_MAX_SIDE,
     VIEW_MAX_SIDE,
@@ -57,13 +64,6 @@ from failgen_core.importers.model import (
     SourceItem,
     failure_mode_of,
 )
-from failgen_core.records import (
-    GENERATOR_VERSION,
-    EpisodeRecord,
-    QARecord,
-    file_checksum,
-)
-from failgen_core.vocabulary import NOMINAL, UNKNOWN
 
 _STAGING = "grids/.staging"
 _SAFE = re.compile(r"[^A-Za-z0-9_.-]+")

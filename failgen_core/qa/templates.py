@@ -34,6 +34,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, create_model
 
+from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from failgen_core.errors import FailAtlasError
 from failgen_core.failures.spec import (
     REGISTRY,
@@ -45,7 +46,6 @@ from failgen_core.failures.spec import (
 )
 from failgen_core.qa._text import as_clause
 from failgen_core.qa.labels import answer_label
-from failgen_core.vocabulary import FAILURE_TYPES
 
 __all__ = [
     "DEFAULT_TEMPLATES_PATH",

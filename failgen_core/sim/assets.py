@@ -379,7 +379,7 @@ def knob_urdf(color: tuple[float, ...], *, base_m: float = 0.09, base_h_m: float
 
 
 # Fixture kind -> URDF builder (colour -> URDF text, named local points). World.add_fixture loads these;
-# failgen_core.scene_record rebuilds the same text to record each fixture's visual geometry.
+# failgen_core.generation.scene_record rebuilds the same text to record each fixture's visual geometry.
 FIXTURE_BUILDERS = {
     "drawer": drawer_urdf,
     "lidbox": lidbox_urdf,

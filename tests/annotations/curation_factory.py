@@ -10,8 +10,8 @@ from pathlib import Path
 import pyarrow.parquet as pq
 from PIL import Image
 
-from failgen_core import ids
-from failgen_core.records import (
+from failgen_core.dataset import ids
+from failgen_core.dataset.records import (
     GENERATOR_VERSION,
     EpisodeRecord,
     KeyframeRecord,

@@ -11,7 +11,7 @@ import pytest
 
 from annotations.splits import SplitError, assign_part, create_split, get_split, group_key, parse_split_ref
 from explorer.cli import main
-from failgen_core.ids import split_bucket
+from failgen_core.dataset.ids import split_bucket
 from store import QAFilter, Store
 from tests.annotations.curation_factory import make_dataset
 

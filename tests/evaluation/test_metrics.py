@@ -12,8 +12,8 @@ from evaluation.metrics import aggregate, items_frame, score_items
 from evaluation.metrics.cosine import cosine_similarities
 from evaluation.metrics.rouge import aha_rouge_l, lcs_length, rouge_l_f1, tokenize
 from evaluation.parsing import parse_failure_type, parse_label
+from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from failgen_core.qa.templates import load_templates
-from failgen_core.vocabulary import FAILURE_TYPES
 
 PAIRS = [
     ("No, the gripper's target was shifted 4 cm along the x axis.", "No, the gripper's target was shifted 3.5 cm along the y axis."),

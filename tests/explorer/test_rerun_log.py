@@ -16,7 +16,7 @@ import pytest
 rerun = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
 
-from failgen_core.replay import find_shard, read_episode  # noqa: E402
+from failgen_core.dataset.replay import find_shard, read_episode  # noqa: E402
 
 RED = 0xE62828FF  # explorer.rerun.world.PERTURBED_RGBA, packed RGBA
 

@@ -125,7 +125,7 @@ def test_every_failure_type_is_kept_in_a_third_of_the_tasks() -> None:
 
 
 def test_new_fixtures_are_in_the_scene_record() -> None:
-    from failgen_core.scene_record import _fixture_links
+    from failgen_core.generation.scene_record import _fixture_links
     from failgen_core.sim import assets
 
     for kind in ("shelf", "socket"):

@@ -86,8 +86,8 @@ def test_mesh_shapes_are_closed_meshes_with_collision_parts(kind: str, size: tup
 
 
 def test_scene_record_and_replay_carry_meshes_and_revolute_fixtures(world: World) -> None:
-    from failgen_core.replay import _links
-    from failgen_core.scene_record import _fixture_links, build_scene_record
+    from failgen_core.dataset.replay import _links
+    from failgen_core.generation.scene_record import _fixture_links, build_scene_record
 
     task = load_task(DATA / "golden_dial_and_mug.yaml")
     scene = build_scene(world, task, 0)

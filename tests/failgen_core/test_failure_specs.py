@@ -13,12 +13,18 @@ from evaluation.answers import answer_parser, template_answer
 from evaluation.items import EvalItem
 from evaluation.metrics import score_items
 from evaluation.parsing import parse_failure_type
+from failgen_core.dataset.vocabulary import (
+    FAILURE_MODES,
+    FAILURE_TYPES,
+    NOMINAL,
+    UNKNOWN,
+    named_failure_types,
+)
 from failgen_core.failures.spec import REGISTRY
 from failgen_core.importers.model import classify_answer
 from failgen_core.importers.model import failure_mode_of as importer_mode_of
 from failgen_core.qa import TERSE_ONLY_TEMPLATES_PATH
 from failgen_core.qa.templates import PLACEHOLDERS, AnswerContext, load_templates, neutral_values
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES, NOMINAL, UNKNOWN, named_failure_types
 from store.effective import failure_mode_of as store_mode_of
 
 # AHA's failure explanations (the FailGen templates of the AHA paper), one or more per type.
@@ -161,7 +167,7 @@ def test_failure_type_accuracy_leaves_out_unknown_references(tmp_path: Path) -> 
 def test_derived_tables_behave_as_the_tuples_and_dicts_they_replace() -> None:
     import pickle
 
-    from failgen_core.vocabulary import STORED_MODES, STORED_TYPES
+    from failgen_core.dataset.vocabulary import STORED_MODES, STORED_TYPES
 
     names = tuple(REGISTRY)
     assert FAILURE_TYPES == names and hash(FAILURE_TYPES) == hash(names) and FAILURE_TYPES[:2] == names[:2]

@@ -137,10 +137,10 @@ def test_every_registered_type_is_complete() -> None:
     """One class per type attaches to its spec (mode, config fields, patterns); templates exist for it."""
     import re
 
+    from failgen_core.dataset.vocabulary import FAILURE_MODES
     from failgen_core.failures.config import FailureEntry
     from failgen_core.failures.types import FAILURE_CLASSES, FailureType
     from failgen_core.qa import TERSE_ONLY_TEMPLATES_PATH, load_templates
-    from failgen_core.vocabulary import FAILURE_MODES
 
     assert list(FAILURE_CLASSES) == list(FAILURE_TYPES)
     template_sets = [load_templates(), load_templates(TERSE_ONLY_TEMPLATES_PATH)]

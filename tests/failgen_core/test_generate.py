@@ -12,7 +12,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from failgen_core.records import EpisodeRecord, QARecord, arrow_schema
+from failgen_core.dataset.records import EpisodeRecord, QARecord, arrow_schema
 
 SMALL = ["--image-size", "32", "--cameras", "front,wrist"]
 

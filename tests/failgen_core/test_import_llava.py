@@ -207,7 +207,7 @@ def test_check_and_import_share_one_vocabulary_and_imports_go_one_way() -> None:
     import ast
 
     import annotations.checks as checks
-    import failgen_core.vocabulary as vocabulary
+    import failgen_core.dataset.vocabulary as vocabulary
 
     assert checks.TYPE_PATTERNS is vocabulary.TYPE_PATTERNS
     assert checks.named_failure_types is vocabulary.named_failure_types and checks.answer_word is vocabulary.answer_word

@@ -83,8 +83,8 @@ _MODULE = textwrap.dedent('''
 @pytest.fixture
 def plugin(tmp_path: Path) -> Iterator[ModuleType]:
     """The new type's module, imported from ``tmp_path``; unregistered afterwards."""
+    from failgen_core.dataset.vocabulary import FAILURE_TYPES
     from failgen_core.failures.types import FAILURE_CLASSES, unregister
-    from failgen_core.vocabulary import FAILURE_TYPES
 
     path = tmp_path / "plugin_early_close.py"
     path.write_text(_MODULE, encoding="utf-8")
@@ -104,10 +104,10 @@ def plugin(tmp_path: Path) -> Iterator[ModuleType]:
 
 def test_a_type_registered_later_is_in_every_derived_table(plugin: ModuleType, tmp_path: Path) -> None:
     from annotations.text import clean_failure_type
+    from failgen_core.dataset.vocabulary import FAILURE_MODES, FAILURE_TYPES, TYPE_PRIORITY, failure_mode_of
     from failgen_core.failures.config import FailureEntry, load_failure_config
     from failgen_core.qa.templates import PLACEHOLDERS, load_templates, neutral_values
     from failgen_core.tasks.library import get_task
-    from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES, TYPE_PRIORITY, failure_mode_of
 
     assert FAILURE_TYPES[-1] == NEW and len(FAILURE_TYPES) == 12
     assert FAILURE_MODES[NEW] == failure_mode_of(NEW) == "no_grasp"

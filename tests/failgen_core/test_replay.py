@@ -13,7 +13,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from failgen_core.replay import (
+from failgen_core.dataset.replay import (
     ReplayError,
     divergence_step,
     find_shard,
@@ -47,7 +47,7 @@ def shard_rows(root: Path, episode_id: str, name: str) -> list[dict]:
 
 
 def test_import_does_not_import_pybullet() -> None:
-    code = ("import sys, failgen_core.replay; "
+    code = ("import sys, failgen_core.dataset.replay; "
             "bad = [m for m in ('pybullet', 'pybullet_data', 'failgen_core.sim') if m in sys.modules]; "
             "print(bad); raise SystemExit(1 if bad else 0)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
@@ -221,10 +221,10 @@ def test_missing_or_corrupt_files_name_the_file(dataset: Path, tmp_path: Path) -
 
 @pytest.mark.parametrize("task_name", ["open_lid", "push_button"])
 def test_fixture_link_poses_match_pybullet(world, task_name: str) -> None:  # noqa: ANN001 - the conftest World
+    from failgen_core.dataset.replay import body_tracks
     from failgen_core.episode import run_episode
     from failgen_core.generation.keep import _objects_table
-    from failgen_core.replay import body_tracks
-    from failgen_core.scene_record import build_scene_record
+    from failgen_core.generation.scene_record import build_scene_record
     from failgen_core.tasks.library import get_task
 
     rollout = run_episode(world, get_task(task_name), 0)
@@ -238,7 +238,7 @@ def test_fixture_link_poses_match_pybullet(world, task_name: str) -> None:  # no
             mine = body.link_poses(len(rollout.steps["step"]) - 1)[body.links[1].name]
             pos, quat = world.link_pose(body.name)
             assert np.allclose(mine[:3, 3], pos, atol=1e-5), body.name
-            from failgen_core.replay import quat_to_matrix
+            from failgen_core.dataset.replay import quat_to_matrix
 
             assert np.allclose(mine[:3, :3], quat_to_matrix(quat), atol=1e-5), body.name
             assert abs(body.joint[-1] - world.joint_position(body.name)) < 1e-5

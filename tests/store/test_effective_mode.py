@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import duckdb
 
-from failgen_core.vocabulary import FAILURE_MODES, FAILURE_TYPES, NOMINAL, UNKNOWN
+from failgen_core.dataset.vocabulary import FAILURE_MODES, FAILURE_TYPES, NOMINAL, UNKNOWN
 from store.effective import failure_mode_case_sql, failure_mode_of
 
 

@@ -267,7 +267,7 @@ def _effective_rows(st: Store) -> list[dict[str, Any]]:
     The rule (store.effective): a current_label row's values win whatever its status; the mode
     follows the effective failure type.
     """
-    from failgen_core.vocabulary import FAILURE_MODES
+    from failgen_core.dataset.vocabulary import FAILURE_MODES
 
     episodes = {r["episode_id"]: r for r in _shard_rows(st, "episodes.parquet")}
     with st.cursor() as cur:

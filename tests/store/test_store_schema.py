@@ -1,4 +1,4 @@
-"""The DuckDB schema agrees with failgen_core.records; versions are refused or migrated."""
+"""The DuckDB schema agrees with failgen_core.dataset.records; versions are refused or migrated."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 import duckdb
 import pytest
 
-from failgen_core.records import arrow_schema
+from failgen_core.dataset.records import arrow_schema
 from store import SCHEMA_VERSION, QAFilter, Store, StoreVersionError
 from store.connection import CONNECT_CONFIG
 from store.schema import EXTRA_COLUMNS, RECORD_TABLES, duckdb_type, migrate
@@ -117,7 +117,7 @@ def test_extensions_are_never_autoinstalled(tmp_path: Path) -> None:
 def test_qa_key_is_exact_for_generator_ids_and_total_for_others() -> None:
     import hashlib
 
-    from failgen_core.ids import qa_id
+    from failgen_core.dataset.ids import qa_id
     from store.schema import qa_key_sql
 
     ids = [qa_id("e1", 0), "abc", "ZZZZZZZZZZZZZZZZ", "0123456789abcdef0"]

@@ -2,7 +2,7 @@
 
 :func:`read_episode` reads one episode from a dataset folder alone (no store, no pybullet): the
 episode, keyframe, step and object rows of its shard, and the scene record the generator wrote
-next to its images (``images/<task>/<episode_id>/scene.json``, see :mod:`failgen_core.scene_record`).
+next to its images (``images/<task>/<episode_id>/scene.json``, see :mod:`failgen_core.generation.scene_record`).
 The result, :class:`EpisodeReplay`, holds per recorded step the robot's joint configuration and
 end-effector pose, every body's pose and fixture joint (interpolated where objects were recorded at
 a stride), the active keyframe; plus every body's visual geometry and colour, the keyframes with
@@ -29,9 +29,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from failgen_core.errors import FailAtlasError
-from failgen_core.failures.spec import REGISTRY
-from failgen_core.kinematics import (  # re-exported: the replay model's public names
+from failgen_core.dataset.kinematics import (  # re-exported: the replay model's public names
     EE_LINK_NAME,
     ROBOT_JOINT_NAMES,
     RobotModel,
@@ -44,6 +42,8 @@ from failgen_core.kinematics import (  # re-exported: the replay model's public 
     quats_to_matrices,
     rpy_to_matrix,
 )
+from failgen_core.errors import FailAtlasError
+from failgen_core.failures.spec import REGISTRY
 
 SCENE_FORMAT = "failatlas.scene/1"
 SCENE_FILE = "scene.json"

@@ -5,7 +5,7 @@ Each record is a frozen dataclass; the Arrow schema of its Parquet file is
 derived from the dataclass fields in one place (:func:`arrow_schema`), so the two cannot drift.
 
 Conventions:
-    * Ids are strings: hex for generated data (see :mod:`failgen_core.ids`), the source's own when imported.
+    * Ids are strings: hex for generated data (see :mod:`failgen_core.dataset.ids`), the source's own when imported.
     * ``failure_type`` / ``failure_mode`` are ``"none"`` for a nominal episode.
     * ``failure_keyframe`` and ``failed_subtask`` are ``None`` for a nominal episode.
     * JSON-valued fields (``params``, ``failure_spec``, ``scene``) are JSON text.
