@@ -459,7 +459,7 @@ def read_episode(root: Path | str, episode_id: str, *, shard_id: str | None = No
     """Read one episode of a dataset folder into an :class:`EpisodeReplay` (no store, no simulator).
 
     Args:
-        root: the dataset folder (DESIGN.md section 3).
+        root: the dataset folder.
         episode_id: the episode to read.
         shard_id: the shard folder holding it when known (e.g. from the store); else found by scanning.
 

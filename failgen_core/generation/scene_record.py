@@ -1,7 +1,7 @@
 """The scene record of a kept episode: what a viewer needs to redraw it without a simulator.
 
 Written by the generator next to the episode's images as ``images/<task>/<episode_id>/scene.json``
-(DESIGN.md section 3) and read by :mod:`failgen_core.dataset.replay`. It holds every body's visual
+(the dataset folder) and read by :mod:`failgen_core.dataset.replay`. It holds every body's visual
 geometry and colour (primitives from their sampled size, generated shapes as their triangle mesh,
 fixtures parsed from the URDF they were loaded from, with their links and joints), the table, the robot's URDF and joint names, the
 frame -> step map and every camera's calibration at every frame (the wrist camera moves).

@@ -1,4 +1,4 @@
-"""Headless Chromium for the explorer's end-to-end tests (PITFALLS.md: system chromium, these flags)."""
+"""Headless Chromium for the explorer's end-to-end tests: Debian's chromium with flags that keep it offline and software-rendered."""
 
 from __future__ import annotations
 
