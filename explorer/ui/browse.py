@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
 
 def row_label(index: int, row: dict[str, Any]) -> str:
-    """The results-list label of one QA row, e.g. ``3. pick_and_lift sub-task 2 no grasp · 1a2b3c4d``."""
+    """The results-list label of one QA row, e.g. ``3. pick_and_lift sub-task 2 no <failure type> · 1a2b3c4d``."""
     ftype = row.get("failure_type") or "none"
     status = row.get("review_status") or "unreviewed"
     mark = "" if status == "unreviewed" else f" [{status}]"

@@ -21,7 +21,7 @@ def subtask_text(k: int, total: int | None = None) -> str:
 
 def keyframe_text(kf: Any) -> str:
     """The label of a keyframe marker: ``"sub-task 3"``, or with its perturbation, e.g.
-    ``"sub-task 3: translation_x +4.1 cm"`` (``kf`` is a :class:`failgen_core.dataset.replay.KeyframeMarker`)."""
+    ``"sub-task 3: <failure type> +4.1 cm"`` (``kf`` is a :class:`failgen_core.dataset.replay.KeyframeMarker`)."""
     base = subtask_text(kf.k)
     prefix = f"k{kf.k}"
     label = str(getattr(kf, "label", "") or "")
