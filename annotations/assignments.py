@@ -26,8 +26,8 @@ from annotations.users import can_edit, get_user
 from store.errors import ReadOnlyQueryError
 from store.protocols import StoreLike
 
-__all__ = ["DONE_ACTIONS", "AssignmentError", "Batch", "QueueStatus", "create_batch", "get_batch", "plan",
-           "queue", "status"]
+__all__ = ["DONE_ACTIONS", "AssignmentError", "Batch", "QueueStatus", "UserQueue", "batch_names", "batches_of", "create_batch",
+           "get_batch", "plan", "queue", "queue_for", "status"]
 
 # The events of an assigned user on a pair that make it done for them.
 DONE_ACTIONS: tuple[str, ...] = ("edit", "annotate", "accept", "reject")
@@ -77,6 +77,54 @@ class QueueStatus:
         """A JSON-ready dict."""
         return {"batch": self.batch, "user": self.user, "assigned": self.assigned, "done": self.done,
                 "remaining": self.remaining}
+
+
+@dataclass(frozen=True)
+class UserQueue:
+    """One user's queue in one batch: the pairs in their order, each with whether it is done."""
+
+    batch: str
+    user: str
+    qa_ids: tuple[str, ...]
+    done: tuple[bool, ...]
+
+    @property
+    def total(self) -> int:
+        """Pairs in the queue."""
+        return len(self.qa_ids)
+
+    @property
+    def done_count(self) -> int:
+        """Pairs done."""
+        return sum(self.done)
+
+    def position(self, qa_id: str | None) -> int | None:
+        """0-based place of ``qa_id`` in the queue (None: not in it)."""
+        try:
+            return self.qa_ids.index(qa_id) if qa_id is not None else None
+        except ValueError:
+            return None
+
+    def next_open(self, qa_id: str | None) -> str | None:
+        """The first pair not done after ``qa_id`` (from the start when it is not in the queue), wrapping.
+
+        None when every pair is done.
+        """
+        here = self.position(qa_id)
+        start = 0 if here is None else here + 1
+        n = self.total
+        for k in range(n):
+            i = (start + k) % n
+            if not self.done[i] and i != here:
+                return self.qa_ids[i]
+        return None
+
+    def previous(self, qa_id: str | None) -> str | None:
+        """The pair before ``qa_id`` (the last one when ``qa_id`` is not in the queue); None at the start."""
+        here = self.position(qa_id)
+        if here is None:
+            return self.qa_ids[-1] if self.qa_ids else None
+        return self.qa_ids[here - 1] if here > 0 else None
 
 
 def plan(qa_ids: Sequence[str], users: Sequence[str], *, overlap: int,
@@ -213,3 +261,33 @@ def status(store: StoreLike, *, batch: str | None = None) -> list[QueueStatus]:
                 GROUP BY a.batch, a.user_name, b.created_at ORDER BY b.created_at, a.batch, a.user_name""",
             [*DONE_ACTIONS, *([batch] if batch is not None else [])]).fetchall()
     return [QueueStatus(batch=str(b), user=str(u), assigned=int(n), done=int(d)) for b, u, n, d in rows]
+
+
+def queue_for(store: StoreLike, user: str) -> list[UserQueue]:
+    """Every queue of ``user``, oldest batch first (empty when they have none)."""
+    with store.cursor() as cur:
+        names = [str(r[0]) for r in cur.execute(
+            "SELECT b.name FROM assignment_batch b WHERE EXISTS (SELECT 1 FROM assignment a "
+            "WHERE a.batch = b.name AND a.user_name = ?) ORDER BY b.created_at, b.name", [user]).fetchall()]
+    out = []
+    for name in names:
+        items = queue(store, name, user)
+        out.append(UserQueue(batch=name, user=user, qa_ids=tuple(q for q, _ in items),
+                             done=tuple(d for _, d in items)))
+    return out
+
+
+def batches_of(store: StoreLike, qa_id: str) -> list[str]:
+    """The batches that hold ``qa_id``, oldest first."""
+    with store.cursor() as cur:
+        rows = cur.execute(
+            "SELECT b.name FROM assignment_batch b WHERE EXISTS (SELECT 1 FROM assignment a "
+            "WHERE a.batch = b.name AND a.qa_id = ?) ORDER BY b.created_at, b.name", [qa_id]).fetchall()
+    return [str(r[0]) for r in rows]
+
+
+def batch_names(store: StoreLike) -> list[str]:
+    """Every batch, oldest first."""
+    with store.cursor() as cur:
+        rows = cur.execute("SELECT name FROM assignment_batch ORDER BY created_at, name").fetchall()
+    return [str(r[0]) for r in rows]

@@ -258,3 +258,4 @@ def _sign_in(session: ClientSession, user: team.User) -> None:
     if field is not None:
         field.value = user.name
         field.disabled = True
+    session.signed_in()

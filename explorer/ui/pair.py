@@ -18,6 +18,7 @@ from annotations.corrections import AnnotationError, ConflictError, LabelState
 from annotations.text import FAILURE_TYPES, TextError
 from annotations.users import VIEWER
 from explorer.ui import images
+from explorer.ui.adjudication import AdjudicationView
 from explorer.ui.text import escape_markdown, format_value, md_table, pretty_params, short_id, when
 from explorer.viewing.numbering import subtask_text
 
@@ -40,7 +41,8 @@ class PairPanel:
     """Shows one QA pair and edits its label. Call :meth:`show` with a qa_id."""
 
     def __init__(self, gui: Any, ctx: ExplorerContext, state: ClientState, *,
-                 notify: Callable[[str, str], None], on_saved: Callable[[str], None]) -> None:
+                 notify: Callable[[str, str], None], on_saved: Callable[[str], None],
+                 on_select: Callable[[str], None] | None = None) -> None:
         self.gui, self.ctx, self.state = gui, ctx, state
         self._notify, self._on_saved = notify, on_saved
         self.label_state: LabelState | None = None  # as last read: its revision is the save's base
@@ -50,6 +52,8 @@ class PairPanel:
         self.grid = gui.add_image(images.placeholder("no pair selected", (640, 200)), label=None, format="png")
         self.question = gui.add_markdown("")
         self.truth = gui.add_markdown("")
+        # a reviewer settles a disagreement looking at the grid and the versions together
+        self.adjudication = AdjudicationView(self, on_select=on_select)
         # The editor comes right after what it judges: at 1920x1080 its buttons are on screen
         # without scrolling (an end-to-end test measures them); the rest is below it.
         with gui.add_folder("Correct the label"):
@@ -111,6 +115,7 @@ class PairPanel:
         self.conflict_md.visible = False
         self.reload.visible = False
         self._set_editor_enabled(True)
+        self.adjudication.show(qa_id)
 
     def _grid_file(self, row: dict[str, Any]) -> Any:
         return images.dataset_image(self.ctx.store, row["grid_path"], variant="view")
@@ -212,11 +217,12 @@ class PairPanel:
             self.gui.add_button("Close").on_click(lambda _e: modal.close())
 
     # ------------------------------------------------------------------ writing
-    def _author(self) -> str:
+    def author(self) -> str:
+        """Who the tab's writes are recorded as: the signed-in user, else the typed annotator."""
         with self.state.lock:
             return self.state.user or self.state.annotator or self.ctx.user
 
-    def _role(self) -> str | None:
+    def role(self) -> str | None:
         """The role the server checks each write against (None: no users, every write allowed)."""
         with self.state.lock:
             return self.state.role or (VIEWER if self.ctx.sign_in else None)
@@ -229,16 +235,16 @@ class PairPanel:
         label, ftype, text = self.label.value, self.failure_type.value, self.explanation.value
         if self.state.user is not None and (label, ftype, text) == base.values:
             # A signed-in annotator who agrees with what the pair shows records that too.
-            return self._write(lambda: corrections.annotate(
-                self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision, label=label,
-                failure_type=ftype, explanation=text, note=self.note.value or None, role=self._role(),
+            return self.write(lambda: corrections.annotate(
+                self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision, label=label,
+                failure_type=ftype, explanation=text, note=self.note.value or None, role=self.role(),
             ), "Saved")
-        return self._write(lambda: corrections.edit(
-            self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision,
+        return self.write(lambda: corrections.edit(
+            self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
             label=label if label != base.label else None,
             failure_type=ftype if ftype != base.failure_type else None,
             explanation=text if text != base.explanation else None,
-            note=self.note.value or None, role=self._role(),
+            note=self.note.value or None, role=self.role(),
         ), "Saved")
 
     def do_review(self, action: str) -> LabelState | None:
@@ -247,10 +253,15 @@ class PairPanel:
             return None
         fn = {"accept": corrections.accept, "reject": corrections.reject, "undo": corrections.undo}[action]
         base = self.label_state
-        return self._write(lambda: fn(self.ctx.store, base.qa_id, author=self._author(), base_revision=base.revision,
-                                      note=self.note.value or None, role=self._role()), action.capitalize() + "ed" if action != "undo" else "Undone")
+        return self.write(lambda: fn(self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
+                                      note=self.note.value or None, role=self.role()), action.capitalize() + "ed" if action != "undo" else "Undone")
 
-    def _write(self, op: Callable[[], LabelState], done: str) -> LabelState | None:
+    def notify(self, title: str, body: str) -> None:
+        """A short notification in this tab."""
+        self._notify(title, body)
+
+    def write(self, op: Callable[[], LabelState], done: str) -> LabelState | None:
+        """Run the write ``op``; show a conflict or a refusal, else the new state (editor, history)."""
         try:
             new_state = op()
         except ConflictError as exc:

@@ -1,8 +1,9 @@
 """One browser tab: its state, its panels and its 3D scene, wired together.
 
 Built in ``on_client_connect`` (viser's ``client.gui`` / ``client.scene`` belong to one connection
-and vanish on reload). Layout at 1920x1080: the control panel (Browse / Replay / Metrics) docked
-left, the pair panel (grid, texts, editor) docked right, the 3D replay between them.
+and vanish on reload). Layout at 1920x1080: the control panel (Browse with the signed-in user's
+queue / Replay / Metrics) docked left, the pair panel (grid, texts, a reviewer's adjudication,
+editor) docked right, the 3D replay between them.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 from explorer.ui.browse import BrowsePanel
 from explorer.ui.metrics import MetricsPanel
 from explorer.ui.pair import PairPanel
+from explorer.ui.queue import QueuePanel
 from explorer.ui.scene import EpisodeScene
 from explorer.ui.state import ClientState
 from explorer.ui.timeline import Timeline
@@ -40,6 +42,7 @@ class ClientSession:
         self.scene = EpisodeScene(client, robot_kind=ctx.robot_kind)
         tabs = gui.add_tab_group()
         with tabs.add_tab("Browse"):
+            self.queue = QueuePanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
             self.browse = BrowsePanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
         with tabs.add_tab("Replay"):
             self.timeline = Timeline(gui, self.scene, on_toggle_nominal=self.toggle_nominal)
@@ -49,7 +52,8 @@ class ClientSession:
         self.tabs = tabs
         self.pair_panel = gui.add_panel()
         with self.pair_panel.add_tab("Pair"):
-            self.pair = PairPanel(gui, ctx, self.state, notify=self.notify, on_saved=self._saved)
+            self.pair = PairPanel(gui, ctx, self.state, notify=self.notify, on_saved=self._saved,
+                                  on_select=self.select)
         gui.main_panel.dock_left()
         gui.main_panel.set_width(CONTROL_WIDTH_PX)
         self.pair_panel.dock_right()
@@ -78,6 +82,7 @@ class ClientSession:
             self.state.showing_nominal = False
         self.pair.show(qa_id)
         self.browse.mark_selected(qa_id)
+        self.queue.selected()
         flush = getattr(self.client, "flush", None)
         if flush is not None:  # the grid leaves now, ahead of the scene's batch (built next, sent as one)
             flush()
@@ -149,6 +154,21 @@ class ClientSession:
     def _saved(self, qa_id: str) -> None:
         self.browse.refresh()
         self.browse.mark_selected(qa_id)
+        self.queue.refresh()
+
+    def signed_in(self) -> None:
+        """The tab's user and role are set: show their queue (and open its first pair not done) and,
+        for a reviewer, the selected pair's versions."""
+        self.queue.refresh()
+        q = self.queue.current
+        with self.state.lock:
+            here = self.state.qa_id
+        if q is not None and q.position(here) is None:
+            target = q.next_open(None)
+            if target is not None:
+                self.select(target)
+                return
+        self.pair.adjudication.show(here)
 
     def close(self) -> None:
         """The tab went away: stop its playback thread."""
