@@ -82,7 +82,7 @@ class AdjudicationView:
             self.use.disabled = True
             self.next.disabled = left == 0
             return
-        state = "settled" if d.adjudicated else "not settled yet"
+        state = "settled" if d.adjudicated else "open"
         self.summary.content = (
             f"The annotators of `{escape_markdown(d.batch)}` disagree on the "
             f"{escape_markdown(' and '.join(x.replace('_', ' ') for x in d.differs_in))} · {state} · "

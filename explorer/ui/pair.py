@@ -1,6 +1,7 @@
 """The pair panel: the selected sub-task's grid, question, ground truth, generator parameters,
-each prediction run's answer with its scores, and the editor (label, failure type, explanation;
-Save, Accept, Reject, Undo; the pair's history).
+each prediction run's answer with its scores, for a reviewer the annotators' versions of a pair
+they disagree on (:mod:`explorer.ui.adjudication`), and the editor (label, failure type,
+explanation; Save, Accept, Reject, Undo; the pair's history).
 
 Every save carries the revision the pair had when it was shown; a stale save is refused by
 :mod:`annotations.corrections` with who and when, shown here, and the user's text stays in the

@@ -210,3 +210,96 @@ def test_imported_dataset_shows_grid_without_replay(browser, tmp_path: Path) -> 
             wait_until(lambda: _grid_shown(page), what="the imported grid in the pair panel")
             _shot(page, tmp_path, "e2e_imported")
             context.close()
+
+
+def _open_as(browser, app, token: str):
+    """A new browser context signed in with ``token``; its page and the tab's session."""
+    before = set(app.sessions)
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    page.set_default_timeout(120_000)
+    page.goto(f"{app.base_url}?token={token}")
+    new = wait_until(lambda: [s for cid, s in list(app.sessions.items()) if cid not in before], timeout_s=60,
+                     what="the signed-in tab")
+    session = new[0]
+    wait_until(lambda: session.state.qa_id is not None and session.state.user is not None,
+               what="the tab to be signed in")
+    _dismiss_notices(page)
+    return context, page, session
+
+
+def test_team_queue_and_adjudication(browser, tmp_path: Path) -> None:
+    """Two annotators and a reviewer: alice works through her queue in the browser, bob (through the
+    library) disagrees on one pair, the reviewer settles it in the browser and the export carries it."""
+    import pyarrow.parquet as pq
+
+    from annotations import assignments, corrections, splits, users
+    from annotations.exports import ExportOptions, export
+    from explorer.ui import ExplorerApp
+    from store import Store
+    from tests.annotations.curation_factory import make_dataset
+
+    tokens = {"alice": "alice-token-0123456789", "bob": "bob-token-0123456789", "rita": "rita-token-0123456789"}
+    roles = {"alice": "annotator", "bob": "annotator", "rita": "reviewer"}
+    ds = make_dataset(tmp_path / "data", tasks=("pick_cube",), seeds=range(2))
+
+    def exported(st: Store, name: str) -> dict[str, dict]:
+        out = tmp_path / name
+        export(st, ExportOptions(format="parquet", split="main", images="none", require="adjudicated"), out)
+        return {r["qa_id"]: r for part in ("train", "val", "test") for r in pq.read_table(out / f"{part}.parquet").to_pylist()}
+
+    with Store.open(ds.root / "store.duckdb", root=ds.root) as st:
+        assert st.ingest().ok
+        for name, role in roles.items():
+            users.add_user(st, name, role=role, token=tokens[name])
+        splits.create_split(st, "main", heldout_tasks=[], val_percent=20)
+        assignments.create_batch(st, "week1", where="task = 'pick_cube'", users=["alice", "bob"], overlap=2, limit=4)
+        queue = [q for q, _ in assignments.queue(st, "week1", "alice")]
+        robot = os.environ.get("FAILATLAS_E2E_ROBOT", "collision")
+        with ExplorerApp(st, host="127.0.0.1", port=0, robot_kind=robot) as app:
+            ctx_a, page, alice = _open_as(browser, app, tokens["alice"])
+            assert alice.state.qa_id == queue[0]  # signed in on the queue's first pair
+            page.get_by_text("done 0 of 4").first.wait_for(timeout=30_000)
+            for i, qa_id in enumerate(queue):
+                wait_until(lambda q=qa_id: alice.state.qa_id == q, what=f"queue pair {i + 1}")
+                _click(page, alice.pair.save)  # she agrees with what the pair shows
+                wait_until(lambda q=qa_id: [e.author for e in corrections.history(st, q)] == ["alice"],
+                           what="alice's save")
+                page.get_by_text(f"done {i + 1} of 4").first.wait_for(timeout=30_000)
+                if i == 2:
+                    _shot(page, tmp_path, "team_queue")
+                if i < len(queue) - 1:
+                    page.get_by_role("button", name="Next", exact=True).click()
+            ctx_a.close()
+
+            versions = {}
+            for i, qa_id in enumerate(queue):
+                state = corrections.get_label(st, qa_id)
+                label = ("no" if state.label == "yes" else "yes") if i == 1 else state.label
+                text = "bob says otherwise" if i == 1 else state.explanation
+                versions[qa_id] = (state.label, state.failure_type, state.explanation)
+                corrections.annotate(st, qa_id, author="bob", role="annotator", base_revision=state.revision,
+                                     label=label, failure_type=state.failure_type, explanation=text)
+            disputed = queue[1]
+            assert disputed not in exported(st, "before")  # an unsettled disagreement is left out
+
+            ctx_r, page_r, rita = _open_as(browser, app, tokens["rita"])
+            view = rita.pair.adjudication
+            wait_until(lambda: view.folder.visible, what="the reviewer's adjudication section")
+            _click(page_r, view.next)
+            wait_until(lambda: rita.state.qa_id == disputed, what="the disagreement to be selected")
+            page_r.get_by_text("bob says otherwise").first.wait_for(timeout=30_000)
+            _choose(page_r, "Version", "^alice$")
+            wait_until(lambda: view.choice.value == "alice", what="the chosen version to reach the server")
+            _click(page_r, view.use)
+            wait_until(lambda: corrections.history(st, disputed)[-1].action == "adjudicate", what="the adjudication")
+            last = corrections.history(st, disputed)[-1]
+            assert last.author == "rita"
+            row = st.qa(disputed)
+            assert (row["label"], row["failure_type"], row["explanation"]) == versions[disputed]
+            page_r.get_by_text("settled", exact=False).first.wait_for(timeout=30_000)
+            _shot(page_r, tmp_path, "team_adjudicate")
+            ctx_r.close()
+        settled = exported(st, "after")
+        assert settled[disputed]["label"] == versions[disputed][0]
+        assert settled[disputed]["answer"] == versions[disputed][2]
