@@ -67,10 +67,11 @@ class AdjudicationView:
 
     def show(self, qa_id: str | None) -> None:
         """Show the versions of ``qa_id`` (a reviewer's tab; hidden in every other)."""
-        self.disagreement = self.disagreement_of(qa_id) if qa_id else None
-        if not self._reviewer():
+        if not self._reviewer():  # nothing is read for a tab that may not adjudicate
+            self.disagreement = None
             self.folder.visible = False
             return
+        self.disagreement = self.disagreement_of(qa_id) if qa_id else None
         left = len(self.unsettled())
         d = self.disagreement
         if d is None:
@@ -103,9 +104,13 @@ class AdjudicationView:
 
         The role is checked where the label is written: a tab that may not adjudicate writes nothing.
         """
-        pair, d = self.pair, self.disagreement
-        base = pair.label_state
-        if d is None or base is None or d.qa_id != base.qa_id:
+        pair, base = self.pair, self.pair.label_state
+        if base is None:
+            return None
+        d = self.disagreement
+        if d is None or d.qa_id != base.qa_id:  # a tab that was shown nothing: the write below checks its role
+            d = self.disagreement_of(base.qa_id)
+        if d is None:
             return None
         version = version if version is not None else self.choice.value
         if version == MERGED:

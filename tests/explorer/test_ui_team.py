@@ -113,11 +113,19 @@ def test_my_queue_shows_progress_and_next_skips_done_pairs(team_store: Store, se
     assert s.queue.go_previous() is None and s.state.qa_id == queue[0]
     assert s.client.notifications[-1][0] == "My queue"
 
+    assignments.create_batch(team_store, "week2", where="task = 'pick_cube'", users=["alice"], overlap=1, limit=2)
+    s.queue.refresh()
+    assert s.queue.batch.options == ("week1", "week2") and s.queue.batch.value == "week1"
+    s.queue.batch.value = "week2"  # as the browser sets it: events before the batch do not count
+    assert "done 0 of 2" in s.queue.progress.content and "pair 1" in s.queue.progress.content
+    assert s.queue.go_next() == queue[1]
+
 
 def test_no_queue_section_without_users_or_queue(team_store: Store, server) -> None:  # noqa: ANN001
     for name in (None, "rita", "vera"):
         s = _tab(team_store, server, name)
         assert not s.queue.folder.visible and s.queue.go_next() is None
+        assert not s.pair.adjudication.folder.visible  # no disagreement anywhere yet
 
 
 def test_a_reviewer_adjudicates_from_the_pair_panel(team_store: Store, server) -> None:  # noqa: ANN001
