@@ -329,24 +329,31 @@ def _counts(tables: dict[str, pa.Table]) -> dict[str, Any]:
     }
 
 
-def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bool = False,
-           progress: Callable[[str], None] | None = None) -> ExportResult:
-    """Export a split (or one part of it) of the store's curated labels.
+@dataclass(frozen=True)
+class _Selection:
+    """The rows an export ships, read under one store lock with the revision they belong to."""
 
-    Args:
-        store: An open :class:`store.Store`.
-        options: Format, split reference and image handling.
-        out_dir: The output folder; it must be new, empty, or (with ``force``) a previous export.
-        force: Replace a previous export in ``out_dir``.
-        progress: Called with a short message per stage (the CLI prints them).
+    ref: Any  # the parsed split reference
+    version: int
+    params: dict[str, Any]  # the split's parameters
+    rows: pa.Table  # effective rows of the split (rejected and unsettled pairs left out)
+    rejected: dict[str, int]  # rejected pairs left out, per part
+    sums: dict[str, str | None]  # grid path -> the checksum its writer recorded
+    unsettled: pa.Table  # pairs left out by ``require="adjudicated"``
+    revision: int
+    last_event: int
 
-    Returns:
-        The folder, the number of rows and the manifest.
 
-    Raises:
-        ExportError: Bad options, unknown split, or an output folder that cannot be used.
-    """
-    say = progress or (lambda _msg: None)
+@dataclass(frozen=True)
+class _Shipped:
+    """The rows left after the image checks, and what was left out and why."""
+
+    rows: pa.Table
+    dropped: pa.Table
+    dropped_why: list[str]  # one IMAGE_PROBLEMS kind per dropped row
+
+
+def _check_options(options: ExportOptions) -> Any:
     if options.format not in FORMATS:
         raise ExportError(f"unknown export format {options.format!r}; expected one of {', '.join(FORMATS)}")
     if options.images not in IMAGE_MODES:
@@ -354,11 +361,12 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
     if options.require is not None and options.require not in REQUIREMENTS:
         raise ExportError(f"unknown requirement {options.require!r}; expected one of {', '.join(REQUIREMENTS)}")
     try:
-        ref = parse_split_ref(options.split)
+        return parse_split_ref(options.split)
     except SplitError as exc:
         raise ExportError(str(exc)) from None
-    out_dir = Path(out_dir)
-    _refuse_out_inside(out_dir, store)
+
+
+def _select_split(store: StoreLike, ref: Any, options: ExportOptions, say: Callable[[str], None]) -> _Selection:
     with store.cursor() as cur:
         try:
             version = resolve_version(cur, ref.name, ref.version)
@@ -379,70 +387,115 @@ def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bo
             unsettled, rows = rows.filter(out), rows.filter(pc.invert(out))
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
         revision = store.revision()  # under the same store lock as the selection: no write in between
+    return _Selection(ref, version, params, rows, rejected, sums, unsettled, revision, int(last_event))
+
+
+def _ship_images(store: StoreLike, rows: pa.Table, tmp: Path, *, image_mode: str, ships: bool,
+                 sums: dict[str, str | None], say: Callable[[str], None]) -> _Shipped:
+    """Check every grid the rows name (and link or copy it); rows whose grid fails are left out."""
+    paths = sorted(set(rows.column("image").to_pylist()))
+    say(f"checking {len(paths):,} grid images" + ("" if ships else " (paths only)"))
+    problems = _check_images(store, paths, verify=ships, sums=sums)
+    if image_mode in ("link", "copy"):
+        good = [p for p in paths if p not in problems]
+        say(f"{image_mode}ing {len(good):,} grid images")
+        problems.update(dict.fromkeys(_place_images(store, good, tmp, image_mode), "missing"))
+    if problems:
+        bad = pa.array(sorted(problems), pa.string())
+        keep = pc.invert(pc.is_in(rows.column("image"), value_set=bad))
+        dropped, rows = rows.filter(pc.invert(keep)), rows.filter(keep)
+    else:
+        dropped = rows.slice(0, 0)
+    dropped_why = [problems[p] for p in dropped.column("image").to_pylist()]
+    if dropped.num_rows:
+        why = ", ".join(f"{dropped_why.count(k)} {k}" for k in IMAGE_PROBLEMS if k in dropped_why)
+        say(f"left out {dropped.num_rows:,} QA pair(s) whose grid cannot be shipped ({why}), e.g. "
+            + ", ".join(sorted(dropped.column("qa_id").to_pylist())[:3]))
+    return _Shipped(rows, dropped, dropped_why)
+
+
+def _write_parts(store: StoreLike, fmt: str, tables: dict[str, pa.Table], tmp: Path, *,
+                 with_image_bytes: bool) -> dict[str, str]:
+    """Write each part's file(s) in ``fmt``; returns file key -> path relative to ``tmp``."""
+    if fmt == "hf":
+        return _write_hf(store, tables, tmp)
+    files: dict[str, str] = {}
+    with store.cursor() as cur:
+        for part, table in tables.items():
+            if fmt == "llava":
+                _write_llava(cur, table, tmp / f"{part}.json")
+                files[part] = f"{part}.json"
+            elif fmt == "vqa":
+                _write_vqa(cur, table, tmp / f"questions_{part}.jsonl", tmp / f"answers_{part}.jsonl")
+                files[part] = f"questions_{part}.jsonl"
+                files[f"{part}_answers"] = f"answers_{part}.jsonl"
+            elif fmt == "parquet":
+                _write_parquet(store, table, tmp / f"{part}.parquet", with_image_bytes)
+                files[part] = f"{part}.parquet"
+    return files
+
+
+def _manifest(store: StoreLike, options: ExportOptions, sel: _Selection, shipped: _Shipped,
+              tables: dict[str, pa.Table], files: dict[str, str], *, image_mode: str, tmp: Path) -> dict[str, Any]:
+    parts = list(tables)
+    dropped, dropped_why = shipped.dropped, shipped.dropped_why
+    return {
+        "manifest_version": MANIFEST_VERSION,
+        "format": options.format,
+        "options": asdict(options),
+        "image_mode": image_mode,
+        # Where relative image paths point: DIR itself, or the dataset root when not copied.
+        "image_root": str(store.root) if image_mode == "none" else ".",
+        "split": {"name": sel.ref.name, "version": sel.version, "parts": parts, "params": sel.params},
+        "store_revision": sel.revision,
+        "last_annotation_event": sel.last_event,
+        "counts": _counts(tables),
+        "left_out": {
+            "rejected": {p: int(sel.rejected.get(p, 0)) for p in parts},
+            # every row whose grid could not be shipped: missing, unreadable or escaping the root
+            "missing_image": dropped.num_rows,
+            "image_problems": {k: dropped_why.count(k) for k in IMAGE_PROBLEMS},
+            "missing_image_examples": sorted(dropped.column("qa_id").to_pylist())[:20],
+            # require="adjudicated": disagreements of assignment batches without an adjudication
+            "unadjudicated": {p: int(pc.sum(pc.equal(sel.unsettled.column("split"), p)).as_py() or 0)
+                              for p in parts},
+        },
+        "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},
+    }
+
+
+def export(store: StoreLike, options: ExportOptions, out_dir: Path, *, force: bool = False,
+           progress: Callable[[str], None] | None = None) -> ExportResult:
+    """Export a split (or one part of it) of the store's curated labels.
+
+    Args:
+        store: An open :class:`store.Store`.
+        options: Format, split reference and image handling.
+        out_dir: The output folder; it must be new, empty, or (with ``force``) a previous export.
+        force: Replace a previous export in ``out_dir``.
+        progress: Called with a short message per stage (the CLI prints them).
+
+    Returns:
+        The folder, the number of rows and the manifest.
+
+    Raises:
+        ExportError: Bad options, unknown split, or an output folder that cannot be used.
+    """
+    say = progress or (lambda _msg: None)
+    ref = _check_options(options)
+    out_dir = Path(out_dir)
+    _refuse_out_inside(out_dir, store)
+    sel = _select_split(store, ref, options, say)
     tmp = _prepare_out(out_dir, force)
     try:
         image_mode = "embedded" if options.format == "hf" else options.images
         ships = image_mode != "none" or options.with_image_bytes  # the export carries image files or bytes
-        paths = sorted(set(rows.column("image").to_pylist()))
-        say(f"checking {len(paths):,} grid images" + ("" if ships else " (paths only)"))
-        problems = _check_images(store, paths, verify=ships, sums=sums)
-        if image_mode in ("link", "copy"):
-            good = [p for p in paths if p not in problems]
-            say(f"{image_mode}ing {len(good):,} grid images")
-            problems.update(dict.fromkeys(_place_images(store, good, tmp, image_mode), "missing"))
-        if problems:
-            bad = pa.array(sorted(problems), pa.string())
-            keep = pc.invert(pc.is_in(rows.column("image"), value_set=bad))
-            dropped = rows.filter(pc.invert(keep))
-            rows = rows.filter(keep)
-        else:
-            dropped = rows.slice(0, 0)
-        dropped_why = [problems[p] for p in dropped.column("image").to_pylist()]
-        if dropped.num_rows:
-            why = ", ".join(f"{dropped_why.count(k)} {k}" for k in IMAGE_PROBLEMS if k in dropped_why)
-            say(f"left out {dropped.num_rows:,} QA pair(s) whose grid cannot be shipped ({why}), e.g. "
-                + ", ".join(sorted(dropped.column("qa_id").to_pylist())[:3]))
-        parts = [ref.part] if ref.part else list(PARTS)
-        tables = {p: rows.filter(pc.equal(rows.column("split"), p)) for p in parts}
-        files: dict[str, str] = {}
+        shipped = _ship_images(store, sel.rows, tmp, image_mode=image_mode, ships=ships, sums=sel.sums, say=say)
+        rows = shipped.rows
+        tables = {p: rows.filter(pc.equal(rows.column("split"), p)) for p in ([ref.part] if ref.part else PARTS)}
         say(f"writing {rows.num_rows:,} rows as {options.format}")
-        with store.cursor() as cur:
-            for part, table in tables.items():
-                if options.format == "llava":
-                    _write_llava(cur, table, tmp / f"{part}.json")
-                    files[part] = f"{part}.json"
-                elif options.format == "vqa":
-                    _write_vqa(cur, table, tmp / f"questions_{part}.jsonl", tmp / f"answers_{part}.jsonl")
-                    files[part] = f"questions_{part}.jsonl"
-                    files[f"{part}_answers"] = f"answers_{part}.jsonl"
-                elif options.format == "parquet":
-                    _write_parquet(store, table, tmp / f"{part}.parquet", options.with_image_bytes)
-                    files[part] = f"{part}.parquet"
-        if options.format == "hf":
-            files = _write_hf(store, tables, tmp)
-        manifest = {
-            "manifest_version": MANIFEST_VERSION,
-            "format": options.format,
-            "options": asdict(options),
-            "image_mode": image_mode,
-            # Where relative image paths point: DIR itself, or the dataset root when not copied.
-            "image_root": str(store.root) if image_mode == "none" else ".",
-            "split": {"name": ref.name, "version": version, "parts": parts, "params": params},
-            "store_revision": revision,
-            "last_annotation_event": int(last_event),
-            "counts": _counts(tables),
-            "left_out": {
-                "rejected": {p: int(rejected.get(p, 0)) for p in parts},
-                # every row whose grid could not be shipped: missing, unreadable or escaping the root
-                "missing_image": dropped.num_rows,
-                "image_problems": {k: dropped_why.count(k) for k in IMAGE_PROBLEMS},
-                "missing_image_examples": sorted(dropped.column("qa_id").to_pylist())[:20],
-                # --require adjudicated: disagreements of assignment batches without an adjudication
-                "unadjudicated": {p: int(pc.sum(pc.equal(unsettled.column("split"), p)).as_py() or 0)
-                                  for p in parts},
-            },
-            "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},
-        }
+        files = _write_parts(store, options.format, tables, tmp, with_image_bytes=options.with_image_bytes)
+        manifest = _manifest(store, options, sel, shipped, tables, files, image_mode=image_mode, tmp=tmp)
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n", encoding="utf-8")
         if out_dir.exists():
             shutil.rmtree(out_dir)  # empty, or a previous export (checked by _prepare_out)

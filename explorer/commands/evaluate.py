@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from explorer.commands.errors import fail
-from store import Store, StoreError, StoreNotFoundError, default_store_path
+from explorer.commands.errors import fail, open_store
+from store import Store, StoreError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -60,11 +60,7 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 
 def _open(args: argparse.Namespace) -> Store:
-    path = args.store if args.store is not None else default_store_path(args.root)
-    try:
-        return Store.open(path, root=args.root, create=False)
-    except StoreNotFoundError:
-        raise StoreNotFoundError(f"no store at {path}; run `failatlas ingest {args.root}` first") from None
+    return open_store(args.root, args.store)
 
 
 def _print(obj: dict[str, Any]) -> None:

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from explorer.commands.errors import fail
+from explorer.commands.errors import UserError, fail, open_store, store_path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -37,15 +37,14 @@ def _open_store(args: argparse.Namespace, *, required: bool) -> tuple[Any, str |
     """The store (read only by this verb) or None, and a warning when it could not be used."""
     if args.no_store:
         return None, None
-    from store import Store, StoreError, default_store_path
+    from store import StoreError
 
-    path = args.store if args.store is not None else default_store_path(args.root)
-    if not Path(path).exists():
-        if required or args.store is not None:
-            raise LookupError(f"no store at {path}; run `failatlas ingest {args.root}` first")
+    if not store_path(args.root, args.store).exists() and not required and args.store is None:
         return None, None
     try:
-        return Store.open(path, root=args.root, create=False), None
+        return open_store(args.root, args.store), None
+    except UserError as exc:
+        raise LookupError(str(exc)) from None
     except StoreError as exc:
         if required:
             raise LookupError(str(exc)) from None
