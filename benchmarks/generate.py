@@ -70,9 +70,11 @@ import json, sys, tempfile, time
 from pathlib import Path
 import failgen_core
 from failgen_core.failures.types import FAILURE_TYPES
-try:
+# Decide by the tree, not by trying: the editable install's finder would find a missing submodule
+# in the working tree instead and mix the two revisions.
+if (Path(failgen_core.__file__).parent / "generation").is_dir():
     from failgen_core.generation import GenerationOptions, run_generation
-except ImportError:  # a revision from before the generation package
+else:  # a revision from before the generation package
     from failgen_core.generate import GenerationOptions, run_generation
 a = json.loads(sys.argv[1])
 with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
