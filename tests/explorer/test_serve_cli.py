@@ -164,3 +164,43 @@ def test_demo_pipeline_small(tmp_path: Path) -> None:
         assert result.run_name == "demo-baseline" and "binary" in result.metrics
         kinds = {r[0] for r in st.sql("SELECT DISTINCT scope_kind FROM metric").rows}
         assert {"overall", "failure_type", "task"} <= kinds  # what the metrics tab shows
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_serve_exits_within_2_s_with_clients_connected(dataset_copy: Path, tmp_path: Path, sig: int) -> None:
+    import asyncio
+    import time
+
+    import viser
+    import websockets
+
+    root = _ingested(dataset_copy)
+    port = _free_port()
+    err_path = tmp_path / "serve.err"
+    env = {**os.environ, "PYTHONFAULTHANDLER": "1", "FAILATLAS_TOKEN": "exit-test-token"}
+    with err_path.open("w") as err:
+        proc = subprocess.Popen([sys.executable, "-m", "explorer", "serve", str(root), "--port", str(port),
+                                 "--light-robot"], stdout=subprocess.PIPE, stderr=err, text=True, env=env)
+
+    async def connect_then_stop() -> float:
+        clients = [await websockets.connect(f"ws://127.0.0.1:{port}/?token=exit-test-token", open_timeout=60,
+                                            subprotocols=[f"viser-v{viser.__version__}"], max_size=None)
+                   for _ in range(3)]
+        for ws in clients:
+            await asyncio.wait_for(ws.recv(), timeout=60)
+        await asyncio.sleep(2.0)  # the tabs' sessions are built and idle
+        t0 = time.perf_counter()
+        proc.send_signal(sig)
+        while proc.poll() is None and time.perf_counter() - t0 < 30:
+            await asyncio.sleep(0.02)
+        return time.perf_counter() - t0
+
+    try:
+        assert "?token=" in proc.stdout.readline(), err_path.read_text()
+        seconds = asyncio.run(connect_then_stop())
+        assert proc.returncode == 0, err_path.read_text()[-4000:]
+        assert seconds < 2.0, f"serve took {seconds:.2f} s to exit with 3 clients connected"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
