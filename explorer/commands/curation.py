@@ -8,9 +8,7 @@ exit with status 2.
 from __future__ import annotations
 
 import argparse
-import getpass
 import json
-import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -18,20 +16,11 @@ from typing import Any
 
 from annotations import checks, corrections, exports, jsonl, splits
 from annotations.text import FAILURE_TYPES
-from explorer.commands.errors import UserError, open_store
+from explorer.commands.errors import UserError, default_author, open_verb_store
 
 _PRINT_LIMIT = 50  # findings printed without --json
 
 
-def _default_author() -> str:
-    try:
-        return os.environ.get("FAILATLAS_AUTHOR") or getpass.getuser()
-    except (KeyError, OSError):
-        return "unknown"
-
-
-def _open_store(args: argparse.Namespace) -> Any:
-    return open_store(Path(args.root), Path(args.store) if args.store else None)
 
 
 def _run(body: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
@@ -52,7 +41,7 @@ def _check(args: argparse.Namespace) -> int:
         unknown = [r for r in rules if r not in checks.RULES]
         if unknown:
             raise UserError(f"unknown rule(s) {', '.join(unknown)}; known: {', '.join(checks.RULES)}")
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         report = checks.run_checks(store, rules=rules, images=args.images)
     counts = report.counts()
     if args.json:
@@ -74,7 +63,7 @@ def _check(args: argparse.Namespace) -> int:
 
 def _split(args: argparse.Namespace) -> int:
     """Assign episode groups to train/val/test and store a new version of the named split."""
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         heldout = _csv(args.heldout_tasks)
         default = heldout == ["default"]
         if default:  # the task library's default held-out set (tasks marked heldout)
@@ -111,7 +100,7 @@ def _export(args: argparse.Namespace) -> int:
     """Export a split (or one part) of the curated labels as llava, vqa, parquet or hf."""
     options = exports.ExportOptions(format=args.format, split=args.split, images=args.images,
                                     with_image_bytes=args.with_image_bytes, require=args.require)
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         result = exports.export(store, options, Path(args.out), force=args.force,
                                 progress=lambda msg: print(msg, file=sys.stderr))
     m = result.manifest
@@ -132,7 +121,7 @@ def _corrections_import(args: argparse.Namespace) -> int:
     path = Path(args.file)
     if not path.is_file():
         raise UserError(f"no such file {path}")
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         report = jsonl.import_corrections(store, path, author=args.author, strict=args.strict)
     for err in report.errors[:_PRINT_LIMIT]:
         print(f"{path}:{err.line}: {err.message}", file=sys.stderr)
@@ -144,7 +133,7 @@ def _corrections_import(args: argparse.Namespace) -> int:
 
 def _corrections_export(args: argparse.Namespace) -> int:
     """Write the annotation events as JSONL, one event per line."""
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         n = jsonl.export_corrections(store, Path(args.file), latest_only=args.latest_only)
     print(f"wrote {n:,} events to {args.file}", file=sys.stderr)
     return 0
@@ -160,7 +149,7 @@ def _state_json(state: corrections.LabelState) -> dict[str, Any]:
 
 def _review_show(args: argparse.Namespace) -> int:
     """Print a QA pair's current label and its history as JSON."""
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         state = corrections.get_label(store, args.qa_id)
         events = corrections.history(store, args.qa_id)
     hist = [{**e.__dict__, "created_at": e.created_at.isoformat()} for e in events]
@@ -170,7 +159,7 @@ def _review_show(args: argparse.Namespace) -> int:
 
 def _review_one(args: argparse.Namespace) -> int:
     """Edit, accept, reject or undo one QA pair (based on --base-revision)."""
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         common = {"author": args.author, "base_revision": args.base_revision, "note": args.note}
         if args.review_action == "edit":
             state = corrections.edit(store, args.qa_id, label=args.label, failure_type=args.failure_type,
@@ -203,7 +192,7 @@ def _review_bulk(args: argparse.Namespace) -> int:
         flt = QAFilter(**{k: tuple(v) if isinstance(v, list) else v for k, v in fields.items()})
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    with _open_store(args) as store:
+    with open_verb_store(args) as store:
         ids = matching_ids(store, flt)
         events = corrections.bulk_review(store, ids, action=args.bulk_action, author=args.author, note=args.note)
     print(f"{args.bulk_action}: {len(ids):,} QA pairs matched, {len(events):,} changed", file=sys.stderr)
@@ -262,7 +251,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     q = sub.add_parser("import", help="apply a corrections JSONL file", description=_corrections_import.__doc__)
     _common(q)
     q.add_argument("file", metavar="FILE")
-    q.add_argument("--author", default=_default_author(), help="author of lines that name none")
+    q.add_argument("--author", default=default_author(), help="author of lines that name none")
     q.add_argument("--strict", action="store_true", help="refuse lines whose base_revision is stale")
     q.set_defaults(func=_run(_corrections_import))
     q = sub.add_parser("export", help="write annotation events as JSONL", description=_corrections_export.__doc__)
@@ -283,7 +272,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         _common(q)
         q.add_argument("qa_id", metavar="QA_ID")
         q.add_argument("--base-revision", type=int, required=True, help="revision your change is based on")
-        q.add_argument("--author", default=_default_author())
+        q.add_argument("--author", default=default_author())
         q.add_argument("--note")
         if action == "edit":
             q.add_argument("--label", choices=("yes", "no"))
@@ -301,6 +290,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         q.add_argument("--finding-rule", metavar="RULE", help="pairs flagged by this rule in the latest check")
         q.add_argument("--text", help="substring of the explanation")
         q.add_argument("--all", action="store_true", help="every QA pair (when no filter is given)")
-        q.add_argument("--author", default=_default_author())
+        q.add_argument("--author", default=default_author())
         q.add_argument("--note")
         q.set_defaults(func=_run(_review_bulk), bulk_action=action)

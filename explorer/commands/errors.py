@@ -7,6 +7,9 @@ wrapper in :func:`explorer.cli.main` prints it as ``failatlas: error: ...`` and 
 
 from __future__ import annotations
 
+import argparse
+import getpass
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -55,3 +58,16 @@ def open_store(root: Path, store: Path | None = None, *, create: bool = False) -
     if not create and not path.exists():
         raise UserError(f"no store at {path}; run `failatlas ingest {root}` first")
     return Store.open(path, root=root, create=create)
+
+
+def default_author() -> str:
+    """Who a CLI write is by when it names no one: ``$FAILATLAS_AUTHOR``, else the operating-system user."""
+    try:
+        return os.environ.get("FAILATLAS_AUTHOR") or getpass.getuser()
+    except (KeyError, OSError):  # no user database entry (containers)
+        return "unknown"
+
+
+def open_verb_store(args: argparse.Namespace) -> Store:
+    """:func:`open_store` for a verb with the usual ``ROOT`` and ``--store`` arguments."""
+    return open_store(Path(args.root), Path(args.store) if args.store else None)

@@ -7,25 +7,11 @@ Each verb is a thin function over :mod:`annotations.users`, :mod:`annotations.as
 from __future__ import annotations
 
 import argparse
-import getpass
 import json
-import os
 import sys
 from pathlib import Path
-from typing import Any
 
-from explorer.commands.errors import UserError, open_store
-
-
-def _os_user() -> str:
-    try:
-        return os.environ.get("FAILATLAS_AUTHOR") or getpass.getuser()
-    except (KeyError, OSError):
-        return "unknown"
-
-
-def _open(args: argparse.Namespace) -> Any:
-    return open_store(Path(args.root), Path(args.store) if args.store else None)
+from explorer.commands.errors import UserError, default_author, open_verb_store
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -39,8 +25,8 @@ def _users_add(args: argparse.Namespace) -> int:
     """Add a user; print their token once (it is not stored, only its SHA-256)."""
     from annotations import users
 
-    with _open(args) as store:
-        user, token = users.add_user(store, args.name, role=args.role, created_by=_os_user())
+    with open_verb_store(args) as store:
+        user, token = users.add_user(store, args.name, role=args.role, created_by=default_author())
     print(f"token for {user.name} ({user.role}): {token}", flush=True)
     print(f"failatlas: give {user.name} this token now: it is not shown again (the store keeps only its "
           "SHA-256); they sign in at the address `failatlas serve` prints, with ?token=THEIR_TOKEN",
@@ -52,7 +38,7 @@ def _users_list(args: argparse.Namespace) -> int:
     """List the users: name, role, when and by whom they were added (never tokens)."""
     from annotations import users
 
-    with _open(args) as store:
+    with open_verb_store(args) as store:
         rows = users.list_users(store)
     if args.json:
         print(json.dumps([{"name": u.name, "role": u.role, "created_at": u.created_at.isoformat(),
@@ -69,7 +55,7 @@ def _users_remove(args: argparse.Namespace) -> int:
     """Remove a user: their token stops working; their events stay in the log."""
     from annotations import users
 
-    with _open(args) as store:
+    with open_verb_store(args) as store:
         users.remove_user(store, args.name)
     print(f"removed user {args.name}", file=sys.stderr)
     return 0
@@ -82,7 +68,7 @@ def _assign(args: argparse.Namespace) -> int:
     from annotations import assignments
 
     if args.status:
-        with _open(args) as store:
+        with open_verb_store(args) as store:
             rows = assignments.status(store, batch=args.name)
         if args.json:
             print(json.dumps([r.to_json() for r in rows]))
@@ -98,9 +84,9 @@ def _assign(args: argparse.Namespace) -> int:
     if missing:
         raise UserError(f"assign needs {', '.join(missing)} (or --status to see the batches)")
     names = [t.strip() for t in args.to.split(",") if t.strip()]
-    with _open(args) as store:
+    with open_verb_store(args) as store:
         batch = assignments.create_batch(store, args.name, where=args.where, users=names, overlap=args.overlap,
-                                         limit=args.limit, created_by=_os_user())
+                                         limit=args.limit, created_by=default_author())
     if args.json:
         print(json.dumps(batch.to_json()))
         return 0
@@ -116,7 +102,7 @@ def _agreement(args: argparse.Namespace) -> int:
     """Agreement between the annotators of a batch: kappa and alpha on label and failure type, ROUGE-L."""
     from annotations import agreement
 
-    with _open(args) as store:
+    with open_verb_store(args) as store:
         report = agreement.batch_agreement(store, args.batch)
         path = Path(args.report) if args.report else Path(args.root) / "reports" / f"agreement_{args.batch}.md"
         agreement.write_report(report, path)
@@ -134,7 +120,7 @@ def _adjudicate(args: argparse.Namespace) -> int:
     """List a batch's disagreements, or settle one pair (reviewer or admin)."""
     from annotations import agreement, corrections, users
 
-    with _open(args) as store:
+    with open_verb_store(args) as store:
         if args.qa_id is None:
             if not args.batch:
                 raise UserError("give --batch B to list its disagreements, or a QA_ID to settle")
