@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime
 from typing import Any
 
@@ -97,6 +97,12 @@ class UserQueue:
     def done_count(self) -> int:
         """Pairs done."""
         return sum(self.done)
+
+    def marked_done(self, qa_id: str) -> UserQueue:
+        """This queue with ``qa_id`` done (unchanged when it is not in the queue)."""
+        if qa_id not in self.qa_ids:
+            return self
+        return replace(self, done=tuple(d or q == qa_id for q, d in zip(self.qa_ids, self.done, strict=True)))
 
     def position(self, qa_id: str | None) -> int | None:
         """0-based place of ``qa_id`` in the queue (None: not in it)."""

@@ -6,9 +6,11 @@ the explorer in this process. Then ``--clients`` websocket clients connect, each
 user's token, exactly as a browser tab does (same handshake, Origin and token check, the same GUI
 messages a tab sends). In each round every client types a new explanation into its pair's editor
 and presses Save at the same moment, then moves to the next pair of its queue. A save's latency
-runs from the Save click leaving the client until its event is committed in the store (polled
-every 2 ms through the store the explorer owns). Prints one JSON line: saves sent, events
-committed, lost, doubled, and the latency's p50 / p95 / max.
+runs from the Save click leaving the client until the tab receives the server's "Saved"
+notification, which the server sends after the event is committed (what the annotator waits
+for). Afterwards the event log is counted once: prints one JSON line with saves sent, events
+committed, lost, doubled, saves the server refused, and the latency's p50 / p95 / max. (The store
+is not polled during the run: polling would take the store's lock the explorer's saves need.)
 
     python benchmarks/team.py --real data/demo --clients 10 --rounds 5
 """
@@ -31,6 +33,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import msgspec.msgpack  # noqa: E402 - viser's wire format
 import viser  # noqa: E402
 import websockets  # noqa: E402
+import zstandard  # noqa: E402 - viser compresses each frame's messages
+
+_ZSTD = zstandard.ZstdDecompressor()
 
 from annotations import assignments, users  # noqa: E402
 from explorer.ui import ExplorerApp  # noqa: E402
@@ -50,12 +55,37 @@ def _camera() -> bytes:
         "up_direction": [0.0, 0.0, 1.0]})
 
 
-async def _drain(ws: Any) -> None:
+async def _drain(ws: Any, saved: asyncio.Event, refused: list[bytes]) -> None:
+    """Read everything the server sends the tab; note its "Saved" (and any refusal) notifications."""
     try:
-        async for _ in ws:
-            pass
+        async for raw in ws:
+            if not isinstance(raw, bytes) or len(raw) < 16:
+                continue
+            # viser's frame: inner size, compressed size, zstd-compressed msgpack, raw buffers.
+            size, packed = int.from_bytes(raw[:8], "little"), int.from_bytes(raw[8:16], "little")
+            inner = _ZSTD.decompress(raw[16:16 + packed], max_output_size=size)
+            if b"NotificationShowMessage" in inner:
+                if b"Saved" in inner:
+                    saved.set()
+                elif b"Not saved" in inner or b"Conflict" in inner:
+                    refused.append(inner)
     except websockets.exceptions.ConnectionClosed:
         return
+
+
+def _ready(session: Any) -> bool:
+    """The tab is signed in and shows a pair of its queue in the editor (what an annotator waits
+    for before typing: the sign-in opens the queue's first pair, replacing the first page's)."""
+    shown, here, q = session.pair.label_state, session.state.qa_id, session.queue.current
+    return shown is not None and shown.qa_id == here and q is not None and q.position(here) is not None
+
+
+async def _until(condition: Any, timeout_s: float = 60.0) -> None:
+    t0 = time.perf_counter()
+    while not condition():
+        if time.perf_counter() - t0 > timeout_s:
+            raise TimeoutError(f"the explorer did not answer within {timeout_s:.0f} s")
+        await asyncio.sleep(0.005)
 
 
 def _pct(values: list[float], q: float) -> float:
@@ -71,44 +101,38 @@ async def _run(app: ExplorerApp, store: Store, tokens: dict[str, str], rounds: i
                for name, token in tokens.items()}
     for ws in sockets.values():
         await ws.send(_camera())
-    drains = [asyncio.create_task(_drain(ws)) for ws in sockets.values()]
+    saved = {name: asyncio.Event() for name in tokens}
+    refused: list[bytes] = []
+    drains = [asyncio.create_task(_drain(ws, saved[name], refused)) for name, ws in sockets.items()]
     sessions = await asyncio.to_thread(app.wait_for_session, 300.0, count=len(tokens))
     by_user = {s.state.user: s for s in sessions}
-    while any(s.state.qa_id is None for s in by_user.values()):  # each tab opens its queue's first pair
-        await asyncio.sleep(0.05)
+    await _until(lambda: all(_ready(s) for s in by_user.values()), timeout_s=300.0)  # each tab opens its first pair
+    await asyncio.sleep(1.0)  # and has finished drawing it
     latencies: list[float] = []
-    expected: dict[str, int] = {}
-
-    def committed(author: str, text: str) -> bool:
-        rows = store.sql("SELECT count(*) FROM annotation_event WHERE author = ? AND new_explanation = ?",
-                         [author, text]).rows
-        return rows[0][0] > 0
 
     async def save(name: str, round_no: int) -> None:
         session = by_user[name]
         pair = session.pair
         text = f"No, benchmark round {round_no} by {name}."
         await sockets[name].send(_update(pair.explanation._impl.uuid, text))
-        while pair.explanation.value != text:  # the server has the typed text (a tab waits for its echo too)
-            await asyncio.sleep(0.002)
+        await _until(lambda: pair.explanation.value == text)  # the server has the typed text (a tab sees its echo)
+        saved[name].clear()
         t0 = time.perf_counter()
         await sockets[name].send(_update(pair.save._impl.uuid, True))
-        while not await asyncio.to_thread(committed, name, text):
-            if time.perf_counter() - t0 > 30:
-                return  # counted as lost
-            await asyncio.sleep(0.002)
+        try:
+            await asyncio.wait_for(saved[name].wait(), timeout=30)
+        except TimeoutError:
+            return  # no "Saved": the count below says whether the event was lost
         latencies.append(time.perf_counter() - t0)
-        expected[text] = expected.get(text, 0) + 1
 
     for r in range(rounds):
         await asyncio.gather(*(save(name, r) for name in tokens))
         if r == rounds - 1:
             break
         for name in tokens:  # the queue's Next button, clicked as a tab clicks it
-            before, t0 = by_user[name].state.qa_id, time.perf_counter()
-            await sockets[name].send(_update(by_user[name].queue.moves._impl.uuid, "Next"))
-            while by_user[name].state.qa_id == before and time.perf_counter() - t0 < 30:
-                await asyncio.sleep(0.005)
+            session, shown = by_user[name], by_user[name].switches
+            await sockets[name].send(_update(session.queue.moves._impl.uuid, "Next"))
+            await _until(lambda s=session, n=shown: s.switches > n and _ready(s))  # the next pair is drawn
     for ws in sockets.values():
         await ws.close()
     for task in drains:
@@ -121,6 +145,7 @@ async def _run(app: ExplorerApp, store: Store, tokens: dict[str, str], rounds: i
         "committed": sum(1 for t in texts if counts[t] >= 1),
         "lost": sum(1 for t in texts if counts[t] == 0),
         "doubled": sum(1 for t in texts if counts[t] > 1),
+        "refused": len(refused),
         "save_p50_ms": round(_pct(latencies, 0.5) * 1000, 1),
         "save_p95_ms": round(_pct(latencies, 0.95) * 1000, 1),
         "save_max_ms": round(max(latencies) * 1000, 1) if latencies else None,

@@ -37,6 +37,10 @@ if TYPE_CHECKING:
 __all__ = ["STORE_FILENAME", "SqlResult", "Store", "default_store_path"]
 
 
+# The longest a read waits for queued transactions before it queues for the lock with them.
+WRITER_FIRST_MAX_WAIT_S = 1.0
+
+
 class Store:
     """The DuckDB index of one dataset folder. Create with :meth:`Store.open`."""
 
@@ -44,6 +48,10 @@ class Store:
         self._conn: duckdb.DuckDBPyConnection | None = conn
         self._owner_lock = lock
         self._lock = threading.RLock()
+        # Writers go first: a request that is not a transaction waits while one is waiting for the
+        # lock, so a burst of saves from many tabs is not queued behind their tabs' reads.
+        self._writers_waiting = 0
+        self._turn = threading.Condition(threading.Lock())
         self.path = path
         self._root = root
         self.migrated_from = migrated_from  # schema version found on open (0 for a new store)
@@ -144,6 +152,7 @@ class Store:
         Fetch results fully inside the ``with`` block (a second ``execute`` on one cursor ends the
         previous result).
         """
+        self._after_writers()
         with self._lock:
             if self._conn is None:
                 raise StoreError(f"store {self.path} is closed")
@@ -153,11 +162,19 @@ class Store:
             finally:
                 cur.close()
 
+    def _after_writers(self) -> None:
+        """Let waiting transactions take the lock first (a thread that holds it goes on)."""
+        if self._writers_waiting and not self._lock._is_owned():  # type: ignore[attr-defined]
+            with self._turn:  # bounded: a reader is held back, never starved
+                self._turn.wait_for(lambda: not self._writers_waiting, timeout=WRITER_FIRST_MAX_WAIT_S)
+
     @contextmanager
-    def _request(self) -> Iterator[duckdb.DuckDBPyConnection]:
+    def _request(self, *, write: bool = False) -> Iterator[duckdb.DuckDBPyConnection]:
         """Like :meth:`cursor`, for the store's own statements: a cursor that ends its request
         cleanly (results fetched, no open transaction) is kept for the next one, since creating one
         costs about as much as a small query. Nested requests get cursors of their own."""
+        if not write:
+            self._after_writers()
         with self._lock:
             if self._conn is None:
                 raise StoreError(f"store {self.path} is closed")
@@ -178,14 +195,25 @@ class Store:
 
         Do not nest transactions: a nested one runs on its own cursor and may conflict.
         """
-        with self._request() as cur:
-            cur.execute("BEGIN TRANSACTION")
-            try:
-                yield cur
-            except BaseException:
-                cur.execute("ROLLBACK")
-                raise
-            cur.execute("COMMIT")
+        with self._turn:
+            self._writers_waiting += 1
+        try:
+            self._lock.acquire()
+        finally:
+            with self._turn:
+                self._writers_waiting -= 1
+                self._turn.notify_all()
+        try:
+            with self._request(write=True) as cur:
+                cur.execute("BEGIN TRANSACTION")
+                try:
+                    yield cur
+                except BaseException:
+                    cur.execute("ROLLBACK")
+                    raise
+                cur.execute("COMMIT")
+        finally:
+            self._lock.release()
 
     def checkpoint(self, *, attempts: int = 20, wait_s: float = 0.05) -> bool:
         """Write the WAL into the database file (``CHECKPOINT``); returns whether it ran.

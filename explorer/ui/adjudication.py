@@ -126,7 +126,7 @@ class AdjudicationView:
         label, ftype, text = values
         done = pair.write(lambda: corrections.adjudicate(
             pair.ctx.store, base.qa_id, author=pair.author(), role=pair.role(), label=label, failure_type=ftype,
-            explanation=text, note=note, base_revision=base.revision), "Adjudicated")
+            explanation=text, note=note, base_revision=base.revision), "Adjudicated", action="adjudicate")
         if done is not None:
             self.show(base.qa_id)
         return done

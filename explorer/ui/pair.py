@@ -42,7 +42,7 @@ class PairPanel:
     """Shows one QA pair and edits its label. Call :meth:`show` with a qa_id."""
 
     def __init__(self, gui: Any, ctx: ExplorerContext, state: ClientState, *,
-                 notify: Callable[[str, str], None], on_saved: Callable[[str], None],
+                 notify: Callable[[str, str], None], on_saved: Callable[[str, str], None],
                  on_select: Callable[[str], None] | None = None) -> None:
         self.gui, self.ctx, self.state = gui, ctx, state
         self._notify, self._on_saved = notify, on_saved
@@ -239,14 +239,14 @@ class PairPanel:
             return self.write(lambda: corrections.annotate(
                 self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision, label=label,
                 failure_type=ftype, explanation=text, note=self.note.value or None, role=self.role(),
-            ), "Saved")
+            ), "Saved", action="annotate")
         return self.write(lambda: corrections.edit(
             self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
             label=label if label != base.label else None,
             failure_type=ftype if ftype != base.failure_type else None,
             explanation=text if text != base.explanation else None,
             note=self.note.value or None, role=self.role(),
-        ), "Saved")
+        ), "Saved", action="edit")
 
     def do_review(self, action: str) -> LabelState | None:
         """Accept, reject or undo the pair (based on the revision shown)."""
@@ -255,14 +255,16 @@ class PairPanel:
         fn = {"accept": corrections.accept, "reject": corrections.reject, "undo": corrections.undo}[action]
         base = self.label_state
         return self.write(lambda: fn(self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
-                                      note=self.note.value or None, role=self.role()), action.capitalize() + "ed" if action != "undo" else "Undone")
+                                      note=self.note.value or None, role=self.role()),
+                          action.capitalize() + "ed" if action != "undo" else "Undone", action=action)
 
     def notify(self, title: str, body: str) -> None:
         """A short notification in this tab."""
         self._notify(title, body)
 
-    def write(self, op: Callable[[], LabelState], done: str) -> LabelState | None:
-        """Run the write ``op``; show a conflict or a refusal, else the new state (editor, history)."""
+    def write(self, op: Callable[[], LabelState], done: str, *, action: str) -> LabelState | None:
+        """Run the write ``op`` (an ``action`` of the event log); show a conflict or a refusal, else
+        the new state: the notification first (the write is committed), then editor and history."""
         try:
             new_state = op()
         except ConflictError as exc:
@@ -284,12 +286,12 @@ class PairPanel:
         self.conflict = None
         self.conflict_md.visible = False
         self.reload.visible = False
+        self._notify(done, f"revision {new_state.revision}, status {new_state.status}")
         row = self.ctx.store.qa(qa_id)
         if row is not None:
             self.row = row
             self.truth.content = self._truth_md(row)
         self._fill_editor(new_state)
         self._show_history(qa_id)
-        self._notify(done, f"revision {new_state.revision}, status {new_state.status}")
-        self._on_saved(qa_id)
+        self._on_saved(qa_id, action)
         return new_state

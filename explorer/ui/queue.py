@@ -24,7 +24,7 @@ QUEUE_MOVES = ("Previous", "Next")
 
 
 class QueuePanel:
-    """The user's queues. Call :meth:`refresh` after sign-in and after every save."""
+    """The user's queues. Call :meth:`refresh` after sign-in, :meth:`saved` after each save."""
 
     def __init__(self, gui: Any, ctx: ExplorerContext, state: ClientState, *,
                  on_select: Callable[[str], None], notify: Callable[[str, str], None]) -> None:
@@ -62,6 +62,14 @@ class QueuePanel:
             self._quiet = False
         self._show_progress()
         self.folder.visible = True
+
+    def saved(self, qa_id: str, action: str) -> None:
+        """The tab's user wrote ``action`` on ``qa_id``: an action that counts as done marks the pair
+        done in their queues at once (the next :meth:`refresh` reads the same from the log)."""
+        if action not in assignments.DONE_ACTIONS or not self.queues:
+            return
+        self.queues = [q.marked_done(qa_id) for q in self.queues]
+        self._show_progress()
 
     def _batch_chosen(self, _event: Any) -> None:
         if not self._quiet:

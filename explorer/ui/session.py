@@ -18,6 +18,7 @@ from explorer.ui.queue import QueuePanel
 from explorer.ui.scene import EpisodeScene
 from explorer.ui.state import ClientState
 from explorer.ui.timeline import Timeline
+from explorer.ui.widgets import LatestWorker
 from explorer.viewing.episodes import nominal_of
 from explorer.viewing.numbering import step_text
 
@@ -26,6 +27,10 @@ if TYPE_CHECKING:
 
 CONTROL_WIDTH_PX = 430
 PAIR_WIDTH_PX = 760
+
+# After a save the results list and the queue are read again once the tab's saves have paused
+# this long: the save's answer does not wait for them, and a burst of saves refreshes once.
+REFRESH_SETTLE_S = 0.3
 
 
 class ClientSession:
@@ -40,6 +45,7 @@ class ClientSession:
         gui.configure_theme(control_width="large", show_share_button=False, brand_color=(40, 90, 160))
         gui.set_panel_label("FailAtlas explorer")
         self.scene = EpisodeScene(client, robot_kind=ctx.robot_kind)
+        self.refresher = LatestWorker("failatlas-refresh")
         tabs = gui.add_tab_group()
         with tabs.add_tab("Browse"):
             self.queue = QueuePanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
@@ -151,10 +157,20 @@ class ClientSession:
             return None
         return ep.subtask_of_row(self.scene.row)
 
-    def _saved(self, qa_id: str) -> None:
+    def _saved(self, qa_id: str, action: str) -> None:
+        """A write of this tab committed: the queue's progress counts it now; the results list (its
+        counts and labels) and the queues are read again shortly after, off the save's path."""
+        self.queue.saved(qa_id, action)
+        self.refresher.submit(lambda: self._refresh_after_save(qa_id), settle_s=REFRESH_SETTLE_S)
+
+    def _refresh_after_save(self, qa_id: str) -> None:
         self.browse.refresh()
         self.browse.mark_selected(qa_id)
         self.queue.refresh()
+
+    def wait_refreshed(self, timeout_s: float = 10.0) -> bool:
+        """Block until the refresh after the last save has run (tests); False on timeout."""
+        return self.refresher.wait_idle(timeout_s)
 
     def signed_in(self) -> None:
         """The tab's user and role are set: show their queue (and open its first pair not done) and,
@@ -173,4 +189,5 @@ class ClientSession:
     def close(self) -> None:
         """The tab went away: stop its playback thread."""
         self.timeline.close()
+        self.refresher.close()
         self.browse.gallery_worker.close()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
@@ -85,15 +86,18 @@ class LatestWorker:
 
         self._cond = threading.Condition()
         self._job: Callable[[], None] | None = None
+        self._not_before = 0.0  # monotonic time before which the pending job waits
         self._busy = False
         self._closed = False
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
         self._thread.start()
 
-    def submit(self, job: Callable[[], None]) -> None:
-        """Run ``job`` soon (replacing a job that has not started)."""
+    def submit(self, job: Callable[[], None], *, settle_s: float = 0.0) -> None:
+        """Run ``job`` soon (replacing a job that has not started); with ``settle_s``, once no other
+        job was submitted for that long (a burst of saves refreshes once, after it)."""
         with self._cond:
             self._job = job
+            self._not_before = time.monotonic() + settle_s
             self._cond.notify_all()
 
     def wait_idle(self, timeout_s: float = 10.0) -> bool:
@@ -111,6 +115,8 @@ class LatestWorker:
         while True:
             with self._cond:
                 self._cond.wait_for(lambda: self._job is not None or self._closed)
+                while not self._closed and (left := self._not_before - time.monotonic()) > 0:
+                    self._cond.wait(left)  # a newer submit moves the time on
                 if self._closed:
                     return
                 job, self._job, self._busy = self._job, None, True

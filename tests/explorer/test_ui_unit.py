@@ -144,7 +144,9 @@ def _conflict_undo_escaping(store, server, server_b) -> None:
     undone = alice.pair.do_review("undo")
     assert undone is not None and store.qa(qa["qa_id"])["explanation"] == qa["explanation"]
     accepted = alice.pair.do_review("accept")
-    assert accepted.status == "accepted" and alice.browse.review.handle.options[0].startswith("all (")
+    assert accepted.status == "accepted"
+    assert alice.wait_refreshed()  # the results' counts are read again just after a save
+    assert alice.browse.review.handle.options[0].startswith("all (")
     assert any(o.startswith("accepted (1)") for o in alice.browse.review.handle.options)
 
 
