@@ -228,12 +228,47 @@ def _open_as(browser, app, token: str):
     return context, page, session
 
 
+def _cohen_kappa(a: list[str], b: list[str]) -> float:
+    """Cohen's kappa from its definition (observed vs chance agreement): the test's own oracle."""
+    n = len(a)
+    observed = sum(x == y for x, y in zip(a, b, strict=True)) / n
+    chance = sum((a.count(c) / n) * (b.count(c) / n) for c in set(a) | set(b))
+    return (observed - chance) / (1 - chance)
+
+
+def _work_queue(page, session, st, queue: list[str], *, planted: dict[str, str], tmp_path: Path,
+                shot: str | None = None) -> None:
+    """Go through ``queue`` in the browser: agree with each pair (Save), or, for a planted pair,
+    flip the label and write the given explanation first; Next after each."""
+    from annotations import corrections
+
+    user = session.state.user
+    page.get_by_text(f"done 0 of {len(queue)}").first.wait_for(timeout=30_000)
+    for i, qa_id in enumerate(queue):
+        wait_until(lambda q=qa_id: session.state.qa_id == q and session.pair.label_state is not None
+                   and session.pair.label_state.qa_id == q, what=f"{user}'s queue pair {i + 1}")
+        if qa_id in planted:
+            flipped = "no" if session.pair.label_state.label == "yes" else "yes"
+            _choose(page, "Label", f"^{flipped}$")
+            wait_until(lambda v=flipped: session.pair.label.value == v, what="the flipped label to reach the server")
+            _fill(page, lambda: session.pair.explanation.value, "Explanation", planted[qa_id], tag="textarea")
+        _click(page, session.pair.save)
+        wait_until(lambda q=qa_id: user in [e.author for e in corrections.history(st, q)], what=f"{user}'s save")
+        page.get_by_text(f"done {i + 1} of {len(queue)}").first.wait_for(timeout=30_000)
+        if shot and i == 2:
+            _shot(page, tmp_path, shot)
+        if i < len(queue) - 1:
+            page.get_by_role("button", name="Next", exact=True).click()
+
+
 def test_team_queue_and_adjudication(browser, tmp_path: Path) -> None:
-    """Two annotators and a reviewer: alice works through her queue in the browser, bob (through the
-    library) disagrees on one pair, the reviewer settles it in the browser and the export carries it."""
+    """Two annotators and a reviewer, all in the browser: 20 pairs assigned with overlap 2; alice
+    agrees with every pair, bob disagrees on 5 (planted); the agreement's label kappa is the one
+    computed here from the two versions; the reviewer settles the 5 (3 to alice's version, 2 to
+    bob's) and the export that requires adjudication carries exactly the settled labels."""
     import pyarrow.parquet as pq
 
-    from annotations import assignments, corrections, splits, users
+    from annotations import agreement, assignments, corrections, splits, users
     from annotations.exports import ExportOptions, export
     from explorer.ui import ExplorerApp
     from store import Store
@@ -241,7 +276,7 @@ def test_team_queue_and_adjudication(browser, tmp_path: Path) -> None:
 
     tokens = {"alice": "alice-token-0123456789", "bob": "bob-token-0123456789", "rita": "rita-token-0123456789"}
     roles = {"alice": "annotator", "bob": "annotator", "rita": "reviewer"}
-    ds = make_dataset(tmp_path / "data", tasks=("pick_cube",), seeds=range(2))
+    ds = make_dataset(tmp_path / "data", tasks=("pick_cube",), seeds=range(3))
 
     def exported(st: Store, name: str) -> dict[str, dict]:
         out = tmp_path / name
@@ -253,53 +288,64 @@ def test_team_queue_and_adjudication(browser, tmp_path: Path) -> None:
         for name, role in roles.items():
             users.add_user(st, name, role=role, token=tokens[name])
         splits.create_split(st, "main", heldout_tasks=[], val_percent=20)
-        assignments.create_batch(st, "week1", where="task = 'pick_cube'", users=["alice", "bob"], overlap=2, limit=4)
-        queue = [q for q, _ in assignments.queue(st, "week1", "alice")]
+        batch = assignments.create_batch(st, "week1", where="task = 'pick_cube'", users=["alice", "bob"], overlap=2,
+                                         limit=20)
+        assert batch.pairs == 20 and batch.per_user == {"alice": 20, "bob": 20}
+        queue_a = [q for q, _ in assignments.queue(st, "week1", "alice")]
+        queue_b = [q for q, _ in assignments.queue(st, "week1", "bob")]
+        assert sorted(queue_a) == sorted(queue_b)
+        shown = {q: corrections.get_label(st, q) for q in queue_a}
+        disputed = queue_b[1:20:4]  # 5 pairs spread over bob's queue
+        planted = {q: f"No, bob sees it otherwise (pair {i + 1})." for i, q in enumerate(disputed)}
         robot = os.environ.get("FAILATLAS_E2E_ROBOT", "collision")
         with ExplorerApp(st, host="127.0.0.1", port=0, robot_kind=robot) as app:
-            ctx_a, page, alice = _open_as(browser, app, tokens["alice"])
-            assert alice.state.qa_id == queue[0]  # signed in on the queue's first pair
-            page.get_by_text("done 0 of 4").first.wait_for(timeout=30_000)
-            for i, qa_id in enumerate(queue):
-                wait_until(lambda q=qa_id: alice.state.qa_id == q, what=f"queue pair {i + 1}")
-                _click(page, alice.pair.save)  # she agrees with what the pair shows
-                wait_until(lambda q=qa_id: [e.author for e in corrections.history(st, q)] == ["alice"],
-                           what="alice's save")
-                page.get_by_text(f"done {i + 1} of 4").first.wait_for(timeout=30_000)
-                if i == 2:
-                    _shot(page, tmp_path, "team_queue")
-                if i < len(queue) - 1:
-                    page.get_by_role("button", name="Next", exact=True).click()
+            ctx_a, page_a, alice = _open_as(browser, app, tokens["alice"])
+            assert alice.state.qa_id == queue_a[0]  # signed in on the queue's first pair
+            _work_queue(page_a, alice, st, queue_a, planted={}, tmp_path=tmp_path, shot="team_queue")
             ctx_a.close()
+            ctx_b, page_b, bob = _open_as(browser, app, tokens["bob"])
+            _work_queue(page_b, bob, st, queue_b, planted=planted, tmp_path=tmp_path)
+            ctx_b.close()
 
-            versions = {}
-            for i, qa_id in enumerate(queue):
-                state = corrections.get_label(st, qa_id)
-                label = ("no" if state.label == "yes" else "yes") if i == 1 else state.label
-                text = "bob says otherwise" if i == 1 else state.explanation
-                versions[qa_id] = (state.label, state.failure_type, state.explanation)
-                corrections.annotate(st, qa_id, author="bob", role="annotator", base_revision=state.revision,
-                                     label=label, failure_type=state.failure_type, explanation=text)
-            disputed = queue[1]
-            assert disputed not in exported(st, "before")  # an unsettled disagreement is left out
+            mine = {u: {q: corrections.history(st, q) for q in queue_a} for u in ("alice", "bob")}
+            last = {u: {q: [e for e in mine[u][q] if e.author == u][-1] for q in queue_a} for u in mine}
+            labels = {u: [last[u][q].new_label for q in queue_a] for u in last}
+            assert sum(x != y for x, y in zip(labels["alice"], labels["bob"], strict=True)) == 5
+            report = agreement.batch_agreement(st, "week1")
+            assert report["items"] == 20 and report["disagreements"] == 5 and report["adjudicated"] == 0
+            expected = _cohen_kappa(labels["alice"], labels["bob"])
+            assert report["label"]["kappa"] == pytest.approx(expected, abs=1e-9)
+            assert report["pairs"][0]["label"]["kappa"] == pytest.approx(expected, abs=1e-9)
+            assert report["label"]["agreement"] == pytest.approx(15 / 20)
+            assert not set(disputed) & set(exported(st, "before"))  # unsettled disagreements are left out
 
             ctx_r, page_r, rita = _open_as(browser, app, tokens["rita"])
             view = rita.pair.adjudication
             wait_until(lambda: view.folder.visible, what="the reviewer's adjudication section")
-            _click(page_r, view.next)
-            wait_until(lambda: rita.state.qa_id == disputed, what="the disagreement to be selected")
-            page_r.get_by_text("bob says otherwise").first.wait_for(timeout=30_000)
-            _choose(page_r, "Version", "^alice$")
-            wait_until(lambda: view.choice.value == "alice", what="the chosen version to reach the server")
-            _click(page_r, view.use)
-            wait_until(lambda: corrections.history(st, disputed)[-1].action == "adjudicate", what="the adjudication")
-            last = corrections.history(st, disputed)[-1]
-            assert last.author == "rita"
-            row = st.qa(disputed)
-            assert (row["label"], row["failure_type"], row["explanation"]) == versions[disputed]
+            picks: dict[str, str] = {}
+            for n in range(5):
+                _click(page_r, view.next)
+                wait_until(lambda: rita.state.qa_id in planted and rita.state.qa_id not in picks
+                           and view.use is not None and not view.use.disabled, what=f"disagreement {n + 1}")
+                qa_id = rita.state.qa_id
+                page_r.get_by_text(planted[qa_id]).first.wait_for(timeout=30_000)  # bob's version, side by side
+                picks[qa_id] = "alice" if n < 3 else "bob"
+                _choose(page_r, "Version", f"^{picks[qa_id]}$")
+                wait_until(lambda p=picks[qa_id]: view.choice.value == p, what="the chosen version to reach the server")
+                if n == 4:
+                    _shot(page_r, tmp_path, "team_adjudicate")
+                _click(page_r, view.use)
+                wait_until(lambda q=qa_id: corrections.history(st, q)[-1].action == "adjudicate", what="the adjudication")
+                assert corrections.history(st, qa_id)[-1].author == "rita"
             page_r.get_by_text("settled", exact=False).first.wait_for(timeout=30_000)
-            _shot(page_r, tmp_path, "team_adjudicate")
             ctx_r.close()
+        assert sorted(picks) == sorted(disputed)
+        assert agreement.batch_agreement(st, "week1")["adjudicated"] == 5
         settled = exported(st, "after")
-        assert settled[disputed]["label"] == versions[disputed][0]
-        assert settled[disputed]["answer"] == versions[disputed][2]
+        for qa_id, user in picks.items():
+            version = last[user][qa_id]
+            assert (settled[qa_id]["label"], settled[qa_id]["answer"]) == (version.new_label, version.new_explanation)
+            if user == "alice":  # alice agreed with what the pair showed
+                assert settled[qa_id]["label"] == shown[qa_id].label
+            else:
+                assert settled[qa_id]["label"] != shown[qa_id].label and settled[qa_id]["answer"] == planted[qa_id]
