@@ -9,6 +9,7 @@ steps (a release during a carry).
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import math
@@ -89,6 +90,9 @@ class Rollout:
     grasped: list[str | None] = field(default_factory=list)  # body attached after each keyframe
     slip_step: int | None = None  # the step at which an injected release let go of the object
     discard_reason: str | None = None  # set by an injection that could not act meaningfully (e.g. a release with nothing held)
+    # Leading frames (0..shared_frames-1) that are the nominal run's; ``frame_states`` holds the rest.
+    shared_frames: int = 0
+    nominal: NominalRun | None = None  # checkpoints for failures (``run_episode(..., checkpoints=True)``)
 
     @property
     def num_steps(self) -> int:
@@ -107,7 +111,11 @@ class Rollout:
     def render(
         self, renderer: Renderer, cameras: tuple[str, ...]
     ) -> tuple[dict[str, list[np.ndarray]], dict[str, CameraCalibration]]:
-        """Images per camera for frames 0..K (restoring each frame's snapshot) and calibrations."""
+        """Images per camera of the frames with a snapshot (restoring each) and the first calibrations.
+
+        That is frames 0..K, or ``shared_frames``..K for a resumed rollout (the nominal's images show the
+        others).
+        """
         frames: dict[str, list[np.ndarray]] = {c: [] for c in cameras}
         calib: dict[str, CameraCalibration] = {}
         for state in self.frame_states:
@@ -376,6 +384,26 @@ class _Recorder:
                     self._buttons.remove(entry)
         self.sample_objects(step)
 
+    def checkpoint(self, k: int, world: World, previous: Target) -> Checkpoint:
+        """Save the world and what is recorded so far as keyframe ``k`` starts."""
+        attached = (world.attached[0], world.attach_call) if world.attached and world.attach_call else None
+        return Checkpoint(k, world.client.saveState(), world.step_count, attached, np.array(world.arm_target),
+                          world.finger_target_m, len(self.rows_step), len(self.obj_rows), dict(self.first_press_step),
+                          tuple(self._buttons), previous)
+
+    def resumed(self, cp: Checkpoint) -> _Recorder:
+        """A recorder holding this one's rows up to the checkpoint, recording on from there."""
+        other = copy.copy(self)
+        n = cp.rows
+        for name in ("rows_q", "rows_ee", "rows_grip", "rows_kf", "rows_step", "rows_held", "rows_finger",
+                     "rows_arm", "rows_support"):
+            setattr(other, name, getattr(self, name)[:n])
+        other.obj_rows = self.obj_rows[:cp.obj_rows]
+        other.first_press_step = dict(cp.first_press_step)
+        other._buttons = list(cp.buttons)
+        other.active_keyframe = cp.k
+        return other
+
     def record_contacts(self, world: World) -> None:
         names = self.names_by_uid
         held = world.attached[0] if world.attached else None
@@ -408,38 +436,144 @@ class _Recorder:
             rows.append((i, step, pos, quat, nan if joint is None else joint_state(uid, joint)[0]))
 
 
+@dataclass(frozen=True)
+class Checkpoint:
+    """The nominal run as keyframe ``k`` starts: a saved world state and what the executor knew then."""
+
+    k: int
+    state: int  # pybullet saveState id
+    step_count: int
+    attached: tuple[str, tuple[tuple[Any, ...], dict[str, Any], float]] | None  # held body, its constraint call
+    arm_target: np.ndarray
+    finger_target_m: float
+    rows: int  # recorded step rows so far
+    obj_rows: int  # recorded object rows so far
+    first_press_step: dict[str, int]
+    buttons: tuple[tuple[str, int, int, float], ...]  # buttons not pressed yet
+    previous: Target  # the target of keyframe k - 1 (the start pose for k = 0)
+
+
+@dataclass
+class NominalRun:
+    """What failure variants of one (task, seed) resume from: the nominal run's checkpoints and recording.
+
+    A failure changes nothing before its first perturbed keyframe, so its rollout up to that keyframe
+    is the nominal one; :func:`resume_episode` restores the checkpoint there instead of building the
+    scene and simulating the prefix again. Call :meth:`close` when the shard is done with it.
+    """
+
+    world: World
+    task: TaskSpec
+    seed: int
+    scene: dict[str, Any]  # as sampled, before ``press_steps``
+    initial_positions: dict[str, np.ndarray]
+    recorder: _Recorder
+    checkpoints: list[Checkpoint]
+    keyframes: list[dict[str, Any]]
+    grasped: list[str | None]
+
+    def close(self) -> None:
+        """Free the checkpoint states."""
+        for cp in self.checkpoints:
+            try:
+                self.world.client.removeState(cp.state)
+            except Exception:  # noqa: BLE001 - the world may have been reset already
+                pass
+        self.checkpoints = []
+
+
+def nominal_plan(task: TaskSpec) -> list[PlannedKeyframe]:
+    """The task file's keyframes as executed without a failure."""
+    return [PlannedKeyframe(kf, i, kf.anchor) for i, kf in enumerate(task.keyframes)]
+
+
+def divergence_keyframe(task: TaskSpec, injection: Injection, plan: list[PlannedKeyframe]) -> int:
+    """The first keyframe at which a failure's rollout can differ from the nominal one.
+
+    An injection acts at its keyframe, at its perturbed keyframes and wherever its reordered ``plan``
+    differs from the task file's (the :class:`Injection` contract: nothing happens before).
+    """
+    nominal = nominal_plan(task)
+    candidates = [injection.keyframe, *injection.perturbed_keyframes()]
+    candidates += [i for i, (a, b) in enumerate(zip(plan, nominal, strict=True))
+                   if (a.source_k, a.anchor) != (b.source_k, b.anchor)]
+    return max(0, min(candidates))
+
+
 def run_episode(
-    world: World, task: TaskSpec, seed: int, injection: Injection | None = None
+    world: World, task: TaskSpec, seed: int, injection: Injection | None = None, *, checkpoints: bool = False
 ) -> Rollout:
     """Execute (task, seed, injection) in ``world`` and return what it recorded.
 
     The world stays at the end state so that :meth:`Rollout.render` can restore frame snapshots.
+
+    Args:
+        world: the simulator (reset here).
+        task: the task.
+        seed: the scene seed.
+        injection: a failure, or None for the nominal episode.
+        checkpoints: also save a checkpoint as each keyframe starts (``Rollout.nominal``) so that
+            failures can resume from it (:func:`resume_episode`).
     """
     t0 = time.perf_counter()
     scene = build_scene(world, task, seed)
-    ctrl = Controller(world)
     buttons = [f.name for f in task.fixtures if f.kind == "button"]
     rec = _Recorder(world, buttons)
     world.step_hooks.append(rec)
     for _ in range(INITIAL_SETTLE_STEPS):
         world.step()
     initial_positions = {n: world.body_pose(n)[0] for n in world.bodies}
-    frame_states = [world.client.saveState()]
-
-    plan = [PlannedKeyframe(kf, i, kf.anchor) for i, kf in enumerate(task.keyframes)]
+    plan = nominal_plan(task)
     if injection is not None:
         plan = injection.reorder(plan)
-    perturbed = injection.perturbed_keyframes() if injection is not None else set()
-    keyframes: list[dict[str, Any]] = []
-    grasped: list[str | None] = []
     start_pos, start_quat = world.ee_pose()
-    previous: Target | None = Target(start_pos, start_quat, "none")  # "keyframe -1": the start pose
-    for k, planned in enumerate(plan):
+    nominal = None
+    if checkpoints:
+        nominal = NominalRun(world, task, seed, json.loads(json.dumps(scene)), initial_positions, rec, [], [], [])
+    return _execute(world, task, seed, injection, t0=t0, scene=scene, rec=rec, initial_positions=initial_positions,
+                    plan=plan, first_k=0, previous=Target(start_pos, start_quat, "none"), keyframes=[], grasped=[],
+                    frame_states=[world.client.saveState()], nominal=nominal)
+
+
+def resume_episode(nominal: NominalRun, injection: Injection) -> Rollout:
+    """Run a failure of the nominal run's (task, seed) from the checkpoint of its first perturbed keyframe.
+
+    The result equals ``run_episode(world, task, seed, injection)`` (the same physics from the same
+    state, the same records); its ``shared_frames`` leading frames are the nominal's and have no
+    snapshot of their own.
+    """
+    t0 = time.perf_counter()
+    world, task = nominal.world, nominal.task
+    plan = injection.reorder(nominal_plan(task))
+    k0 = divergence_keyframe(task, injection, plan)
+    cp = nominal.checkpoints[k0]
+    world.restore(cp.state, step_count=cp.step_count, attached=cp.attached, arm_target=cp.arm_target,
+                  finger_target_m=cp.finger_target_m)
+    rec = nominal.recorder.resumed(cp)
+    world.step_hooks = [rec]
+    scene = json.loads(json.dumps(nominal.scene))
+    return _execute(world, task, nominal.seed, injection, t0=t0, scene=scene, rec=rec,
+                    initial_positions=dict(nominal.initial_positions), plan=plan, first_k=k0, previous=cp.previous,
+                    keyframes=[dict(kf) for kf in nominal.keyframes[:k0]], grasped=list(nominal.grasped[:k0]),
+                    frame_states=[], nominal=None)
+
+
+def _execute(world: World, task: TaskSpec, seed: int, injection: Injection | None, *, t0: float,
+             scene: dict[str, Any], rec: _Recorder, initial_positions: dict[str, np.ndarray],
+             plan: list[PlannedKeyframe], first_k: int, previous: Target, keyframes: list[dict[str, Any]],
+             grasped: list[str | None], frame_states: list[int], nominal: NominalRun | None) -> Rollout:
+    """Keyframes ``first_k``.. of an episode whose earlier keyframes are recorded in ``rec``."""
+    ctrl = Controller(world)
+    perturbed = injection.perturbed_keyframes() if injection is not None else set()
+    for k in range(first_k, len(plan)):
+        planned = plan[k]
+        if nominal is not None:
+            nominal.checkpoints.append(rec.checkpoint(k, world, previous))
         rec.active_keyframe = k
         start_step = world.step_count + 1
         nominal_anchor = task.keyframes[planned.source_k].anchor
-        nominal = resolve_target(world, planned.spec, nominal_anchor)
-        # What sub-task k of the task file asks for now (differs from ``nominal`` after a swap).
+        nominal_target = resolve_target(world, planned.spec, nominal_anchor)
+        # What sub-task k of the task file asks for now (differs from ``nominal_target`` after a swap).
         expected = resolve_target(world, task.keyframes[k], task.keyframes[k].anchor)
         target = resolve_target(world, planned.spec, planned.anchor)
         if injection is not None:
@@ -465,7 +599,7 @@ def run_episode(
         grasped.append(world.attached[0] if world.attached else None)
         keyframes.append({
             "k": k, "source_k": planned.source_k, "anchor": planned.anchor,
-            "nominal_pos": tuple(nominal.pos.tolist()), "nominal_quat": tuple(nominal.quat.tolist()),
+            "nominal_pos": tuple(nominal_target.pos.tolist()), "nominal_quat": tuple(nominal_target.quat.tolist()),
             "target_pos": tuple(target.pos.tolist()), "target_quat": tuple(target.quat.tolist()),
             "reached_pos": tuple(reached_pos.tolist()), "reached_quat": tuple(reached_quat.tolist()),
             "expected_pos": tuple(expected.pos.tolist()), "expected_quat": tuple(expected.quat.tolist()),
@@ -485,6 +619,9 @@ def run_episode(
     world.client.removeState(frame_states[-1])
     frame_states[-1] = world.client.saveState()
     world.step_hooks.remove(rec)
+    if nominal is not None:
+        nominal.keyframes = [dict(kf) for kf in keyframes]
+        nominal.grasped = list(grasped)
 
     n = len(rec.rows_step)
     ee = np.array(rec.rows_ee, dtype=np.float32).reshape(n, 7)
@@ -513,7 +650,8 @@ def run_episode(
     slip_step = getattr(injection, "slip_step", None) if injection is not None else None
     return Rollout(task, seed, bool(success), scene, keyframes, steps, objects, frame_states,
                    time.perf_counter() - t0, world, grasped, slip_step=slip_step,
-                   discard_reason=getattr(injection, "discard_reason", None) if injection is not None else None)
+                   discard_reason=getattr(injection, "discard_reason", None) if injection is not None else None,
+                   shared_frames=first_k, nominal=nominal)
 
 
 def scene_json(scene: dict[str, Any]) -> str:
@@ -521,4 +659,5 @@ def scene_json(scene: dict[str, Any]) -> str:
     return json.dumps(scene, sort_keys=True, separators=(",", ":"))
 
 
-__all__ = ["Injection", "PlannedKeyframe", "Rollout", "Target", "build_scene", "run_episode"]
+__all__ = ["Checkpoint", "Injection", "NominalRun", "PlannedKeyframe", "Rollout", "Target", "build_scene",
+           "divergence_keyframe", "resume_episode", "run_episode"]
