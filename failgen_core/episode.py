@@ -9,11 +9,11 @@ steps (a release during a carry).
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -90,9 +90,8 @@ class Rollout:
     grasped: list[str | None] = field(default_factory=list)  # body attached after each keyframe
     slip_step: int | None = None  # the step at which an injected release let go of the object
     discard_reason: str | None = None  # set by an injection that could not act meaningfully (e.g. a release with nothing held)
-    # Leading frames (0..shared_frames-1) that are the nominal run's; ``frame_states`` holds the rest.
+    # Leading frames (0..shared_frames-1) that are the nominal run's: :meth:`render` leaves them out.
     shared_frames: int = 0
-    nominal: NominalRun | None = None  # checkpoints for failures (``run_episode(..., checkpoints=True)``)
 
     @property
     def num_steps(self) -> int:
@@ -118,7 +117,7 @@ class Rollout:
         """
         frames: dict[str, list[np.ndarray]] = {c: [] for c in cameras}
         calib: dict[str, CameraCalibration] = {}
-        for state in self.frame_states:
+        for state in self.frame_states[self.shared_frames:]:
             self.world.client.restoreState(stateId=state)
             for cam in cameras:
                 image, cal = renderer.render(self.world, cam)
@@ -384,26 +383,6 @@ class _Recorder:
                     self._buttons.remove(entry)
         self.sample_objects(step)
 
-    def checkpoint(self, k: int, world: World, previous: Target) -> Checkpoint:
-        """Save the world and what is recorded so far as keyframe ``k`` starts."""
-        attached = (world.attached[0], world.attach_call) if world.attached and world.attach_call else None
-        return Checkpoint(k, world.client.saveState(), world.step_count, attached, np.array(world.arm_target),
-                          world.finger_target_m, len(self.rows_step), len(self.obj_rows), dict(self.first_press_step),
-                          tuple(self._buttons), previous)
-
-    def resumed(self, cp: Checkpoint) -> _Recorder:
-        """A recorder holding this one's rows up to the checkpoint, recording on from there."""
-        other = copy.copy(self)
-        n = cp.rows
-        for name in ("rows_q", "rows_ee", "rows_grip", "rows_kf", "rows_step", "rows_held", "rows_finger",
-                     "rows_arm", "rows_support"):
-            setattr(other, name, getattr(self, name)[:n])
-        other.obj_rows = self.obj_rows[:cp.obj_rows]
-        other.first_press_step = dict(cp.first_press_step)
-        other._buttons = list(cp.buttons)
-        other.active_keyframe = cp.k
-        return other
-
     def record_contacts(self, world: World) -> None:
         names = self.names_by_uid
         held = world.attached[0] if world.attached else None
@@ -436,50 +415,43 @@ class _Recorder:
             rows.append((i, step, pos, quat, nan if joint is None else joint_state(uid, joint)[0]))
 
 
-@dataclass(frozen=True)
-class Checkpoint:
-    """The nominal run as keyframe ``k`` starts: a saved world state and what the executor knew then."""
-
-    k: int
-    state: int  # pybullet saveState id
-    step_count: int
-    attached: tuple[str, tuple[tuple[Any, ...], dict[str, Any], float]] | None  # held body, its constraint call
-    arm_target: np.ndarray
-    finger_target_m: float
-    rows: int  # recorded step rows so far
-    obj_rows: int  # recorded object rows so far
-    first_press_step: dict[str, int]
-    buttons: tuple[tuple[str, int, int, float], ...]  # buttons not pressed yet
-    previous: Target  # the target of keyframe k - 1 (the start pose for k = 0)
-
-
 @dataclass
-class NominalRun:
-    """What failure variants of one (task, seed) resume from: the nominal run's checkpoints and recording.
+class ResumePoint:
+    """The nominal run as keyframe ``k`` starts, handed to ``run_episode``'s ``on_keyframe`` callback.
 
-    A failure changes nothing before its first perturbed keyframe, so its rollout up to that keyframe
-    is the nominal one; :func:`resume_episode` restores the checkpoint there instead of building the
-    scene and simulating the prefix again. Call :meth:`close` when the shard is done with it.
+    A failure changes nothing before its first perturbed keyframe (:func:`divergence_keyframe`), so its
+    rollout up to there is the nominal one. pybullet's saved states do not hold everything the solver
+    carries from step to step (the broadphase's pair cache and its incremental clean-up, hence the
+    islands solved together), so a failure resumed in a world restored with ``restoreState`` after
+    another rollout can differ in the last float bits. A copy of the whole process taken here
+    (``os.fork``) holds all of it: :meth:`run` continues the episode with a failure in such a copy and
+    gives the same rollout as re-simulating from the start.
     """
 
     world: World
     task: TaskSpec
     seed: int
-    scene: dict[str, Any]  # as sampled, before ``press_steps``
+    k: int
+    t0: float
+    scene: dict[str, Any]
+    rec: _Recorder
     initial_positions: dict[str, np.ndarray]
-    recorder: _Recorder
-    checkpoints: list[Checkpoint]
     keyframes: list[dict[str, Any]]
     grasped: list[str | None]
+    previous: Target
+    frame_states: list[int]
 
-    def close(self) -> None:
-        """Free the checkpoint states."""
-        for cp in self.checkpoints:
-            try:
-                self.world.client.removeState(cp.state)
-            except Exception:  # noqa: BLE001 - the world may have been reset already
-                pass
-        self.checkpoints = []
+    def run(self, injection: Injection) -> Rollout:
+        """Continue this episode with ``injection`` from keyframe ``k``; call it in a forked copy only.
+
+        It takes over the world, the recorder and the lists of the nominal run; the result's first
+        ``k + 1`` frames are the nominal's (``shared_frames``) and have snapshots from it.
+        """
+        plan = injection.reorder(nominal_plan(self.task))
+        return _execute(self.world, self.task, self.seed, injection, t0=time.perf_counter(), scene=self.scene,
+                        rec=self.rec, initial_positions=self.initial_positions, plan=plan, first_k=self.k,
+                        previous=self.previous, keyframes=self.keyframes, grasped=self.grasped,
+                        frame_states=self.frame_states, on_keyframe=None, shared_frames=self.k + 1)
 
 
 def nominal_plan(task: TaskSpec) -> list[PlannedKeyframe]:
@@ -501,7 +473,8 @@ def divergence_keyframe(task: TaskSpec, injection: Injection, plan: list[Planned
 
 
 def run_episode(
-    world: World, task: TaskSpec, seed: int, injection: Injection | None = None, *, checkpoints: bool = False
+    world: World, task: TaskSpec, seed: int, injection: Injection | None = None, *,
+    on_keyframe: Callable[[ResumePoint], None] | None = None,
 ) -> Rollout:
     """Execute (task, seed, injection) in ``world`` and return what it recorded.
 
@@ -512,8 +485,8 @@ def run_episode(
         task: the task.
         seed: the scene seed.
         injection: a failure, or None for the nominal episode.
-        checkpoints: also save a checkpoint as each keyframe starts (``Rollout.nominal``) so that
-            failures can resume from it (:func:`resume_episode`).
+        on_keyframe: called as each keyframe starts, before anything of it is done, with the
+            :class:`ResumePoint` there (the generator forks failures from it).
     """
     t0 = time.perf_counter()
     scene = build_scene(world, task, seed)
@@ -527,48 +500,24 @@ def run_episode(
     if injection is not None:
         plan = injection.reorder(plan)
     start_pos, start_quat = world.ee_pose()
-    nominal = None
-    if checkpoints:
-        nominal = NominalRun(world, task, seed, json.loads(json.dumps(scene)), initial_positions, rec, [], [], [])
     return _execute(world, task, seed, injection, t0=t0, scene=scene, rec=rec, initial_positions=initial_positions,
                     plan=plan, first_k=0, previous=Target(start_pos, start_quat, "none"), keyframes=[], grasped=[],
-                    frame_states=[world.client.saveState()], nominal=nominal)
-
-
-def resume_episode(nominal: NominalRun, injection: Injection) -> Rollout:
-    """Run a failure of the nominal run's (task, seed) from the checkpoint of its first perturbed keyframe.
-
-    The result equals ``run_episode(world, task, seed, injection)`` (the same physics from the same
-    state, the same records); its ``shared_frames`` leading frames are the nominal's and have no
-    snapshot of their own.
-    """
-    t0 = time.perf_counter()
-    world, task = nominal.world, nominal.task
-    plan = injection.reorder(nominal_plan(task))
-    k0 = divergence_keyframe(task, injection, plan)
-    cp = nominal.checkpoints[k0]
-    world.restore(cp.state, step_count=cp.step_count, attached=cp.attached, arm_target=cp.arm_target,
-                  finger_target_m=cp.finger_target_m)
-    rec = nominal.recorder.resumed(cp)
-    world.step_hooks = [rec]
-    scene = json.loads(json.dumps(nominal.scene))
-    return _execute(world, task, nominal.seed, injection, t0=t0, scene=scene, rec=rec,
-                    initial_positions=dict(nominal.initial_positions), plan=plan, first_k=k0, previous=cp.previous,
-                    keyframes=[dict(kf) for kf in nominal.keyframes[:k0]], grasped=list(nominal.grasped[:k0]),
-                    frame_states=[], nominal=None)
+                    frame_states=[world.client.saveState()], on_keyframe=on_keyframe)
 
 
 def _execute(world: World, task: TaskSpec, seed: int, injection: Injection | None, *, t0: float,
              scene: dict[str, Any], rec: _Recorder, initial_positions: dict[str, np.ndarray],
              plan: list[PlannedKeyframe], first_k: int, previous: Target, keyframes: list[dict[str, Any]],
-             grasped: list[str | None], frame_states: list[int], nominal: NominalRun | None) -> Rollout:
+             grasped: list[str | None], frame_states: list[int],
+             on_keyframe: Callable[[ResumePoint], None] | None, shared_frames: int = 0) -> Rollout:
     """Keyframes ``first_k``.. of an episode whose earlier keyframes are recorded in ``rec``."""
     ctrl = Controller(world)
     perturbed = injection.perturbed_keyframes() if injection is not None else set()
     for k in range(first_k, len(plan)):
         planned = plan[k]
-        if nominal is not None:
-            nominal.checkpoints.append(rec.checkpoint(k, world, previous))
+        if on_keyframe is not None:
+            on_keyframe(ResumePoint(world, task, seed, k, t0, scene, rec, initial_positions, keyframes, grasped,
+                                    previous, frame_states))
         rec.active_keyframe = k
         start_step = world.step_count + 1
         nominal_anchor = task.keyframes[planned.source_k].anchor
@@ -619,9 +568,6 @@ def _execute(world: World, task: TaskSpec, seed: int, injection: Injection | Non
     world.client.removeState(frame_states[-1])
     frame_states[-1] = world.client.saveState()
     world.step_hooks.remove(rec)
-    if nominal is not None:
-        nominal.keyframes = [dict(kf) for kf in keyframes]
-        nominal.grasped = list(grasped)
 
     n = len(rec.rows_step)
     ee = np.array(rec.rows_ee, dtype=np.float32).reshape(n, 7)
@@ -651,7 +597,7 @@ def _execute(world: World, task: TaskSpec, seed: int, injection: Injection | Non
     return Rollout(task, seed, bool(success), scene, keyframes, steps, objects, frame_states,
                    time.perf_counter() - t0, world, grasped, slip_step=slip_step,
                    discard_reason=getattr(injection, "discard_reason", None) if injection is not None else None,
-                   shared_frames=first_k, nominal=nominal)
+                   shared_frames=shared_frames)
 
 
 def scene_json(scene: dict[str, Any]) -> str:
@@ -659,5 +605,5 @@ def scene_json(scene: dict[str, Any]) -> str:
     return json.dumps(scene, sort_keys=True, separators=(",", ":"))
 
 
-__all__ = ["Checkpoint", "Injection", "NominalRun", "PlannedKeyframe", "Rollout", "Target", "build_scene",
-           "divergence_keyframe", "resume_episode", "run_episode"]
+__all__ = ["Injection", "PlannedKeyframe", "ResumePoint", "Rollout", "Target", "build_scene",
+           "divergence_keyframe", "run_episode"]

@@ -25,9 +25,16 @@ from pathlib import Path
 import numpy as np
 
 __all__ = [
+    "COMPOSED_GRIDS",
+    "GRID_LAYOUT_FILE",
     "LABEL_BOX_COLOR",
     "WHITE",
+    "ComposedGrids",
+    "compose_grid_png",
+    "composed_grid_file",
+    "decode_png",
     "encode_png",
+    "episode_grid_pngs",
     "frame_label_box",
     "grid_shape",
     "render_episode_grids",
@@ -411,3 +418,161 @@ def save_episode_grids(
     for k, canvas in _episode_grids_in_place(frames, camera_order, num_frames, label_frames, cell_gap_px):
         paths[k] = save_grid_png(canvas, folder / f"{k}.png", compress_level=compress_level)
     return paths
+
+
+def episode_grid_pngs(
+    frames: Mapping[str, Sequence[np.ndarray]],
+    *,
+    camera_order: Sequence[str],
+    num_frames: int,
+    label_frames: bool = True,
+    cell_gap_px: int = 2,
+    compress_level: int = 1,
+) -> list[bytes]:
+    """The PNG bytes of the K grids of an episode, as :func:`save_episode_grids` would write them."""
+    pngs: list[bytes] = [b""] * (num_frames - 1)
+    for k, canvas in _episode_grids_in_place(frames, camera_order, num_frames, label_frames, cell_gap_px):
+        pngs[k] = encode_png(canvas, compress_level=compress_level)
+    return pngs
+
+
+# ----------------------------------------------------------------------------- grids on demand
+GRID_LAYOUT_FILE = "grids.json"  # in images/<task>/<episode>/: camera_order and num_frames of its grids
+
+
+def decode_png(data: bytes) -> np.ndarray:
+    """Decode an RGB PNG to an ``(H, W, 3)`` uint8 array.
+
+    Frames written by :func:`encode_png` (8-bit RGB, one IDAT chunk set, "Up" filter on every row)
+    are decoded here with zlib and a cumulative sum; anything else goes to Pillow.
+    """
+    if data[:8] == _PNG_SIGNATURE:
+        pos, idat, header = 8, [], b""
+        while pos + 8 <= len(data):
+            (length,) = struct.unpack(">I", data[pos:pos + 4])
+            kind = data[pos + 4:pos + 8]
+            if kind == b"IHDR":
+                header = data[pos + 8:pos + 8 + length]
+            elif kind == b"IDAT":
+                idat.append(data[pos + 8:pos + 8 + length])
+            elif kind == b"IEND":
+                break
+            pos += 12 + length
+        if len(header) == 13 and header[8:] == b"\x08\x02\x00\x00\x00" and idat:
+            width, height = struct.unpack(">II", header[:8])
+            raw = zlib.decompress(b"".join(idat))
+            if len(raw) == height * (width * 3 + 1):
+                lines = np.frombuffer(raw, dtype=np.uint8).reshape(height, width * 3 + 1)
+                if np.all(lines[:, 0] == _PNG_FILTER_UP):
+                    rows = np.cumsum(lines[:, 1:], axis=0, dtype=np.uint8)  # uint8 wraps: undoes "Up"
+                    return rows.reshape(height, width, 3)
+    import io
+
+    from PIL import Image
+
+    with Image.open(io.BytesIO(data)) as img:
+        return np.asarray(img.convert("RGB"))
+
+
+def compose_grid_png(images_dir: str | Path, subtask: int) -> bytes:
+    """The PNG bytes of an episode's sub-task grid, composed from the frames in its image folder.
+
+    The same bytes as the file :func:`save_episode_grids` writes for the episode: the same frames,
+    layout (``grids.json``: camera order and frame count) and encoder.
+
+    Raises:
+        FileNotFoundError: the folder has no ``grids.json`` or a frame is missing.
+        ValueError: the layout is unreadable or ``subtask`` is out of range (the message names the folder).
+    """
+    import json
+
+    folder = Path(images_dir)
+    try:
+        layout = json.loads((folder / GRID_LAYOUT_FILE).read_text())
+        cameras = [str(c) for c in layout["camera_order"]]
+        num_frames = int(layout["num_frames"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{folder / GRID_LAYOUT_FILE}: not a grid layout ({exc}); regenerate the episode") from None
+    if not 0 <= subtask <= num_frames - 2:
+        raise ValueError(f"{folder}: sub-task {subtask} is out of range 0..{num_frames - 2}")
+    frames = {c: [decode_png((folder / f"{c}_{f}.png").read_bytes()) for f in range(subtask + 2)] for c in cameras}
+    grid = render_grid(frames, camera_order=cameras, subtask=subtask, num_frames=num_frames)
+    return encode_png(grid)
+
+
+class ComposedGrids:
+    """A small cache of composed grid files, for readers that want a path (exports, explorer, evaluation).
+
+    A dataset written without grid files (``GenerationOptions.store_grids`` off) records each grid's
+    path ``grids/<task>/<episode>/<k>.png``; :meth:`file` composes a missing one from
+    ``images/<task>/<episode>/`` into a private temporary folder and returns it. The newest
+    ``max_files`` stay; older ones are deleted (a hard link made from one, e.g. by an export, keeps its
+    bytes). A dataset with its grids on disk never reaches here.
+    """
+
+    def __init__(self, max_files: int = 256) -> None:
+        import threading
+        from collections import OrderedDict
+
+        self.max_files = max_files
+        self._files: OrderedDict[tuple[str, str], Path] = OrderedDict()
+        self._lock = threading.Lock()
+        self._folder: Path | None = None
+
+    def _cache_folder(self) -> Path:
+        if self._folder is None:
+            import atexit
+            import shutil
+            import tempfile
+
+            self._folder = Path(tempfile.mkdtemp(prefix="failatlas-grids-"))
+            atexit.register(shutil.rmtree, self._folder, True)
+        return self._folder
+
+    def file(self, root: str | Path, rel: str) -> Path | None:
+        """The composed grid of dataset path ``rel`` (``grids/<task>/<episode>/<k>.png``), or None.
+
+        None when ``rel`` is no such path or the episode's image folder holds no grid layout; an
+        unreadable or missing frame also gives None (the grid then reads as missing).
+        """
+        parts = rel.split("/")
+        if len(parts) != 4 or parts[0] != "grids" or not parts[3].endswith(".png") or not parts[3][:-4].isdigit():
+            return None
+        if any(p in ("", ".", "..") or "\\" in p for p in parts):
+            return None
+        key = (str(root), rel)
+        with self._lock:
+            known = self._files.get(key)
+            if known is not None and known.is_file():
+                self._files.move_to_end(key)
+                return known
+        images_dir = Path(root) / "images" / parts[1] / parts[2]
+        if not (images_dir / GRID_LAYOUT_FILE).is_file():
+            return None
+        try:
+            data = compose_grid_png(images_dir, int(parts[3][:-4]))
+        except (OSError, ValueError):
+            return None
+        import hashlib
+        import os
+
+        name = hashlib.sha256("\0".join(key).encode()).hexdigest()[:32]
+        target = self._cache_folder() / f"{name}.png"
+        tmp = target.with_name(f"{name}.{os.getpid()}.{id(data)}.tmp")
+        tmp.write_bytes(data)
+        os.replace(tmp, target)
+        with self._lock:
+            self._files[key] = target
+            self._files.move_to_end(key)
+            while len(self._files) > self.max_files:
+                _, old = self._files.popitem(last=False)
+                old.unlink(missing_ok=True)
+        return target
+
+
+COMPOSED_GRIDS = ComposedGrids()
+
+
+def composed_grid_file(root: str | Path, rel: str) -> Path | None:
+    """:meth:`ComposedGrids.file` of the process-wide cache (see :class:`ComposedGrids`)."""
+    return COMPOSED_GRIDS.file(root, rel)

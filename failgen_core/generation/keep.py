@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +21,7 @@ from failgen_core.dataset.records import (
     QARecord,
     StepRecord,
     columns_table,
-    file_checksum,
+    image_checksum,
 )
 from failgen_core.dataset.shards import write_shard
 from failgen_core.failures.types import FAILURE_MODES
@@ -97,32 +97,96 @@ class KeptEpisode:
     measured: dict[str, Any] | None = None  # the realised perturbation and the outcome message
 
 
+@dataclass
+class RenderedFrames:
+    """Frames of an episode, per camera in frame order: images, calibrations and (once encoded) PNG bytes."""
+
+    images: dict[str, list[np.ndarray]]
+    calibrations: dict[str, list[Any]]
+    png: dict[str, list[bytes]] = field(default_factory=dict)
+
+    def head(self, n: int) -> RenderedFrames:
+        """The first ``n`` frames."""
+        return RenderedFrames({c: v[:n] for c, v in self.images.items()}, {c: v[:n] for c, v in self.calibrations.items()},
+                              {c: v[:n] for c, v in self.png.items()})
+
+    def then(self, other: RenderedFrames) -> RenderedFrames:
+        """These frames followed by ``other``'s (PNG bytes only where both have them)."""
+        cams = list(self.images) or list(other.images)
+        png = {c: self.png[c] + other.png[c] for c in cams if c in self.png and c in other.png}
+        return RenderedFrames({c: self.images.get(c, []) + other.images.get(c, []) for c in cams},
+                              {c: self.calibrations.get(c, []) + other.calibrations.get(c, []) for c in cams}, png)
+
+
+def render_rollout(rollout: Any, options: GenerationOptions) -> RenderedFrames:
+    """Render the frames of a rollout that have a snapshot (all but its ``shared_frames``)."""
+    from failgen_core.generation.scene_record import CalibrationLog
+
+    calib_log = CalibrationLog(renderer_for(options.image_size, options.renderer))
+    frames, _ = rollout.render(calib_log, tuple(options.cameras))
+    return RenderedFrames(frames, {c: calib_log.per_camera.get(c, []) for c in options.cameras})
+
+
 def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: TaskSpec, seed: int,
-                 options: GenerationOptions) -> float:
-    """Render and record a kept episode; returns the render seconds."""
+                 options: GenerationOptions, shared: RenderedFrames | None = None,
+                 own: RenderedFrames | None = None, own_render_s: float = 0.0) -> tuple[float, RenderedFrames]:
+    """Render and record a kept episode; returns the render seconds and its frames (PNG bytes included).
+
+    Args:
+        writer: the shard's rows.
+        rollout: the episode.
+        kept: what the shard decided about it.
+        task: its task.
+        seed: its seed.
+        options: the generation options.
+        shared: the nominal episode's frames, for a rollout whose first ``shared_frames`` frames are the
+            nominal's (a failure forked from it).
+        own: the rollout's own frames when they were rendered already (in the forked copy), taking
+            ``own_render_s`` seconds; None renders them here.
+    """
     episode_id, failure_type, failed_subtask = kept.episode_id, kept.failure_type, kept.failed_subtask
     params, measured = kept.params, kept.measured
-    from failgen_core.grid import save_episode_grids, save_grid_png
+    from failgen_core.grid import GRID_LAYOUT_FILE, encode_png, episode_grid_pngs
     from failgen_core.qa import AnswerContext, build_question, choose_paraphrase, label_for
 
     t0 = time.perf_counter()
     root = options.root
-    from failgen_core.generation.scene_record import CalibrationLog, record_episode_scene
+    from failgen_core.generation.scene_record import record_episode_scene
 
-    calib_log = CalibrationLog(renderer_for(options.image_size, options.renderer))
-    frames, calib = rollout.render(calib_log, tuple(options.cameras))
+    if own is None:
+        own = render_rollout(rollout, options)
     rollout.release()
+    n_shared = rollout.shared_frames
+    if n_shared:
+        if shared is None:
+            raise ValueError(f"episode {episode_id}: its first {n_shared} frames are the nominal's, which were not given")
+        frames = shared.head(n_shared).then(own)
+    else:
+        frames = own
+    cams = list(options.cameras)
+    for cam in cams:
+        have = frames.png.get(cam, [])
+        frames.png[cam] = have + [encode_png(img) for img in frames.images[cam][len(have):]]
     image_dir = root / "images" / task.name / episode_id
     image_dir.mkdir(parents=True, exist_ok=True)
-    record_episode_scene(image_dir, rollout, calib_log.per_camera)  # scene.json: geometry, frames, calibrations
-    for cam in options.cameras:
-        for f, image in enumerate(frames[cam]):
-            save_grid_png(image, image_dir / f"{cam}_{f}.png")
+    record_episode_scene(image_dir, rollout, frames.calibrations)  # scene.json: geometry, frames, calibrations
+    for cam in cams:
+        for f, data in enumerate(frames.png[cam]):
+            (image_dir / f"{cam}_{f}.png").write_bytes(data)
+    calib = {c: frames.calibrations[c][0] for c in cams if frames.calibrations.get(c)}
     (image_dir / "cameras.json").write_text(json.dumps({c: asdict(v) for c, v in calib.items()}, sort_keys=True))
     k_count = len(task.keyframes)
-    grid_dir = root / "grids" / task.name / episode_id
-    grid_paths = save_episode_grids(frames, camera_order=list(options.cameras), num_frames=k_count + 1, out_dir=grid_dir)
-    render_s = time.perf_counter() - t0
+    # The grids are composed from the frames whenever they are needed (failgen_core.grid.composed_grid_file);
+    # their checksums are recorded now, so a damaged frame still fails the grid's integrity check.
+    layout = {"camera_order": cams, "num_frames": k_count + 1}
+    (image_dir / GRID_LAYOUT_FILE).write_text(json.dumps(layout, sort_keys=True))
+    grid_pngs = episode_grid_pngs(frames.images, camera_order=cams, num_frames=k_count + 1)
+    grid_rel = [f"grids/{task.name}/{episode_id}/{k}.png" for k in range(k_count)]
+    if options.store_grids:
+        for rel, data in zip(grid_rel, grid_pngs, strict=True):
+            (root / rel).parent.mkdir(parents=True, exist_ok=True)
+            (root / rel).write_bytes(data)
+    render_s = time.perf_counter() - t0 + own_render_s
 
     texts = [choose_paraphrase(kf.subtask, seed=seed, subtask=j) for j, kf in enumerate(task.keyframes)]
     descriptions = {name: task.description_of(name) for name in task.body_names}
@@ -144,8 +208,8 @@ def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: 
             qa_id=ids.qa_id(episode_id, k), episode_id=episode_id, task=task.name, seed=seed, subtask=k,
             question=question, label=label, explanation=explanation, terse_explanation=terse,
             failure_type=failure_type, failure_mode=mode,
-            grid_path=Path(grid_paths[k]).relative_to(root).as_posix(), camera_order=",".join(options.cameras),
-            shard_id=shard_id, grid_sha256=file_checksum(grid_paths[k]),  # read back from the page cache: cheap
+            grid_path=grid_rel[k], camera_order=",".join(options.cameras),
+            shard_id=shard_id, grid_sha256=image_checksum(grid_pngs[k]),
         ))
     for kf in rollout.keyframes:
         writer.keyframes.append(KeyframeRecord(episode_id=episode_id, **kf))
@@ -163,7 +227,7 @@ def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: 
         render_seconds=round(render_s, 4), slip_step=rollout.slip_step,
         outcome=_outcome_json(kept.outcome, measured),
     ))
-    return render_s
+    return render_s, frames
 
 
 def _outcome_json(outcome: Any, measured: dict[str, Any] | None) -> str:

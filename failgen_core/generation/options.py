@@ -25,6 +25,9 @@ class GenerationOptions:
     renderer: str = "tiny"  # "tiny" (CPU) or "egl"; resolve "auto" with sim.camera.resolve_renderer first
     robot_visual: str = "light"  # Panda meshes in images: "light" (fast) or "detailed" (see sim.world.panda_urdf)
     workers: int = 1
+    # Also write every sub-task grid as a file (grids/<task>/<episode>/<k>.png), as before composed
+    # grids; off, a grid is composed from the episode's frames when it is needed (same bytes).
+    store_grids: bool = False
     shard_index: int = 0
     num_shards: int = 1
 

@@ -15,7 +15,6 @@ import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pybullet as pb
@@ -105,9 +104,6 @@ class World:
         self.step_count = 0
         self.step_hooks: list[Callable[[World], None]] = []
         self.attached: tuple[str, int] | None = None  # (object name, constraint id)
-        # How the held body's constraint was made, so that a world restored to a saved state can make it
-        # again (pybullet's saved states hold bodies and contacts, not user constraints).
-        self.attach_call: tuple[tuple[Any, ...], dict[str, Any], float] | None = None
         self.finger_target_m = FINGER_OPEN_M
         self.arm_target = np.array(ARM_REST)
         self.egl_plugin: int | None = None  # set by a Renderer that loads the EGL plugin into this client
@@ -123,7 +119,6 @@ class World:
         self.step_count = 0
         self.step_hooks = []
         self.attached = None
-        self.attach_call = None
         half = (0.55, 0.75, 0.025)
         self.table = c.createMultiBody(
             0,
@@ -358,34 +353,17 @@ class World:
         if body.is_fixture:
             inv_obj_pos, inv_obj_quat = c.invertTransform(obj_pos.tolist(), obj_quat.tolist())
             child_pos, _ = c.multiplyTransforms(inv_obj_pos, inv_obj_quat, hand_pos.tolist(), hand_quat.tolist())
-            call: tuple[tuple[Any, ...], dict[str, Any], float] = (
-                (self.robot, EE_LINK, body.uid, link, pb.JOINT_POINT2POINT, (0, 0, 0), (0, 0, 0), child_pos), {}, 300.0)
+            cid = c.createConstraint(
+                self.robot, EE_LINK, body.uid, link, pb.JOINT_POINT2POINT, (0, 0, 0), (0, 0, 0), child_pos
+            )
+            c.changeConstraint(cid, maxForce=300)
         else:
-            call = ((self.robot, EE_LINK, body.uid, link, pb.JOINT_FIXED, (0, 0, 0), rel_pos, (0, 0, 0)),
-                    {"parentFrameOrientation": rel_quat}, 200.0)
-        self._make_constraint(name, call)
-
-    def _make_constraint(self, name: str, call: tuple[tuple[Any, ...], dict[str, Any], float]) -> None:
-        args, kwargs, max_force = call
-        cid = self.client.createConstraint(*args, **kwargs)
-        self.client.changeConstraint(cid, maxForce=max_force)
+            cid = c.createConstraint(
+                self.robot, EE_LINK, body.uid, link, pb.JOINT_FIXED, (0, 0, 0), rel_pos, (0, 0, 0),
+                parentFrameOrientation=rel_quat,
+            )
+            c.changeConstraint(cid, maxForce=200)
         self.attached = (name, cid)
-        self.attach_call = call
-
-    def restore(self, state: int, *, step_count: int, attached: tuple[str, tuple[tuple[Any, ...], dict[str, Any], float]] | None,
-                arm_target: np.ndarray, finger_target_m: float) -> None:
-        """Put the world back into a state saved with ``saveState`` during the current scene.
-
-        The held body's constraint and the motor targets are not part of a pybullet saved state, so
-        they are given here (``attached``: the held body and its :attr:`attach_call`) and made again
-        with the same arguments; the physics then continues exactly as it did from that state.
-        """
-        self.detach()
-        self.client.restoreState(stateId=state)
-        self.step_count = step_count
-        if attached is not None:
-            self._make_constraint(attached[0], attached[1])
-        self.command(arm_target=np.array(arm_target), finger_target_m=finger_target_m)
 
     def detach(self) -> str | None:
         """Release whatever the hand holds; returns its name."""
@@ -394,7 +372,6 @@ class World:
         name, cid = self.attached
         self.client.removeConstraint(cid)
         self.attached = None
-        self.attach_call = None
         return name
 
     def free_objects(self) -> list[str]:
