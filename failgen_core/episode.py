@@ -516,8 +516,10 @@ def _execute(world: World, task: TaskSpec, seed: int, injection: Injection | Non
     for k in range(first_k, len(plan)):
         planned = plan[k]
         if on_keyframe is not None:
+            t_callback = time.perf_counter()
             on_keyframe(ResumePoint(world, task, seed, k, t0, scene, rec, initial_positions, keyframes, grasped,
                                     previous, frame_states))
+            t0 += time.perf_counter() - t_callback  # the callback's time is not this episode's simulation
         rec.active_keyframe = k
         start_step = world.step_count + 1
         nominal_anchor = task.keyframes[planned.source_k].anchor

@@ -532,8 +532,10 @@ class ComposedGrids:
     def file(self, root: str | Path, rel: str) -> Path | None:
         """The composed grid of dataset path ``rel`` (``grids/<task>/<episode>/<k>.png``), or None.
 
-        None when ``rel`` is no such path or the episode's image folder holds no grid layout; an
-        unreadable or missing frame also gives None (the grid then reads as missing).
+        None when ``rel`` is no such path or the episode's image folder holds no grid layout; a
+        missing or undecodable frame also gives None (the grid then reads as missing). A frame
+        damaged in a way that still decodes gives a grid whose bytes differ from the recorded
+        ``grid_sha256``, which the integrity check reports.
         """
         parts = rel.split("/")
         if len(parts) != 4 or parts[0] != "grids" or not parts[3].endswith(".png") or not parts[3][:-4].isdigit():
@@ -551,7 +553,7 @@ class ComposedGrids:
             return None
         try:
             data = compose_grid_png(images_dir, int(parts[3][:-4]))
-        except (OSError, ValueError):
+        except Exception:  # noqa: BLE001 - a missing or damaged frame (zlib, Pillow): the grid is not there
             return None
         import hashlib
         import os

@@ -5,7 +5,23 @@ from __future__ import annotations
 import os
 from pathlib import Path, PurePosixPath, PureWindowsPath
 
+from failgen_core.grid import composed_grid_file
 from store.errors import PathEscapeError
+
+
+def grid_or_composed(root: Path, rel: str, path: Path) -> Path:
+    """``path`` (``rel`` resolved in ``root``), or the composed grid when ``rel`` is a grid that is not on disk.
+
+    Datasets generated without grid files record ``grids/<task>/<episode>/<k>.png`` and keep the
+    frames it is made of; :func:`failgen_core.grid.composed_grid_file` composes it (the same bytes
+    as a written grid) into a small cache. Anything else, or a grid whose frames are not there
+    either, is returned unchanged (and reads as missing).
+    """
+    if rel.startswith("grids/") and not path.exists():
+        composed = composed_grid_file(root, rel)
+        if composed is not None:
+            return composed
+    return path
 
 
 def resolve_inside(root: Path, rel: str | PurePosixPath) -> Path:
@@ -50,9 +66,14 @@ class PathResolver:
         self._root_text = os.path.realpath(root)
         self._root_prefix = self._root_text.rstrip(os.sep) + os.sep
         self._dirs: dict[str, str] = {}
+        self._grid_folder_missing: dict[str, bool] = {}  # grids/<task>/<episode> -> not on disk
 
     def __call__(self, rel: str) -> Path:
-        """The absolute path of ``rel``; raises ValueError when it escapes the root."""
+        """The absolute path of ``rel``; raises ValueError when it escapes the root.
+
+        A grid of a dataset written without grid files resolves to its composed file
+        (:func:`grid_or_composed`); the check costs one ``stat`` per episode folder.
+        """
         parts = rel.split("/") if rel else []
         if not parts or "\x00" in rel or "\\" in rel or rel.startswith("/") or ".." in parts or "" in parts:
             return Path(resolve_inside(self._root, rel))
@@ -62,6 +83,13 @@ class PathResolver:
         path = os.path.join(base, parts[-1])
         if os.path.islink(path):
             return Path(resolve_inside(self._root, rel))
+        if parts[0] == "grids" and len(parts) == 4:
+            folder = "/".join(parts[:-1])
+            missing = self._grid_folder_missing.get(folder)
+            if missing is None:
+                missing = self._grid_folder_missing[folder] = not os.path.isdir(base)
+            if missing:
+                return grid_or_composed(self._root, rel, Path(path))
         return Path(path)
 
     def folder_inside(self, rel: str) -> bool:

@@ -27,7 +27,7 @@ from store.detail import EpisodeDetail, build_detail
 from store.errors import StoreError, StoreNotFoundError
 from store.ingest import RECLUSTER_MIN_ROWS, IngestReport, ingest
 from store.lock import OwnerLock
-from store.paths import resolve_inside
+from store.paths import grid_or_composed, resolve_inside
 from store.queries import Page, QAFilter
 from store.schema import SCHEMA_VERSION, current_version, migrate, point_condition
 
@@ -235,8 +235,11 @@ class Store:
 
         Raises:
             PathEscapeError: the path is absolute or resolves outside the root (the message names it).
+
+        A grid of a dataset written without grid files resolves to the grid composed from its frames
+        (:func:`store.paths.grid_or_composed`).
         """
-        return resolve_inside(self.root, rel)
+        return grid_or_composed(self.root, str(rel), resolve_inside(self.root, rel))
 
     # ----------------------------------------------------------------- ingest
 

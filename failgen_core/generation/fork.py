@@ -39,6 +39,20 @@ def can_fork(renderer: str) -> bool:
     return hasattr(os, "fork") and sys.platform != "win32" and renderer == "tiny" and threading.active_count() == 1
 
 
+def _profiled(fn: Callable[[], T]) -> T:
+    """``fn()``, under cProfile when ``FAILATLAS_FORK_PROFILE_DIR`` names a folder (one stats file per copy)."""
+    folder = os.environ.get("FAILATLAS_FORK_PROFILE_DIR")
+    if not folder:
+        return fn()
+    import cProfile
+
+    profile = cProfile.Profile()
+    try:
+        return profile.runcall(fn)
+    finally:
+        profile.dump_stats(os.path.join(folder, f"fork-{os.getpid()}.prof"))
+
+
 def run_forked(fn: Callable[[], T]) -> T:
     """``fn()`` in a forked copy of this process; its return value (pickled) or its exception here.
 
@@ -58,7 +72,7 @@ def run_forked(fn: Callable[[], T]) -> T:
         try:
             os.close(read_fd)
             try:
-                payload = pickle.dumps(("ok", fn(), ""), protocol=pickle.HIGHEST_PROTOCOL)
+                payload = pickle.dumps(("ok", _profiled(fn), ""), protocol=pickle.HIGHEST_PROTOCOL)
             except BaseException as exc:  # noqa: BLE001 - sent to the parent, which raises it
                 tail = "".join(traceback.format_exception(exc))
                 try:
