@@ -13,6 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from failgen_core.dataset.records import EpisodeRecord, QARecord, arrow_schema
+from failgen_core.grid import composed_grid_file
 
 SMALL = ["--image-size", "32", "--cameras", "front,wrist"]
 
@@ -76,9 +77,10 @@ def test_qa_labels_follow_the_convention_and_grids_exist(dataset: Path) -> None:
         assert row["label"] == expected
         assert row["explanation"].lower().startswith(expected + ",")
         assert "front, wrist" in row["question"]
-        grid = dataset / row["grid_path"]
-        assert grid.exists() and not Path(row["grid_path"]).is_absolute()
-        assert row["grid_sha256"] == hashlib.sha256(grid.read_bytes()).hexdigest()  # recorded as written
+        assert not (dataset / row["grid_path"]).exists() and not Path(row["grid_path"]).is_absolute()
+        grid = composed_grid_file(dataset, row["grid_path"])  # composed from the episode's frames
+        assert grid is not None
+        assert row["grid_sha256"] == hashlib.sha256(grid.read_bytes()).hexdigest()  # recorded as generated
 
 
 def test_rerun_does_no_new_work_and_keeps_ids(dataset: Path) -> None:
@@ -142,7 +144,8 @@ def test_generate_ingest_split_export_on_real_data(dataset: Path, tmp_path: Path
     by_id = {r["qa_id"]: r for r in qa}
     for row in exported:
         assert row["conversations"][1]["value"] == by_id[row["id"]]["explanation"]
-        assert (tmp_path / "llava" / row["image"]).read_bytes() == (dataset / by_id[row["id"]]["grid_path"]).read_bytes()
+        grid = composed_grid_file(dataset, by_id[row["id"]]["grid_path"])
+        assert grid is not None and (tmp_path / "llava" / row["image"]).read_bytes() == grid.read_bytes()
     manifest = json.loads((tmp_path / "llava" / "manifest.json").read_text())
     assert manifest["left_out"]["missing_image"] == 0 and manifest["counts"]["total"] == len(qa)
 
