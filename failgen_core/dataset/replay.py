@@ -341,6 +341,16 @@ def _inside(root: Path, rel: str) -> Path:
     return path
 
 
+def _grid_file(root: Path, rel: str) -> Path:
+    """The grid's file inside the dataset, or the one composed from its frames when it is not written."""
+    path = _inside(root, rel)
+    if not path.exists():
+        from failgen_core.grid import composed_grid_file
+
+        return composed_grid_file(root, rel) or path
+    return path
+
+
 def failure_label(k: int, failure_type: str, params: dict[str, Any]) -> str:
     """A keyframe's label: "k2" or, for a perturbed one, "k2", the type and its spec's detail ("+4.1 cm")."""
     if failure_type in ("none", ""):
@@ -533,7 +543,7 @@ def read_episode(root: Path | str, episode_id: str, *, shard_id: str | None = No
             if path.exists():
                 images[(cam, f)] = path
     qa = tuple(QAItem(qa_id=r["qa_id"], subtask=r["subtask"], question=r["question"], label=r["label"],
-                      explanation=r["explanation"], grid_file=_inside(root, r["grid_path"]))
+                      explanation=r["explanation"], grid_file=_grid_file(root, r["grid_path"]))
                for r in qa_t.to_pylist())
     return EpisodeReplay(
         root=root, episode_id=episode_id, task=ep["task"], seed=int(ep["seed"]), failure_type=failure_type,
