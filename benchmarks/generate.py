@@ -16,13 +16,15 @@ task is no more than that of the shortest.
 
 ``--baseline-rev REV`` compares this tree's generator with the one at git revision REV (e.g. 2d93a9f, the
 last landing before the outcome-grounded labels): REV is checked out into a temporary git worktree and
-the same plan (tasks, seeds, types, cameras, size, one worker) runs there and here in fresh subprocesses,
-each with its tree first on PYTHONPATH, alternating baseline / current for ``--rounds`` rounds. It
-prints one line per run and a ratio line: kept episodes per second and seconds per attempted episode
-(kept or discarded), current over baseline. The kept counts differ when the generators discard
-differently, so seconds per attempted episode is the like-for-like cost of a rollout.
+the same plan (tasks, seeds, types, cameras, size, ``--workers`` each) runs there and here in fresh
+subprocesses, each with its tree first on PYTHONPATH, alternating baseline / current for ``--rounds``
+rounds. It prints one line per run and a ratio line per worker count: kept episodes per second (and per
+worker), seconds per attempted episode (kept or discarded), dataset bytes per QA pair, current over
+baseline, and whether every run wrote the same qa.parquet files. The kept counts differ when the
+generators discard differently, so seconds per attempted episode is the like-for-like cost of a rollout.
 
     python benchmarks/generate.py --baseline-rev 2d93a9f --seeds 1 --image-size 128 --rounds 2
+    python benchmarks/generate.py --baseline-rev 42fd9e0 --seeds 1 --workers 1,2 --rounds 1
 """
 
 from __future__ import annotations
@@ -66,7 +68,8 @@ def run(tasks: list[str], seeds: int, workers: int, size: int, cameras: tuple[st
 # Runs one plan with whatever failgen_core is first on sys.path and prints one JSON line: the same code
 # for the baseline and the current tree, so both pay the same start-up and measure the same way.
 _RUNNER = r"""
-import json, sys, tempfile, time
+import hashlib, json, sys, tempfile, time
+import pyarrow.parquet as pq
 from pathlib import Path
 import failgen_core
 from failgen_core.failures.types import FAILURE_TYPES
@@ -79,21 +82,31 @@ else:  # a revision from before the generation package
 a = json.loads(sys.argv[1])
 with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
     options = GenerationOptions(root=Path(tmp) / "ds", tasks=tuple(a["tasks"]), seeds=a["seeds"],
-                                types=FAILURE_TYPES, cameras=tuple(a["cameras"]), image_size=a["size"], workers=1)
+                                types=FAILURE_TYPES, cameras=tuple(a["cameras"]), image_size=a["size"],
+                                workers=a.get("workers", 1))
     t0 = time.perf_counter()
     summary = run_generation(options)
     wall = time.perf_counter() - t0
-    shards = [json.loads(p.read_text()) for p in (Path(tmp) / "ds" / "shards").glob("*/shard.json")]
+    ds = Path(tmp) / "ds"
+    shards = [json.loads(p.read_text()) for p in (ds / "shards").glob("*/shard.json")]
+    # The QA rows' content (every shard's qa.parquet, in shard order) and the dataset's bytes on disk.
+    digest = hashlib.sha256()
+    qa = 0
+    for p in sorted((ds / "shards").glob("*/qa.parquet")):
+        digest.update(p.parent.name.encode() + b"\0" + p.read_bytes())
+        qa += pq.read_metadata(p).num_rows
+    size = sum(p.stat().st_size for p in ds.rglob("*") if p.is_file())
 print(json.dumps({"package": str(Path(failgen_core.__file__).parent), "kept": summary.kept,
                   "discarded": summary.discarded, "errors": summary.errored, "wall_s": wall,
-                  "sim_s": sum(s["sim_seconds"] for s in shards), "render_s": sum(s["render_seconds"] for s in shards)}))
+                  "sim_s": sum(s["sim_seconds"] for s in shards), "render_s": sum(s["render_seconds"] for s in shards),
+                  "qa": qa, "bytes": size, "qa_digest": digest.hexdigest()}))
 """
 
 
-def _run_in(tree: Path, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...]) -> dict:
+def _run_in(tree: Path, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...], workers: int = 1) -> dict:
     """One generate run in a fresh interpreter with ``tree`` first on PYTHONPATH."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tree), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
-    args = json.dumps({"tasks": tasks, "seeds": seeds, "size": size, "cameras": list(cameras)})
+    args = json.dumps({"tasks": tasks, "seeds": seeds, "size": size, "cameras": list(cameras), "workers": workers})
     done = subprocess.run([sys.executable, "-c", _RUNNER, args], env=env, cwd=tree, capture_output=True, text=True)
     if done.returncode != 0:
         raise SystemExit(f"generate run in {tree} failed:\n{done.stderr[-3000:]}")
@@ -106,33 +119,44 @@ def _run_in(tree: Path, tasks: list[str], seeds: int, size: int, cameras: tuple[
             "render_s_per_kept": out["render_s"] / max(1, out["kept"])}
 
 
-def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...], rounds: int) -> None:
-    """Baseline (git revision ``rev``) against this tree, interleaved, one worker each."""
+def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tuple[str, ...], rounds: int,
+                 workers: tuple[int, ...] = (1,)) -> None:
+    """Baseline (git revision ``rev``) against this tree, interleaved, for each worker count."""
     here = Path(__file__).resolve().parents[1]
-    totals: dict[str, dict[str, float]] = {"baseline": {}, "current": {}}
     with revision_tree(rev) as tree:
-        for r in range(rounds):
-            for name, root in (("baseline", tree), ("current", here)):
-                row = _run_in(root, tasks, seeds, size, cameras)
-                for key in ("kept", "discarded", "errors", "attempted", "wall_s", "sim_s", "render_s"):
-                    totals[name][key] = totals[name].get(key, 0.0) + row[key]
-                print(json.dumps({"bench": "generate_vs_baseline", "tree": name, "rev": rev if name == "baseline" else "HEAD",
-                                  "round": r, "tasks": len(tasks), "seeds": seeds, "image_size": size,
-                                  "cameras": len(cameras), **{k: (round(v, 4) if isinstance(v, float) else v)
-                                                               for k, v in row.items() if k != "package"}}), flush=True)
-    b, c = totals["baseline"], totals["current"]
-    print(json.dumps({
-        "bench": "generate_vs_baseline_ratio", "rev": rev, "rounds": rounds,
-        "kept": {"baseline": int(b["kept"]), "current": int(c["kept"])},
-        "attempted": {"baseline": int(b["attempted"]), "current": int(c["attempted"])},
-        # > 1: the current tree is faster per kept episode; < 1: slower.
-        "kept_per_s_current_over_baseline": round((c["kept"] / c["wall_s"]) / (b["kept"] / b["wall_s"]), 3),
-        # > 1: the current tree costs more per attempted (kept or discarded) episode.
-        "s_per_attempted_current_over_baseline": round((c["wall_s"] / c["attempted"]) / (b["wall_s"] / b["attempted"]), 3),
-        "sim_s_per_attempted_current_over_baseline": round((c["sim_s"] / c["attempted"]) / (b["sim_s"] / b["attempted"]), 3),
-        "render_s_per_kept_current_over_baseline": round((c["render_s"] / c["kept"]) / (b["render_s"] / b["kept"]), 3),
-        "budget": "current within 10% of baseline",
-    }))
+        for n in workers:
+            totals: dict[str, dict[str, float]] = {"baseline": {}, "current": {}}
+            digests: dict[str, set[str]] = {"baseline": set(), "current": set()}
+            for r in range(rounds):
+                for name, root in (("baseline", tree), ("current", here)):
+                    row = _run_in(root, tasks, seeds, size, cameras, n)
+                    for key in ("kept", "discarded", "errors", "attempted", "wall_s", "sim_s", "render_s", "qa", "bytes"):
+                        totals[name][key] = totals[name].get(key, 0.0) + row.get(key, 0)
+                    digests[name].add(row.get("qa_digest", ""))
+                    print(json.dumps({"bench": "generate_vs_baseline", "tree": name,
+                                      "rev": rev if name == "baseline" else "HEAD", "round": r, "workers": n,
+                                      "tasks": len(tasks), "seeds": seeds, "image_size": size, "cameras": len(cameras),
+                                      **{k: (round(v, 4) if isinstance(v, float) else v)
+                                         for k, v in row.items() if k != "package"}}), flush=True)
+            b, c = totals["baseline"], totals["current"]
+            print(json.dumps({
+                "bench": "generate_vs_baseline_ratio", "rev": rev, "rounds": rounds, "workers": n,
+                "kept": {"baseline": int(b["kept"]), "current": int(c["kept"])},
+                "attempted": {"baseline": int(b["attempted"]), "current": int(c["attempted"])},
+                # > 1: the current tree is faster per kept episode (per worker: the same workers both sides).
+                "kept_per_s_current_over_baseline": round((c["kept"] / c["wall_s"]) / (b["kept"] / b["wall_s"]), 3),
+                "kept_per_s_per_worker": {"baseline": round(b["kept"] / b["wall_s"] / n, 3),
+                                          "current": round(c["kept"] / c["wall_s"] / n, 3)},
+                # > 1: the current tree costs more per attempted (kept or discarded) episode.
+                "s_per_attempted_current_over_baseline": round((c["wall_s"] / c["attempted"]) / (b["wall_s"] / b["attempted"]), 3),
+                "sim_s_per_attempted_current_over_baseline": round((c["sim_s"] / c["attempted"]) / (b["sim_s"] / b["attempted"]), 3),
+                "render_s_per_kept_current_over_baseline": round((c["render_s"] / c["kept"]) / (b["render_s"] / b["kept"]), 3),
+                "bytes_per_qa": {"baseline": round(b["bytes"] / max(1, b["qa"])), "current": round(c["bytes"] / max(1, c["qa"]))},
+                "bytes_per_qa_current_over_baseline": round((c["bytes"] / max(1, c["qa"])) / (b["bytes"] / max(1, b["qa"])), 3)
+                if b.get("bytes") else None,
+                # Every run of both trees wrote the same qa.parquet files (one digest over all shards).
+                "qa_parquet_identical": len(digests["baseline"] | digests["current"]) == 1,
+            }), flush=True)
 
 
 def by_keyframes(seeds: int, size: int, cameras: tuple[str, ...], types: tuple[str, ...]) -> None:
@@ -182,10 +206,11 @@ def main() -> None:
     parser.add_argument("--types", default="translation_z,wrong_sequence", help="--by-keyframes: failure types")
     parser.add_argument("--baseline-rev", default=None, help="compare with the generator at this git revision")
     parser.add_argument("--rounds", type=int, default=2, help="--baseline-rev: baseline/current pairs to run")
+    parser.add_argument("--workers", default="1", help="--baseline-rev: worker counts to compare, e.g. 1,2")
     args = parser.parse_args()
     if args.baseline_rev:
         compare_with(args.baseline_rev, [t for t in args.tasks.split(",") if t], args.seeds, args.image_size,
-                     tuple(args.cameras.split(",")), args.rounds)
+                     tuple(args.cameras.split(",")), args.rounds, tuple(int(w) for w in args.workers.split(",")))
         return
     if args.by_keyframes:
         by_keyframes(args.seeds, args.image_size, tuple(args.cameras.split(",")), tuple(args.types.split(",")))

@@ -29,6 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="auto (EGL when an NVIDIA GPU renders, else tiny), tiny (CPU TinyRenderer) or egl")
     p.add_argument("--robot-visual", default="light", choices=("light", "detailed"),
                    help="Panda meshes in images: light (arm drawn with collision meshes, ~2x faster) or detailed")
+    p.add_argument("--grid-files", action="store_true",
+                   help="also write every sub-task grid as a PNG file (by default a grid is composed from the "
+                        "episode's frames when it is read: the same bytes, about a third of the dataset's size)")
     p.add_argument("--shard-index", type=int, default=0, help="this array job's index (0-based)")
     p.add_argument("--num-shards", type=int, default=1, help="number of array jobs sharing the plan")
     p.add_argument("--backend", default="local", choices=("local", "ray"),
@@ -99,7 +102,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
         root=Path(".").resolve() if url else args.out.resolve(),  # a URL: root unused (remote.py)
         tasks=tuple(names), seeds=args.seeds, types=tuple(types), cameras=tuple(cameras),
         image_size=args.image_size, templates=args.templates, failures_dir=args.failures, renderer=renderer,
-        robot_visual=args.robot_visual,
+        robot_visual=args.robot_visual, store_grids=args.grid_files,
         workers=args.workers, shard_index=args.shard_index, num_shards=args.num_shards,
     )
     if args.address is not None and args.backend != "ray":
