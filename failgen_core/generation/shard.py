@@ -100,6 +100,13 @@ def _forked_variant(point: Any, job: ShardJob, task: Any, variant: Any, injectio
     return judged
 
 
+def _import_what_copies_use() -> None:
+    """Import here what a forked failure imports lazily, or every copy pays for the import again."""
+    import pyarrow.compute  # noqa: F401 - the outcome rules' tables
+
+    from failgen_core.generation import scene_record  # noqa: F401 - the renderer's calibration log
+
+
 def generate_shard(job: ShardJob) -> ShardSummary:
     """Run one shard: the nominal episode, then every failure variant; write it atomically.
 
@@ -134,6 +141,7 @@ def generate_shard(job: ShardJob) -> ShardSummary:
     forked: dict[int, _Judged] = {}
     on_keyframe = None
     if variants and can_fork(options.renderer):
+        _import_what_copies_use()
         by_keyframe: dict[int, list[tuple[int, Any, Any]]] = {}
         for i, variant in enumerate(variants):
             injection = make_injection(variant.failure_type, variant.keyframe, sample_params(variant, task, job.seed))
