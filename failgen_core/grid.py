@@ -428,11 +428,23 @@ def episode_grid_pngs(
     label_frames: bool = True,
     cell_gap_px: int = 2,
     compress_level: int = 1,
+    known: Sequence[bytes] = (),
 ) -> list[bytes]:
-    """The PNG bytes of the K grids of an episode, as :func:`save_episode_grids` would write them."""
+    """The PNG bytes of the K grids of an episode, as :func:`save_episode_grids` would write them.
+
+    Args:
+        frames: ``frames[camera][f]`` for f = 0..K.
+        camera_order: Cameras of the rows, top to bottom.
+        num_frames: K + 1.
+        label_frames: Draw frame numbers.
+        cell_gap_px: Width of the white separators.
+        compress_level: zlib level for the PNGs.
+        known: the PNG bytes of the first grids when they are known already (an episode whose first
+            frames are another's shows the same grids while only those frames are real); not encoded again.
+    """
     pngs: list[bytes] = [b""] * (num_frames - 1)
     for k, canvas in _episode_grids_in_place(frames, camera_order, num_frames, label_frames, cell_gap_px):
-        pngs[k] = encode_png(canvas, compress_level=compress_level)
+        pngs[k] = known[k] if k < len(known) else encode_png(canvas, compress_level=compress_level)
     return pngs
 
 

@@ -104,6 +104,7 @@ class RenderedFrames:
     images: dict[str, list[np.ndarray]]
     calibrations: dict[str, list[Any]]
     png: dict[str, list[bytes]] = field(default_factory=dict)
+    grids: list[bytes] = field(default_factory=list)  # the sub-task grids' PNG bytes, once made
 
     def head(self, n: int) -> RenderedFrames:
         """The first ``n`` frames."""
@@ -111,9 +112,13 @@ class RenderedFrames:
                               {c: v[:n] for c, v in self.png.items()})
 
     def then(self, other: RenderedFrames) -> RenderedFrames:
-        """These frames followed by ``other``'s (PNG bytes only where both have them)."""
+        """These frames followed by ``other``'s; PNG bytes for the leading frames that have them."""
         cams = list(self.images) or list(other.images)
-        png = {c: self.png[c] + other.png[c] for c in cams if c in self.png and c in other.png}
+        png: dict[str, list[bytes]] = {}
+        for c in cams:
+            head, tail = self.png.get(c, []), other.png.get(c, [])
+            complete = len(head) == len(self.images.get(c, []))
+            png[c] = head + tail if complete and len(tail) == len(other.images.get(c, [])) else list(head)
         return RenderedFrames({c: self.images.get(c, []) + other.images.get(c, []) for c in cams},
                               {c: self.calibrations.get(c, []) + other.calibrations.get(c, []) for c in cams}, png)
 
@@ -180,7 +185,10 @@ def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: 
     # their checksums are recorded now, so a damaged frame still fails the grid's integrity check.
     layout = {"camera_order": cams, "num_frames": k_count + 1}
     (image_dir / GRID_LAYOUT_FILE).write_text(json.dumps(layout, sort_keys=True))
-    grid_pngs = episode_grid_pngs(frames.images, camera_order=cams, num_frames=k_count + 1)
+    # Grid j shows frames 0..j+1: with all of them the nominal's, it is the nominal's grid j.
+    known = shared.grids[:max(0, n_shared - 1)] if n_shared and shared is not None else []
+    grid_pngs = episode_grid_pngs(frames.images, camera_order=cams, num_frames=k_count + 1, known=known)
+    frames.grids = grid_pngs
     grid_rel = [f"grids/{task.name}/{episode_id}/{k}.png" for k in range(k_count)]
     if options.store_grids:
         for rel, data in zip(grid_rel, grid_pngs, strict=True):
