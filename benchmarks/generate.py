@@ -68,7 +68,7 @@ def run(tasks: list[str], seeds: int, workers: int, size: int, cameras: tuple[st
 # Runs one plan with whatever failgen_core is first on sys.path and prints one JSON line: the same code
 # for the baseline and the current tree, so both pay the same start-up and measure the same way.
 _RUNNER = r"""
-import hashlib, json, sys, tempfile, time
+import hashlib, json, os, sys, tempfile, time
 import pyarrow.parquet as pq
 from pathlib import Path
 import failgen_core
@@ -84,9 +84,12 @@ with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
     options = GenerationOptions(root=Path(tmp) / "ds", tasks=tuple(a["tasks"]), seeds=a["seeds"],
                                 types=FAILURE_TYPES, cameras=tuple(a["cameras"]), image_size=a["size"],
                                 workers=a.get("workers", 1))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), os.times()
     summary = run_generation(options)
     wall = time.perf_counter() - t0
+    # CPU seconds of this process and every waited-for descendant (workers, forked failures): less
+    # sensitive than wall time to what else the machine runs.
+    cpu = sum(os.times()[:4]) - sum(c0[:4])
     ds = Path(tmp) / "ds"
     shards = [json.loads(p.read_text()) for p in (ds / "shards").glob("*/shard.json")]
     # The QA rows' content (every shard's qa.parquet, in shard order) and the dataset's bytes on disk.
@@ -99,7 +102,7 @@ with tempfile.TemporaryDirectory(prefix="failatlas-bench-") as tmp:
 print(json.dumps({"package": str(Path(failgen_core.__file__).parent), "kept": summary.kept,
                   "discarded": summary.discarded, "errors": summary.errored, "wall_s": wall,
                   "sim_s": sum(s["sim_seconds"] for s in shards), "render_s": sum(s["render_seconds"] for s in shards),
-                  "qa": qa, "bytes": size, "qa_digest": digest.hexdigest()}))
+                  "qa": qa, "bytes": size, "qa_digest": digest.hexdigest(), "cpu_s": cpu}))
 """
 
 
@@ -130,7 +133,8 @@ def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tup
             for r in range(rounds):
                 for name, root in (("baseline", tree), ("current", here)):
                     row = _run_in(root, tasks, seeds, size, cameras, n)
-                    for key in ("kept", "discarded", "errors", "attempted", "wall_s", "sim_s", "render_s", "qa", "bytes"):
+                    for key in ("kept", "discarded", "errors", "attempted", "wall_s", "sim_s", "render_s", "qa", "bytes",
+                                "cpu_s"):
                         totals[name][key] = totals[name].get(key, 0.0) + row.get(key, 0)
                     digests[name].add(row.get("qa_digest", ""))
                     print(json.dumps({"bench": "generate_vs_baseline", "tree": name,
@@ -145,6 +149,9 @@ def compare_with(rev: str, tasks: list[str], seeds: int, size: int, cameras: tup
                 "attempted": {"baseline": int(b["attempted"]), "current": int(c["attempted"])},
                 # > 1: the current tree is faster per kept episode (per worker: the same workers both sides).
                 "kept_per_s_current_over_baseline": round((c["kept"] / c["wall_s"]) / (b["kept"] / b["wall_s"]), 3),
+                # CPU seconds per kept episode, baseline over current: > 1 is less work per kept episode.
+                "cpu_s_per_kept_baseline_over_current": round((b["cpu_s"] / b["kept"]) / (c["cpu_s"] / c["kept"]), 3)
+                if b.get("cpu_s") and c.get("cpu_s") else None,
                 "kept_per_s_per_worker": {"baseline": round(b["kept"] / b["wall_s"] / n, 3),
                                           "current": round(c["kept"] / c["wall_s"] / n, 3)},
                 # > 1: the current tree costs more per attempted (kept or discarded) episode.

@@ -507,9 +507,48 @@ def compose_grid_png(images_dir: str | Path, subtask: int) -> bytes:
         raise ValueError(f"{folder / GRID_LAYOUT_FILE}: not a grid layout ({exc}); regenerate the episode") from None
     if not 0 <= subtask <= num_frames - 2:
         raise ValueError(f"{folder}: sub-task {subtask} is out of range 0..{num_frames - 2}")
-    frames = {c: [decode_png((folder / f"{c}_{f}.png").read_bytes()) for f in range(subtask + 2)] for c in cameras}
+    frames = {c: [_DECODED.frame(folder / f"{c}_{f}.png") for f in range(subtask + 2)] for c in cameras}
     grid = render_grid(frames, camera_order=cameras, subtask=subtask, num_frames=num_frames)
     return encode_png(grid)
+
+
+class _DecodedFrames:
+    """The last few hundred decoded frames: an episode's K grids share its frames (decoding is half the cost).
+
+    An entry is used only while its file has the same size and modification time, so a frame
+    damaged or replaced meanwhile is decoded again (and its grid then misses its checksum).
+    """
+
+    def __init__(self, max_frames: int = 192) -> None:
+        import threading
+        from collections import OrderedDict
+
+        self.max_frames = max_frames
+        self._frames: OrderedDict[str, tuple[tuple[int, int], np.ndarray]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def frame(self, path: Path) -> np.ndarray:
+        import os
+
+        info = os.stat(path)
+        stamp = (info.st_size, info.st_mtime_ns)
+        key = str(path)
+        with self._lock:
+            known = self._frames.get(key)
+            if known is not None and known[0] == stamp:
+                self._frames.move_to_end(key)
+                return known[1]
+        image = decode_png(path.read_bytes())
+        image.flags.writeable = False
+        with self._lock:
+            self._frames[key] = (stamp, image)
+            self._frames.move_to_end(key)
+            while len(self._frames) > self.max_frames:
+                self._frames.popitem(last=False)
+        return image
+
+
+_DECODED = _DecodedFrames()
 
 
 class ComposedGrids:
