@@ -50,7 +50,7 @@ class _Judged:
     failed_differs: bool = False
     own: RenderedFrames | None = None  # its frames, when rendered in a forked copy
     render_seconds: float = 0.0
-    error: BaseException | None = None  # run_episode raised (an error record, as a re-simulation would)
+    error: ErrorRecord | None = None  # run_episode raised: its error record (made where it raised)
     crash: BaseException | None = None  # judging raised: re-raised in variant order
 
 
@@ -88,7 +88,7 @@ def _forked_variant(point: Any, job: ShardJob, task: Any, variant: Any, injectio
     try:
         rollout = point.run(injection)
     except Exception as exc:  # noqa: BLE001 - an item that raises is data
-        return _Judged(0.0, error=exc)
+        return _Judged(0.0, error=_error_record(job, variant.key(), exc))  # picklable, with this traceback
     judged = _judge(job, task, variant, injection, rollout, nominal_id)
     if judged.kept is not None:
         t0 = time.perf_counter()
@@ -188,11 +188,11 @@ def generate_shard(job: ShardJob) -> ShardSummary:
                 try:
                     failure_rollout = run_episode(world, task, job.seed, injection)
                 except Exception as exc:  # noqa: BLE001
-                    judged = _Judged(0.0, error=exc)
+                    judged = _Judged(0.0, error=_error_record(job, spec, exc))
                 else:
                     judged = _judge(job, task, variant, injection, failure_rollout, nominal_id)
             if judged.error is not None:
-                writer.errors.append(_error_record(job, spec, judged.error))
+                writer.errors.append(judged.error)
                 continue
             summary.sim_seconds += judged.sim_seconds
             if judged.discard is not None:

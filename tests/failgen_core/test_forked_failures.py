@@ -174,3 +174,32 @@ def test_divergence_keyframe_is_the_first_changed_keyframe() -> None:
     assert divergence_keyframe(task, moved, moved.reorder(plan)) == anchors[1]
     shifted = replace(plan[0], anchor="elsewhere")
     assert divergence_keyframe(task, grasp, [shifted, *plan[1:]]) == 0
+
+
+def test_a_failure_that_raises_in_its_copy_is_an_error_record(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from failgen_core.failures import types
+
+    def broken(self, k, target, previous):  # noqa: ANN001, ANN202 - the injection's signature
+        if k == self.keyframe:
+            raise RuntimeError(f"injected trouble at keyframe {k}")
+        return target
+
+    monkeypatch.setattr(types.GraspInjection, "modify_target", broken)
+    lines = {}
+    for fork in (False, True):
+        root = tmp_path / f"fork{fork}"
+        options = GenerationOptions(root=root, tasks=("pick_and_lift",), seeds=1, types=("grasp", "translation_z"),
+                                    cameras=("front",), image_size=32)
+        prepare_root(options, [load_task("pick_and_lift")])
+        with monkeypatch.context() as m:
+            if fork:
+                m.delenv("FAILATLAS_NO_FORK", raising=False)
+            else:
+                m.setenv("FAILATLAS_NO_FORK", "1")
+            [summary] = [shard_module.generate_shard(job) for job in plan_shards(options)]
+        errors = [json.loads(line) for line in next((root / "shards").iterdir()).joinpath("errors.jsonl")
+                  .read_text().splitlines()]
+        assert summary.errored == len(errors) > 0 and summary.kept > 1
+        assert all("injected trouble" in e["exception"] and e["spec"]["type"] == "grasp" for e in errors)
+        lines[fork] = [(e["spec"], e["exception"]) for e in errors]
+    assert lines[True] == lines[False]
