@@ -4,7 +4,9 @@ The rollout runs without rendering; the state at every frame (frame 0 = initial 
 after sub-task k) is snapshotted with ``saveState`` so that a kept episode can be rendered
 afterwards and a discarded one costs no images. An optional failure injection changes the plan
 at episode start (order, anchors) and each keyframe's target when it starts, and may act on
-steps (a release during a carry).
+steps (a release during a carry). ``run_episode``'s ``on_keyframe`` callback sees the nominal run as
+each keyframe starts (:class:`ResumePoint`); the generator continues failures from there in forked
+copies of the process instead of simulating the nominal prefix again.
 """
 
 from __future__ import annotations

@@ -1,4 +1,8 @@
-"""Keeping an episode: render its frames and grids, and turn the rollout into the shard's records."""
+"""Keeping an episode: render its frames, record its grids' checksums, turn the rollout into the shard's records.
+
+The grids are not written unless ``GenerationOptions.store_grids`` asks for it: a reader composes one
+from the frames (:func:`failgen_core.grid.composed_grid_file`), byte for byte the grid written before.
+"""
 
 from __future__ import annotations
 
