@@ -4,7 +4,9 @@ The rollout runs without rendering; the state at every frame (frame 0 = initial 
 after sub-task k) is snapshotted with ``saveState`` so that a kept episode can be rendered
 afterwards and a discarded one costs no images. An optional failure injection changes the plan
 at episode start (order, anchors) and each keyframe's target when it starts, and may act on
-steps (a release during a carry).
+steps (a release during a carry). ``run_episode``'s ``on_keyframe`` callback sees the nominal run as
+each keyframe starts (:class:`ResumePoint`); the generator continues failures from there in forked
+copies of the process instead of simulating the nominal prefix again.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import hashlib
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -89,6 +92,8 @@ class Rollout:
     grasped: list[str | None] = field(default_factory=list)  # body attached after each keyframe
     slip_step: int | None = None  # the step at which an injected release let go of the object
     discard_reason: str | None = None  # set by an injection that could not act meaningfully (e.g. a release with nothing held)
+    # Leading frames (0..shared_frames-1) that are the nominal run's: :meth:`render` leaves them out.
+    shared_frames: int = 0
 
     @property
     def num_steps(self) -> int:
@@ -107,10 +112,14 @@ class Rollout:
     def render(
         self, renderer: Renderer, cameras: tuple[str, ...]
     ) -> tuple[dict[str, list[np.ndarray]], dict[str, CameraCalibration]]:
-        """Images per camera for frames 0..K (restoring each frame's snapshot) and calibrations."""
+        """Images per camera of the frames with a snapshot (restoring each) and the first calibrations.
+
+        That is frames 0..K, or ``shared_frames``..K for a resumed rollout (the nominal's images show the
+        others).
+        """
         frames: dict[str, list[np.ndarray]] = {c: [] for c in cameras}
         calib: dict[str, CameraCalibration] = {}
-        for state in self.frame_states:
+        for state in self.frame_states[self.shared_frames:]:
             self.world.client.restoreState(stateId=state)
             for cam in cameras:
                 image, cal = renderer.render(self.world, cam)
@@ -408,38 +417,116 @@ class _Recorder:
             rows.append((i, step, pos, quat, nan if joint is None else joint_state(uid, joint)[0]))
 
 
+@dataclass
+class ResumePoint:
+    """The nominal run as keyframe ``k`` starts, handed to ``run_episode``'s ``on_keyframe`` callback.
+
+    A failure changes nothing before its first perturbed keyframe (:func:`divergence_keyframe`), so its
+    rollout up to there is the nominal one. pybullet's saved states do not hold everything the solver
+    carries from step to step (the broadphase's pair cache and its incremental clean-up, hence the
+    islands solved together), so a failure resumed in a world restored with ``restoreState`` after
+    another rollout can differ in the last float bits. A copy of the whole process taken here
+    (``os.fork``) holds all of it: :meth:`run` continues the episode with a failure in such a copy and
+    gives the same rollout as re-simulating from the start.
+    """
+
+    world: World
+    task: TaskSpec
+    seed: int
+    k: int
+    t0: float
+    scene: dict[str, Any]
+    rec: _Recorder
+    initial_positions: dict[str, np.ndarray]
+    keyframes: list[dict[str, Any]]
+    grasped: list[str | None]
+    previous: Target
+    frame_states: list[int]
+
+    def run(self, injection: Injection) -> Rollout:
+        """Continue this episode with ``injection`` from keyframe ``k``; call it in a forked copy only.
+
+        It takes over the world, the recorder and the lists of the nominal run; the result's first
+        ``k + 1`` frames are the nominal's (``shared_frames``) and have snapshots from it.
+        """
+        plan = injection.reorder(nominal_plan(self.task))
+        return _execute(self.world, self.task, self.seed, injection, t0=time.perf_counter(), scene=self.scene,
+                        rec=self.rec, initial_positions=self.initial_positions, plan=plan, first_k=self.k,
+                        previous=self.previous, keyframes=self.keyframes, grasped=self.grasped,
+                        frame_states=self.frame_states, on_keyframe=None, shared_frames=self.k + 1)
+
+
+def nominal_plan(task: TaskSpec) -> list[PlannedKeyframe]:
+    """The task file's keyframes as executed without a failure."""
+    return [PlannedKeyframe(kf, i, kf.anchor) for i, kf in enumerate(task.keyframes)]
+
+
+def divergence_keyframe(task: TaskSpec, injection: Injection, plan: list[PlannedKeyframe]) -> int:
+    """The first keyframe at which a failure's rollout can differ from the nominal one.
+
+    An injection acts at its keyframe, at its perturbed keyframes and wherever its reordered ``plan``
+    differs from the task file's (the :class:`Injection` contract: nothing happens before).
+    """
+    nominal = nominal_plan(task)
+    candidates = [injection.keyframe, *injection.perturbed_keyframes()]
+    candidates += [i for i, (a, b) in enumerate(zip(plan, nominal, strict=True))
+                   if (a.source_k, a.anchor) != (b.source_k, b.anchor)]
+    return max(0, min(candidates))
+
+
 def run_episode(
-    world: World, task: TaskSpec, seed: int, injection: Injection | None = None
+    world: World, task: TaskSpec, seed: int, injection: Injection | None = None, *,
+    on_keyframe: Callable[[ResumePoint], None] | None = None,
 ) -> Rollout:
     """Execute (task, seed, injection) in ``world`` and return what it recorded.
 
     The world stays at the end state so that :meth:`Rollout.render` can restore frame snapshots.
+
+    Args:
+        world: the simulator (reset here).
+        task: the task.
+        seed: the scene seed.
+        injection: a failure, or None for the nominal episode.
+        on_keyframe: called as each keyframe starts, before anything of it is done, with the
+            :class:`ResumePoint` there (the generator forks failures from it).
     """
     t0 = time.perf_counter()
     scene = build_scene(world, task, seed)
-    ctrl = Controller(world)
     buttons = [f.name for f in task.fixtures if f.kind == "button"]
     rec = _Recorder(world, buttons)
     world.step_hooks.append(rec)
     for _ in range(INITIAL_SETTLE_STEPS):
         world.step()
     initial_positions = {n: world.body_pose(n)[0] for n in world.bodies}
-    frame_states = [world.client.saveState()]
-
-    plan = [PlannedKeyframe(kf, i, kf.anchor) for i, kf in enumerate(task.keyframes)]
+    plan = nominal_plan(task)
     if injection is not None:
         plan = injection.reorder(plan)
-    perturbed = injection.perturbed_keyframes() if injection is not None else set()
-    keyframes: list[dict[str, Any]] = []
-    grasped: list[str | None] = []
     start_pos, start_quat = world.ee_pose()
-    previous: Target | None = Target(start_pos, start_quat, "none")  # "keyframe -1": the start pose
-    for k, planned in enumerate(plan):
+    return _execute(world, task, seed, injection, t0=t0, scene=scene, rec=rec, initial_positions=initial_positions,
+                    plan=plan, first_k=0, previous=Target(start_pos, start_quat, "none"), keyframes=[], grasped=[],
+                    frame_states=[world.client.saveState()], on_keyframe=on_keyframe)
+
+
+def _execute(world: World, task: TaskSpec, seed: int, injection: Injection | None, *, t0: float,
+             scene: dict[str, Any], rec: _Recorder, initial_positions: dict[str, np.ndarray],
+             plan: list[PlannedKeyframe], first_k: int, previous: Target, keyframes: list[dict[str, Any]],
+             grasped: list[str | None], frame_states: list[int],
+             on_keyframe: Callable[[ResumePoint], None] | None, shared_frames: int = 0) -> Rollout:
+    """Keyframes ``first_k``.. of an episode whose earlier keyframes are recorded in ``rec``."""
+    ctrl = Controller(world)
+    perturbed = injection.perturbed_keyframes() if injection is not None else set()
+    for k in range(first_k, len(plan)):
+        planned = plan[k]
+        if on_keyframe is not None:
+            t_callback = time.perf_counter()
+            on_keyframe(ResumePoint(world, task, seed, k, t0, scene, rec, initial_positions, keyframes, grasped,
+                                    previous, frame_states))
+            t0 += time.perf_counter() - t_callback  # the callback's time is not this episode's simulation
         rec.active_keyframe = k
         start_step = world.step_count + 1
         nominal_anchor = task.keyframes[planned.source_k].anchor
-        nominal = resolve_target(world, planned.spec, nominal_anchor)
-        # What sub-task k of the task file asks for now (differs from ``nominal`` after a swap).
+        nominal_target = resolve_target(world, planned.spec, nominal_anchor)
+        # What sub-task k of the task file asks for now (differs from ``nominal_target`` after a swap).
         expected = resolve_target(world, task.keyframes[k], task.keyframes[k].anchor)
         target = resolve_target(world, planned.spec, planned.anchor)
         if injection is not None:
@@ -465,7 +552,7 @@ def run_episode(
         grasped.append(world.attached[0] if world.attached else None)
         keyframes.append({
             "k": k, "source_k": planned.source_k, "anchor": planned.anchor,
-            "nominal_pos": tuple(nominal.pos.tolist()), "nominal_quat": tuple(nominal.quat.tolist()),
+            "nominal_pos": tuple(nominal_target.pos.tolist()), "nominal_quat": tuple(nominal_target.quat.tolist()),
             "target_pos": tuple(target.pos.tolist()), "target_quat": tuple(target.quat.tolist()),
             "reached_pos": tuple(reached_pos.tolist()), "reached_quat": tuple(reached_quat.tolist()),
             "expected_pos": tuple(expected.pos.tolist()), "expected_quat": tuple(expected.quat.tolist()),
@@ -513,7 +600,8 @@ def run_episode(
     slip_step = getattr(injection, "slip_step", None) if injection is not None else None
     return Rollout(task, seed, bool(success), scene, keyframes, steps, objects, frame_states,
                    time.perf_counter() - t0, world, grasped, slip_step=slip_step,
-                   discard_reason=getattr(injection, "discard_reason", None) if injection is not None else None)
+                   discard_reason=getattr(injection, "discard_reason", None) if injection is not None else None,
+                   shared_frames=shared_frames)
 
 
 def scene_json(scene: dict[str, Any]) -> str:
@@ -521,4 +609,5 @@ def scene_json(scene: dict[str, Any]) -> str:
     return json.dumps(scene, sort_keys=True, separators=(",", ":"))
 
 
-__all__ = ["Injection", "PlannedKeyframe", "Rollout", "Target", "build_scene", "run_episode"]
+__all__ = ["Injection", "PlannedKeyframe", "ResumePoint", "Rollout", "Target", "build_scene",
+           "divergence_keyframe", "run_episode"]
