@@ -33,7 +33,7 @@ import numpy as np
 from failgen_core.dataset.vocabulary import FAILURE_MODES, FAILURE_TYPES
 from failgen_core.episode import PlannedKeyframe, Target
 from failgen_core.failures.spec import AXES, FailureTypeSpec, spec_of, unregister_spec
-from failgen_core.sim.motion import euler_to_quat, quat_to_euler
+from failgen_core.rotations import rotate_about, twist_between
 from failgen_core.sim.world import FINGER_OPEN_M, World
 
 __all__ = ["AXES", "FAILURE_CLASSES", "FAILURE_MODES", "FAILURE_TYPES", "FailureType", "make_injection", "register",
@@ -137,14 +137,18 @@ class TranslationInjection(BaseInjection):
 
 @dataclass
 class RotationInjection(BaseInjection):
-    """``rotation_<axis>``: keyframe k's roll (x), pitch (y) or yaw (z) is offset."""
+    """``rotation_<axis>``: keyframe k's roll (x), pitch (y) or yaw (z) is offset.
+
+    The offset is a turn about the named axis (the gripper's own x or y, the world's z:
+    :data:`failgen_core.rotations.AXIS_FRAMES`), composed on the quaternion: adding to an Euler
+    angle would turn about another axis near a pitch of 90 degrees.
+    """
 
     def modify_target(self, k: int, target: Target, previous: Target | None) -> Target:
         if k != self.keyframe:
             return target
-        rpy = quat_to_euler(target.quat)
-        rpy[AXES.index(self.params["axis"])] += float(self.params["delta_rad"])
-        return dataclasses.replace(target, quat=euler_to_quat(rpy))
+        quat = rotate_about(target.quat, str(self.params["axis"]), float(self.params["delta_rad"]))
+        return dataclasses.replace(target, quat=quat)
 
 
 @dataclass
@@ -269,8 +273,8 @@ def _signed(rng: np.random.Generator, low: float, high: float) -> float:
 
 
 def _angle_about(axis: int, reached_quat: np.ndarray, expected_quat: np.ndarray) -> float:
-    diff = quat_to_euler(reached_quat) - quat_to_euler(expected_quat)
-    return float((diff[axis] + np.pi) % (2 * np.pi) - np.pi)
+    """The signed twist about the named axis of the turn from the expected to the reached orientation."""
+    return twist_between(reached_quat, expected_quat, AXES[axis])
 
 
 class _Grasp(GraspInjection, FailureType):

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from failgen_core.outcomes.recording import RecordedScene, Recording
+from failgen_core.rotations import geodesic_angle
 from failgen_core.sim import assets
 from failgen_core.tasks.schema import TaskSpec
 
@@ -29,8 +30,8 @@ def describe(task: TaskSpec, name: str) -> str:
 
 
 def quat_angle(a: np.ndarray, b: np.ndarray) -> float:
-    dot = abs(float(np.dot(a / np.linalg.norm(a), b / np.linalg.norm(b))))
-    return 2.0 * math.acos(min(1.0, dot))
+    """The geodesic angle between two orientations (never an Euler difference)."""
+    return geodesic_angle(a, b)
 
 
 def term_message(task: TaskSpec, leaf: dict[str, Any], scene: RecordedScene, rec: Recording,

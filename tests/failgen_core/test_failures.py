@@ -107,14 +107,15 @@ def test_no_rotation_keeps_previous_orientation(world: World) -> None:
     rollout.release()
 
 
-def test_rotation_offsets_the_commanded_euler_angle(world: World) -> None:
-    from failgen_core.sim.motion import quat_to_euler
+def test_rotation_turns_the_commanded_orientation_about_the_named_axis(world: World) -> None:
+    from failgen_core.rotations import geodesic_angle, twist_between
 
     task = get_task("pick_and_lift")
     rollout = run_episode(world, task, 0, make_injection("rotation_z", 0, {"axis": "z", "delta_rad": 0.5}))
     kf = rollout.keyframes[0]
-    d_yaw = quat_to_euler(np.array(kf["target_quat"]))[2] - quat_to_euler(np.array(kf["nominal_quat"]))[2]
-    assert abs((d_yaw + np.pi) % (2 * np.pi) - np.pi - 0.5) < 1e-3
+    target, nominal = np.array(kf["target_quat"]), np.array(kf["nominal_quat"])
+    assert abs(twist_between(target, nominal, "z") - 0.5) < 1e-3
+    assert abs(geodesic_angle(target, nominal) - 0.5) < 1e-3
     rollout.release()
 
 
