@@ -95,6 +95,8 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
     cols = {n: _column(steps, n) for n in ("finger_contacts", "arm_contacts", "held_contacts")}
     step_arr = steps.column("step").to_numpy()
     q = np.array(steps.column("q").to_pylist(), dtype=np.float32).reshape(-1, 9) if steps.num_rows else np.zeros((0, 9))
+    ee = (np.array(steps.column("ee_pos").to_pylist(), dtype=np.float32).reshape(-1, 3)
+          if "ee_pos" in steps.column_names and steps.num_rows else None)
     o_names = np.array(objects.column("object").to_pylist())
     o_step = objects.column("step").to_numpy()
     o_pos = np.array(objects.column("pos").to_pylist(), dtype=np.float32).reshape(-1, 3)
@@ -135,7 +137,7 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
             finger_contacts=cut(cols["finger_contacts"]), arm_contacts=cut(cols["arm_contacts"]),
             held_contacts=cut(cols["held_contacts"]), objects=objs,
             press_steps={k: int(v) for k, v in (scene.get("press_steps") or {}).items()},
-            slip_step=row.get("slip_step"),
+            slip_step=row.get("slip_step"), ee_pos=None if ee is None else ee[lo:hi],
         )
     return out
 

@@ -68,8 +68,37 @@ class EpisodeOutcome:
 
 
 
+_RESTING = ("on_top", "inside", "on_table")  # success leaves that say a body was placed somewhere
+
+
+def _resting_body(leaf: dict[str, Any]) -> str | None:
+    (name, args), = leaf.items()
+    return args.get("object") if name in _RESTING else None
+
+
+def _rests_after(rec: Recording, leaf: dict[str, Any], body: str, last: int, initial: dict[str, np.ndarray], *,
+                 geometry: dict[str, Any]) -> tuple[bool, str]:
+    """A placement a finger still touches at ``last``: (whether it holds, untouched, within the settle window;
+    the words for a body left hanging on the fingers)."""
+    end = min(last + TERM_SETTLE_STEPS, rec.final_step)
+    for later in range(last + 8, end + 1, 8):
+        if body in rec.contacts("finger", later - 7, later):
+            continue
+        presses = {b: s for b, s in rec.press_steps.items() if s <= later}
+        if evaluate(leaf, PredicateContext(RecordedScene(rec, geometry, later), initial, presses)):  # type: ignore[arg-type]
+            return True, ""
+    name = describe(rec.task, body)
+    if rec.carried_by_contact(body, last, end):
+        rise = float(rec.pose(body, end)[0][2] - rec.pose(body, last)[0][2])
+        return False, f"the {name} stayed caught on the gripper's fingers and rose {fmt_m(rise)} with them"
+    if body in rec.contacts("finger", end, end):
+        return False, f"the {name} was still propped up by the gripper's fingers, not resting on its own"
+    return False, term_message(rec.task, leaf, RecordedScene(rec, geometry, end), rec, initial)[0]
+
+
 def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: dict[str, np.ndarray],
-           presses: dict[str, int]) -> CheckResult:
+           presses: dict[str, int], achieved: dict[str, int] | None = None) -> CheckResult:
+    achieved = achieved if achieved is not None else {}
     task = rec.task
     kf = rec.keyframes[k]
     first, last = int(kf["step_index"]), scene.step
@@ -108,10 +137,21 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         if rule.body in {f.name for f in task.fixtures}:
             name += "'s handle"
         if rule.kind == "released":
-            ok = held is None
-            return CheckResult(f"released:{rule.body}", ok, "" if ok else f"the gripper still held the {name} after opening")
+            if held is not None:
+                return CheckResult(f"released:{rule.body}", False, f"the gripper still held the {name} after opening",
+                                   {"held_by": "attach"})
+            after = min(last + TERM_SETTLE_STEPS, rec.final_step)
+            if rec.carried_by_contact(rule.body or "", last, after):
+                rise = float(rec.pose(rule.body or "", after)[0][2] - rec.pose(rule.body or "", last)[0][2])
+                return CheckResult(f"released:{rule.body}", False,
+                                   f"the {name} stayed caught on the gripper's fingers after they opened and rose "
+                                   f"{fmt_m(rise)} with them", {"held_by": "contact", "rise_m": rise})
+            return CheckResult(f"released:{rule.body}", True, "", {"held_by": None})
         if held == rule.body:
-            return CheckResult(f"holds:{rule.body}", True, "")
+            return CheckResult(f"holds:{rule.body}", True, "", {"held_by": "attach"})
+        if held is None and rec.carried_by_contact(rule.body or "", first, last):
+            # No grasp constraint, but the fingers carried it (friction, a hooked ring): a person sees it held.
+            return CheckResult(f"holds:{rule.body}", True, "", {"held_by": "contact"})
         if held is not None:
             return CheckResult(f"holds:{rule.body}", False, f"the gripper held the {describe(task, held)} instead of the {name}")
         ever = rec.held is not None and any(h == rule.body for h in rec.held[rec.row(first):rec.row(last) + 1])
@@ -133,7 +173,12 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         needs_held = pname in ("on_top", "inside", "on_table") and rec.held is None
         ctx = PredicateContext(scene, initial, presses)  # type: ignore[arg-type]
         ok = evaluate(leaf, ctx)
-        if not ok and rule.kind == "term":
+        resting = _resting_body(leaf)
+        rest_msg = ""
+        if ok and resting is not None and resting in rec.contacts("finger", last, last):
+            # Placed means resting: true only once no finger touches it and it still holds, within the settle window.
+            ok, rest_msg = _rests_after(rec, leaf, resting, last, initial, geometry=scene.bodies)
+        if not ok and rule.kind == "term" and not rest_msg:
             # It may come true on its own shortly after (a pushed lid falls shut), but not by a later touch.
             geometry = scene.bodies
             term_bodies = set(bodies_in(leaf))
@@ -152,9 +197,13 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
             return CheckResult(label, True, "")
         if needs_held:
             return CheckResult(label, None, "held body not recorded")
+        if rest_msg:
+            return CheckResult(label, False, rest_msg, {"held_by": "contact"})
         msg, measured = term_message(task, leaf, scene, rec, initial)
-        if rule.kind == "keeps":
+        if rule.kind == "keeps" and achieved.get(f"term:{leaf_name(leaf)}") is not None:
+            # Only said when the earlier sub-task's own check measured it true.
             msg += ", although an earlier sub-task had achieved it"
+            measured = {**measured, "achieved_at": achieved[f"term:{leaf_name(leaf)}"]}
         return CheckResult(label, False, msg, measured)
     if rule.kind == "undisturbed":
         assert rule.body is not None
@@ -176,13 +225,17 @@ def measure(rec: Recording) -> EpisodeOutcome:
     start = rec.initial_step()
     initial = {n: rec.pose(n, start)[0] for n in rec.objects}
     subtasks: list[SubtaskOutcome] = []
+    achieved: dict[str, int] = {}  # term rule -> the sub-task whose check measured it true
     uncomputable: set[str] = set()
     n = len(rec.keyframes)
     for k in range(n):
         end = rec.final_step if k == n - 1 else int(rec.keyframes[k]["end_step"])
         scene = RecordedScene(rec, geometry, end)
         presses = {b: s for b, s in rec.press_steps.items() if s <= end}
-        checks = tuple(_check(rule, k, rec, scene, initial, presses) for rule in rules[k])
+        checks = tuple(_check(rule, k, rec, scene, initial, presses, achieved) for rule in rules[k])
+        for c in checks:
+            if c.rule.startswith("term:") and c.ok:
+                achieved.setdefault(c.rule, k)
         uncomputable.update(c.rule for c in checks if c.ok is None)
         subtasks.append(SubtaskOutcome(k, all(c.ok is not False for c in checks), checks))
     failed = next((s.k for s in subtasks if not s.ok), None)

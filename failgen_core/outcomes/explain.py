@@ -10,6 +10,7 @@ import numpy as np
 from failgen_core.outcomes.recording import RecordedScene, Recording
 from failgen_core.rotations import geodesic_angle
 from failgen_core.sim import assets
+from failgen_core.tasks.predicates import INSERT_MAX_TILT_RAD, _interior, _local, inserted, rotation_matrix
 from failgen_core.tasks.schema import TaskSpec
 
 
@@ -32,6 +33,17 @@ def describe(task: TaskSpec, name: str) -> str:
 def quat_angle(a: np.ndarray, b: np.ndarray) -> float:
     """The geodesic angle between two orientations (never an Euler difference)."""
     return geodesic_angle(a, b)
+
+
+def _reference_point(scene: RecordedScene, name: str) -> np.ndarray:
+    """Where a distance "from the centre of" a body is measured to: a jointed fixture's moving part
+    (the open drawer, not the cabinet), else the body's base."""
+    body = scene.bodies[name]
+    if body.is_fixture and body.kind == "drawer":
+        centre, _, moving = _interior(scene, name)
+        pos, quat = scene.link_pose(name)
+        return np.asarray(pos, dtype=float) + rotation_matrix(quat) @ centre
+    return np.asarray(scene.body_pose(name)[0], dtype=float)
 
 
 def term_message(task: TaskSpec, leaf: dict[str, Any], scene: RecordedScene, rec: Recording,
@@ -77,9 +89,22 @@ def term_message(task: TaskSpec, leaf: dict[str, Any], scene: RecordedScene, rec
         return f"the {d(task, obj)} was only {fmt_m(rise)} above where it started", {"rise_m": rise}
     if scene.attached is not None and scene.attached[0] == obj:
         return f"the {d(task, obj)} was still in the gripper", {}
+    if name == "inside" and scene.bodies[args["container"]].kind == "socket":
+        ok, tilt, above_rim = inserted(scene, obj, args["container"])
+        centre, half, _ = _interior(scene, args["container"])
+        local = _local(scene, args["container"], pos, moving_link=False) - centre
+        if not ok and np.all(np.abs(local[:2]) <= half[:2]):
+            socket = d(task, args["container"])
+            measured = {"tilt_rad": tilt, "above_rim_m": above_rim}
+            if tilt > INSERT_MAX_TILT_RAD:
+                return (f"the {d(task, obj)} lay across the {socket}, tilted {math.degrees(tilt):.0f} degrees from "
+                        "its axis, not inserted", measured)
+            return (f"the {d(task, obj)} stopped on the rim of the {socket}, its lower end {fmt_m(above_rim)} "
+                    "above the rim, not inserted" if above_rim >= 0 else
+                    f"the {d(task, obj)} went only {fmt_m(above_rim)} into the {socket}, not fully inserted", measured)
     if name in ("on_top", "inside", "near"):
         other = args.get("support") or args.get("container") or args.get("target")
-        opos, _ = scene.body_pose(other)
+        opos = _reference_point(scene, other)
         horiz = math.hypot(pos[0] - opos[0], pos[1] - opos[1])
         word = {"on_top": "on", "inside": "inside", "near": "on"}[name]
         return (f"the {d(task, obj)} ended {fmt_m(horiz)} from the centre of the {d(task, other)}, not {word} it",

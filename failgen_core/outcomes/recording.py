@@ -11,6 +11,9 @@ from failgen_core.sim import assets, shapes
 from failgen_core.tasks.predicates import rotation_matrix
 from failgen_core.tasks.schema import TaskSpec
 
+CARRY_MIN_M = 0.02  # the hand must move this far (and the body rise half of it) for a carry by contact to count
+CARRY_FOLLOW_M = 0.01  # a carried body's displacement stays this close to the hand's (plus a quarter of it)
+
 
 @dataclass
 class _BodyGeometry:
@@ -64,6 +67,7 @@ class Recording:
     objects: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]  # name -> steps, pos, quat, joint
     press_steps: dict[str, int]  # button -> first pressed step
     slip_step: int | None = None
+    ee_pos: np.ndarray | None = None  # (n, 3) grasp point per steps row; None in recordings that lack it
 
     @property
     def final_step(self) -> int:
@@ -100,6 +104,36 @@ class Recording:
             if text:
                 out.update(text.split(","))
         return out
+
+
+    def carried_by_contact(self, name: str, first: int, last: int) -> bool:
+        """Whether the fingers carried ``name`` without the attach constraint (friction, a hooked ring) in [first, last].
+
+        Carried means: a finger touches the body at both ends of the window, the hand moved at
+        least ``CARRY_MIN_M``, the body followed it (its displacement within ``CARRY_FOLLOW_M``
+        plus a quarter of the hand's displacement) and it rose off where it was.
+        Pushing a body along the table is not carrying it.
+        """
+        if self.finger_contacts is None or self.ee_pos is None or name not in self.objects:
+            return False
+        a, b = self.row(first), self.row(last)
+        if b <= a:
+            return False
+        touching = [name in (self.finger_contacts[i] or "").split(",") for i in (a, b)]
+        if not all(touching):
+            return False
+        hand = self.ee_pos[b].astype(float) - self.ee_pos[a].astype(float)
+        body = self.pose(name, int(self.step[b]))[0] - self.pose(name, int(self.step[a]))[0]
+        moved = float(np.linalg.norm(hand))
+        follows = float(np.linalg.norm(body - hand)) <= CARRY_FOLLOW_M + 0.25 * moved
+        return bool(moved >= CARRY_MIN_M and follows and body[2] >= CARRY_MIN_M / 2)
+
+    def held_by(self, name: str, first: int, last: int) -> str | None:
+        """How the hand held ``name`` at ``last``: "attach" (the grasp constraint), "contact" (carried by
+        the fingers without it, over [first, last]) or None (not held; also when not recorded)."""
+        if self.held is not None and self.held_at(last) == name:
+            return "attach"
+        return "contact" if self.carried_by_contact(name, first, last) else None
 
 
 class RecordedScene:
@@ -145,4 +179,5 @@ def recording_from_rollout(rollout: Any) -> Recording:
         held=list(steps["held"]), finger_contacts=list(steps["finger_contacts"]),
         arm_contacts=list(steps["arm_contacts"]), held_contacts=list(steps["held_contacts"]),
         objects=objects, press_steps=dict(rollout.scene.get("press_steps", {})), slip_step=rollout.slip_step,
+        ee_pos=np.asarray(steps["ee_pos"], dtype=np.float32) if "ee_pos" in steps else None,
     )

@@ -191,13 +191,51 @@ def _interior(world: SceneState, name: str) -> tuple[np.ndarray, np.ndarray, boo
     raise ValueError(f"inside: {name!r} of kind {body.kind} is not a container")
 
 
+INSERT_MAX_TILT_RAD = 0.45  # an inserted body's long axis within this of the socket's axis (about 26 degrees)
+INSERT_BELOW_RIM_M = 0.01  # and its lowest point at least this far below the rim
+
+
+def inserted(world: SceneState, object: str, socket: str) -> tuple[bool, float, float]:
+    """Whether a body stands in a socket as a person would call it inserted.
+
+    Returns:
+        (inserted, tilt of the body's long axis from the socket's axis in radians, height of the
+        body's lowest point above the socket's rim in metres; negative: below it).
+    """
+    body = world.bodies[object]
+    pos, quat = world.body_pose(object)
+    spos, squat = world.body_pose(socket)
+    srot, rot = rotation_matrix(squat), rotation_matrix(quat)
+    axis = srot[:, 2]
+    half = np.asarray(body.half_extents, dtype=float)
+    long_axis = rot[:, int(np.argmax(half))]
+    tilt = math.acos(min(1.0, abs(float(np.dot(long_axis, axis)))))
+    along = rot.T @ axis  # the socket's axis in the body's frame
+    if body.kind == "cylinder":
+        c = abs(float(along[2]))
+        extent = float(half[2] * c + half[0] * math.sqrt(max(0.0, 1 - c * c)))
+    else:
+        extent = float(np.abs(along) @ half)
+    base = float(np.dot(np.asarray(pos, dtype=float) - np.asarray(spos, dtype=float), axis)) - extent
+    above_rim = base - world.bodies[socket].points["top_z"]
+    ok = tilt <= INSERT_MAX_TILT_RAD and above_rim <= -INSERT_BELOW_RIM_M
+    return ok, tilt, above_rim
+
+
 @register("inside")
 def inside(ctx: PredicateContext, *, object: str, container: str) -> bool:
-    """The object's centre lies within the container's interior box, and it is not held."""
+    """The object's centre lies within the container's interior box, and it is not held.
+
+    In a socket the object must also be inserted (:func:`inserted`): its long axis along the
+    socket's axis and its lowest point below the rim, not lying across the hole or resting on the rim.
+    """
     world = ctx.world
     centre, half, moving = _interior(world, container)
     local = _local(world, container, world.body_pose(object)[0], moving_link=moving) - centre
-    return bool(np.all(np.abs(local) <= half) and not _held(world, object))
+    ok = bool(np.all(np.abs(local) <= half) and not _held(world, object))
+    if ok and world.bodies[container].kind == "socket":
+        ok = inserted(world, object, container)[0]
+    return ok
 
 
 @register("joint_above")

@@ -283,3 +283,81 @@ def test_a_turned_reach_at_the_right_place_says_how_many_degrees() -> None:
     outcome = measure(rec)
     assert outcome.failed_subtask == 0
     assert outcome.failure_message == "the gripper was turned 40 degrees from the orientation it needed"
+
+
+# --------------------------------------------------------------------------------------------- insertion
+SOCKET = (0.55, 0.0, 0.0)
+PEG_REST = (0.45, 0.1, 0.05)
+PEG_CARRIED = (0.55, 0.0, 0.2)
+ACROSS = (math.sin(math.pi / 4), 0.0, 0.0, math.cos(math.pi / 4))  # the peg's axis horizontal
+
+
+def _peg(final: tuple[float, float, float], quat: tuple[float, float, float, float] = IDENTITY) -> Recording:
+    peg = [(0, PEG_REST, IDENTITY, NAN), (start(2), PEG_CARRIED, IDENTITY, NAN), (start(4) + 10, final, quat, NAN)]
+    return _recording("insert_red_peg_not_orange", held_after=[None, "red_peg", "red_peg", "red_peg", None, None],
+                      bodies={"red_peg": peg, "orange_peg": _still((0.45, -0.15, 0.05)), "socket": _still(SOCKET)},
+                      open_fingers_after={0, 4, 5})
+
+
+def test_a_peg_standing_in_the_hole_is_inserted() -> None:
+    assert measure(_peg((0.55, 0.0, 0.056))).failed_subtask is None
+
+
+def test_a_peg_lying_across_the_socket_is_not_inserted() -> None:
+    outcome = measure(_peg((0.55, 0.0, 0.062), ACROSS))
+    assert outcome.failed_subtask == 4
+    assert (outcome.failure_message or "").startswith("the red peg lay across the white socket, tilted 90 degrees")
+
+
+def test_a_peg_resting_on_the_rim_is_not_inserted() -> None:
+    outcome = measure(_peg((0.55, 0.0, 0.097)))
+    assert outcome.failed_subtask == 4
+    assert "stopped on the rim of the white socket" in (outcome.failure_message or "")
+
+
+# --------------------------------------------------------------------------------------------- friction holds
+RING_REST = (0.45, 0.1, 0.006)
+TRAY = (0.6, 0.0, 0.0)
+IN_TRAY = (0.6, 0.0, 0.02)
+
+
+def _ring(*, hooked: bool) -> Recording:
+    """put_orange_ring_in_tray: the ring is lowered into the tray and released at k4; hooked, it rises with the
+    retreat (k5) on the open fingers."""
+    ring = [(0, RING_REST, IDENTITY, NAN), (start(2), (0.45, 0.1, 0.13), IDENTITY, NAN), (start(4) + 10, IN_TRAY, IDENTITY, NAN)]
+    if hooked:
+        ring += [(start(5) + 10, (0.6, 0.0, 0.08), IDENTITY, NAN), (end(5), (0.6, 0.0, 0.12), IDENTITY, NAN)]
+    rec = _recording("put_orange_ring_in_tray", held_after=[None, "orange_ring", "orange_ring", "orange_ring", None, None],
+                     bodies={"orange_ring": ring, "orange_cylinder": _still((0.4, -0.2, 0.015)),
+                             "purple_ring": _still((0.4, 0.2, 0.006)), "tray": _still(TRAY)},
+                     open_fingers_after={0, 4, 5},
+                     finger_contacts={"orange_ring": range(start(4) + 10, len(range(0, 6 * STEPS + SETTLE + 1)))
+                                      if hooked else range(start(4) + 10, end(4) + 1)})
+    ee = np.zeros((len(rec.step), 3), np.float32)
+    for i, s in enumerate(rec.step):
+        ee[i] = (0.6, 0.0, 0.04 if s <= end(4) else 0.14)
+    rec.ee_pos = ee
+    return rec
+
+
+def test_a_ring_released_into_the_tray_rests_there() -> None:
+    outcome = measure(_ring(hooked=False))
+    assert outcome.failed_subtask is None
+    assert outcome.subtasks[4].checks[0].measured.get("held_by") is None
+
+
+def test_a_ring_hooked_on_the_open_fingers_was_never_placed() -> None:
+    outcome = measure(_ring(hooked=True))
+    assert outcome.failed_subtask == 4
+    message = outcome.failure_message or ""
+    assert message.startswith("the orange ring stayed caught on the gripper's fingers"), message
+    released = next(c for c in outcome.subtasks[4].checks if c.rule.startswith("released:"))
+    assert released.ok is False and released.measured["held_by"] == "contact"
+
+
+def test_the_although_clause_is_said_only_when_the_earlier_check_measured_it() -> None:
+    knocked = [(0, BAR_REST, IDENTITY, NAN), (start(2), CARRIED, IDENTITY, NAN), (start(4) + 10, ON_BLOCK, IDENTITY, NAN),
+               (start(5) + 5, (0.5, 0.27, 0.0175), IDENTITY, NAN)]
+    outcome = measure(_stack(bar=knocked))
+    check = outcome.subtasks[5].first_failure()
+    assert check is not None and check.measured["achieved_at"] == 4
