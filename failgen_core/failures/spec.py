@@ -342,7 +342,10 @@ def _axis_of(spec: FailureTypeSpec, tools: TemplateTools) -> str:
 
 
 def _steps_values(spec: FailureTypeSpec, tools: TemplateTools) -> dict[str, str]:
-    steps = int(tools.param("fail_after"))
+    try:  # the release step it really fired at, when recorded; the sampled earliest step otherwise
+        steps = int(tools.param("steps_into_keyframe"))
+    except ValueError:
+        steps = int(tools.param("fail_after"))
     return {"fail_after": str(steps), "fail_after_steps": "1 step" if steps == 1 else f"{steps} steps"}
 
 

@@ -129,15 +129,18 @@ def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: 
     templates = templates_for(options.templates)
     shard_id = writer.job.shard_id
     mode = FAILURE_MODES.get(failure_type, "none")
+    answer_templates: list[str] = []  # which paraphrase each descriptive answer was written from
     for k in range(k_count):
         label = label_for(k, failed_subtask)
         context = AnswerContext(
             subtask_text=texts[k], params=params, object_descriptions=descriptions, subtask_texts=texts,
             subtask=k, failed_subtask=failed_subtask,
             object=descriptions.get(task.keyframes[k].anchor),  # None for world / gripper anchors
-            measured=measured or {},
+            measured=measured or {}, seed=seed,
         )
-        explanation, terse = templates.answer_pair(label=label, failure_type=failure_type, context=context)
+        explanation, template_id = templates.answer_choice(label=label, failure_type=failure_type, context=context)
+        terse = templates.terse(label=label, failure_type=failure_type, context=context)
+        answer_templates.append(template_id)
         question = build_question(task.keyframes[k].subtask, seed=seed, subtask=k,
                                   camera_order=list(options.cameras), num_frames=k_count + 1)
         writer.qa.append(QARecord(
@@ -161,16 +164,18 @@ def keep_episode(writer: ShardWriter, rollout: Any, kept: KeptEpisode, *, task: 
         num_steps=rollout.num_steps, scene=scene_json(rollout.scene), shard_id=shard_id,
         generator_version=GENERATOR_VERSION, sim_seconds=round(rollout.sim_seconds, 4),
         render_seconds=round(render_s, 4), slip_step=rollout.slip_step,
-        outcome=_outcome_json(kept.outcome, measured),
+        outcome=_outcome_json(kept.outcome, measured, answer_templates),
     ))
     return render_s
 
 
-def _outcome_json(outcome: Any, measured: dict[str, Any] | None) -> str:
-    """EpisodeRecord.outcome: the measured sub-task outcomes plus the realised perturbation."""
+def _outcome_json(outcome: Any, measured: dict[str, Any] | None, answer_templates: list[str] | None = None) -> str:
+    """EpisodeRecord.outcome: the measured sub-task outcomes, the realised perturbation and, per sub-task,
+    the template each descriptive answer was written from."""
     if outcome is None:
         return "{}"
     data = json.loads(outcome.to_json())
+    data["answer_templates"] = list(answer_templates or [])
     data["realised"] = {k: v for k, v in (measured or {}).items() if k != "outcome"}
     return json.dumps(data, sort_keys=True, separators=(",", ":"))
 

@@ -163,7 +163,7 @@ def _check(rule: Rule, k: int, rec: Recording, scene: RecordedScene, initial: di
         touching = rule.body in rec.contacts("finger", first, last)
         msg = (f"the fingers touched the {name} but closed without holding it" if touching
                else f"the gripper closed without holding the {name}")
-        if task.keyframes[k].gripper == "close" and kf.get("gripper_action") == "none":
+        if kf.get("gripper_action") != "close":  # no close was commanded here (dropped, or another step ran)
             msg = f"the fingers stayed open and did not hold the {name}"
         return CheckResult(f"holds:{rule.body}", False, msg)
     if rule.kind in ("term", "keeps", "invariant"):

@@ -52,7 +52,8 @@ def realised_perturbation(rec: Recording, failure_type: str, injected_k: int) ->
         return {}
     kf = rec.keyframes[injected_k]
     reached, expected = np.array(kf["reached_pos"], float), np.array(kf["expected_pos"], float)
-    out: dict[str, Any] = {"reached_offset_m": [round(float(v), 4) for v in reached - expected]}
+    # "keyframe": where the perturbation acted, so that an answer about a later sub-task names it as the cause.
+    out: dict[str, Any] = {"keyframe": injected_k, "reached_offset_m": [round(float(v), 4) for v in reached - expected]}
     rq, eq = np.array(kf["reached_quat"], float), np.array(kf["expected_quat"], float)
     out["angle_rad"] = round(quat_angle(rq, eq), 4)
     cls = _failure_class(failure_type)

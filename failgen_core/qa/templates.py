@@ -44,7 +44,7 @@ from failgen_core.failures.spec import (
     format_distance,
     registry_version,
 )
-from failgen_core.qa._text import as_clause
+from failgen_core.qa._text import as_clause, stable_index
 from failgen_core.qa.labels import answer_label
 
 __all__ = [
@@ -78,13 +78,21 @@ _FALLBACK_OBJECT = "object"  # templates say "the {object}", so this reads "the 
 PLACEHOLDERS: Mapping[str, frozenset[str]] = RegistryView(lambda: {
     "success": frozenset(_COMMON),
     "after_failure": frozenset((*_FAILED, "failed_subtask_text")),
+    "earlier_cause": frozenset((*_FAILED, "cause", "cause_subtask_text")),
+    "observed": frozenset(_FAILED),
     **{name: frozenset((*_FAILED, *spec.placeholders)) for name, spec in REGISTRY.items()},
 })
 # Words for the placeholders every failure answer has, when nothing about the episode is known.
 _NEUTRAL: Mapping[str, str] = {
     "object": _FALLBACK_OBJECT, "outcome": "the sub-task did not succeed",
-    "failed_subtask_text": "an earlier sub-task",
+    "failed_subtask_text": "an earlier sub-task", "cause": "an earlier step went wrong",
+    "cause_subtask_text": "an earlier sub-task",
 }
+# Used when a file gives no earlier_cause / observed answers (older template files).
+_DEFAULT_EARLIER = ("No, {outcome}: the cause lies in an earlier sub-task, when the robot was to {cause_subtask_text}, "
+                    "{cause}, so it failed to {subtask_text}.",)
+_DEFAULT_OBSERVED = ("No, {outcome}, so the robot failed to {subtask_text}.",)
+SHOWN_MIN_M = 0.01  # a realised offset shorter than this (or not the largest axis) is not what the head blames
 
 
 class TemplateError(FailAtlasError, ValueError):
@@ -114,6 +122,7 @@ class AnswerContext:
     # sub-task) and realised quantities (delta_m, delta_rad) that replace the commanded ones in the
     # descriptive variant; the terse variant keeps the commanded perturbation.
     measured: Mapping[str, Any] = field(default_factory=dict)
+    seed: int | None = None  # the episode's seed: picks among a key's paraphrases (None: from the sub-task texts)
 
     @property
     def after_failure(self) -> bool:
@@ -234,7 +243,15 @@ class _VariantsModel(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
     terse: str
-    descriptive: str
+    descriptive: str | list[str]  # one answer, or paraphrases with the same placeholders (one is chosen by seed)
+    commanded: str | list[str] | None = None  # when the realised offset does not show the perturbation
+    cause: str | None = None  # a clause naming this perturbation when it caused a later sub-task's failure
+
+
+class _AnswersModel(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    descriptive: str | list[str]
 
 
 _FILE_MODELS: dict[int, type[BaseModel]] = {}
@@ -261,12 +278,14 @@ def _file_model() -> type[BaseModel]:
             description=(str, ""),
             success=(_VariantsModel, ...),
             after_failure=(_VariantsModel, ...),
+            earlier_cause=(_AnswersModel | None, None),
+            observed=(_AnswersModel | None, None),
             failures=(failures, ...),
         )
     return _FILE_MODELS[version]
 
 
-_TOP_KEYS = ("name", "description", "success", "after_failure", "failures")
+_TOP_KEYS = ("name", "description", "success", "after_failure", "earlier_cause", "observed", "failures")
 
 
 def _describe_error(error: Mapping[str, Any]) -> str:
@@ -293,7 +312,14 @@ class Variants:
     """The terse and descriptive template of one answer key."""
 
     terse: str
-    descriptive: str
+    descriptive: str  # the first paraphrase
+    paraphrases: tuple[str, ...] = ()  # every descriptive paraphrase (the first is ``descriptive``)
+    commanded: tuple[str, ...] = ()  # descriptive answers naming the commanded offset, not the realised one
+    cause: str | None = None  # clause for a later failure this perturbation caused
+
+    def all_descriptive(self) -> tuple[str, ...]:
+        """Every descriptive paraphrase."""
+        return self.paraphrases or (self.descriptive,)
 
     def get(self, variant: str) -> str:
         """The template of ``variant`` ("terse" or "descriptive")."""
@@ -347,6 +373,20 @@ def _check_template(source: str, key_path: str, key: str, text: str) -> None:
         )
 
 
+def _check_cause(source: str, key_path: str, key: str, text: str) -> None:
+    """A cause clause: placeholders of its type only (it is a clause, so it has no label word)."""
+    try:
+        parts = list(_FORMATTER.parse(text))
+    except ValueError as exc:
+        raise TemplateError(f"{source}: {key_path}: bad placeholder syntax ({exc}) in {text!r}") from None
+    allowed = PLACEHOLDERS[key]
+    for _, name, _, _ in parts:
+        if name is not None and name not in allowed:
+            raise TemplateError(
+                f"{source}: {key_path}: unknown placeholder {{{name}}} (allowed for {key}: {', '.join(sorted(allowed))})"
+            )
+
+
 _SPEC_VARIANTS: dict[str, tuple[FailureTypeSpec, Variants]] = {}
 
 
@@ -364,6 +404,17 @@ def _spec_variants(key: str) -> Variants | None:
     return cached[1]
 
 
+def _offset_shown(failure_type: str, measured: Mapping[str, Any]) -> bool:
+    """Whether the realised offset shows a translation: at least 1 cm, along the type's axis, its largest axis."""
+    spec = REGISTRY.get(failure_type)
+    offset = measured.get("reached_offset_m")
+    if spec is None or spec.mode != "translation" or spec.axis is None or offset is None:
+        return True
+    axis = "xyz".index(spec.axis)
+    size = [abs(float(v)) for v in offset]
+    return size[axis] >= SHOWN_MIN_M and size[axis] >= max(size)
+
+
 @dataclass(frozen=True)
 class TemplateSet:
     """A validated set of answer templates (see the module docstring for the file layout)."""
@@ -374,6 +425,8 @@ class TemplateSet:
     success: Variants
     after_failure: Variants
     failures: Mapping[str, Variants]  # one entry per failure type registered when it was loaded
+    earlier_cause: tuple[str, ...] = _DEFAULT_EARLIER  # a failure whose cause lies in an earlier sub-task
+    observed: tuple[str, ...] = _DEFAULT_OBSERVED  # a failure measured before the perturbation (no cause to name)
 
     def variants(self, failure_type: str) -> Variants | None:
         """The templates of a failure type: the file's, else its spec's (also for a type registered
@@ -412,6 +465,22 @@ class TemplateSet:
             ValueError: Unknown label, variant or failure type, or the context lacks a value the
                 template needs.
         """
+        return self.answer_choice(label=label, failure_type=failure_type, context=context, variant=variant)[0]
+
+    def answer_choice(
+        self, *, label: str, failure_type: str, context: AnswerContext, variant: str = "descriptive"
+    ) -> tuple[str, str]:
+        """The answer text of one QA pair and the id of the template it was written from.
+
+        The id is ``key.variant.index`` ("rotation_y.descriptive.2", "earlier_cause.1"): which
+        paraphrase the seed chose, so that a dataset can record it per answer.
+
+        A descriptive failure answer describes the asked sub-task: where the perturbation was
+        injected at an earlier sub-task (``measured["keyframe"]``), it is an ``earlier_cause``
+        answer that names that sub-task and what it did; where the failure was measured before the
+        perturbation, an ``observed`` answer says only what the frames show. A translation whose
+        realised offset is under 1 cm or not along the largest axis is stated as commanded.
+        """
         if label == "yes":
             key = "success"
         elif label == "no":
@@ -425,10 +494,56 @@ class TemplateSet:
                 )
         else:
             raise ValueError(f"label must be 'yes' or 'no', got {label!r}")
-        if variant == "descriptive" and context.measured:
-            realised = {k: v for k, v in context.measured.items() if k in ("delta_m", "delta_rad") and v is not None}
-            context = dataclasses.replace(context, params={**context.params, **realised})
-        return self.template(key, variant).format_map(placeholder_values(key, context))
+        if variant not in VARIANTS:
+            raise ValueError(f"unknown answer variant {variant!r} (expected one of: {', '.join(VARIANTS)})")
+        if variant == "terse" or key in ("success", "after_failure"):
+            options = self._variants_of(key).all_descriptive() if variant == "descriptive" else (
+                self.template(key, variant),)
+            index = self._pick(options, key, context)
+            values = placeholder_values(key, context)
+            return options[index].format_map(values), f"{key}.{variant}.{index}"
+        measured = context.measured
+        injected = measured.get("keyframe")
+        variants = self._variants_of(key)
+        if isinstance(injected, int) and context.subtask is not None and injected != context.subtask:
+            base = placeholder_values(key, self._realised(context))
+            if injected > context.subtask or not variants.cause:
+                index = self._pick(self.observed, "observed", context)
+                return self.observed[index].format_map(base), f"observed.{index}"
+            values = {**base, "cause": variants.cause.format_map(base),
+                      "cause_subtask_text": _subtask_text(context, injected, "earlier_cause")}
+            index = self._pick(self.earlier_cause, "earlier_cause", context)
+            return self.earlier_cause[index].format_map(values), f"earlier_cause.{index}"
+        options, which = variants.all_descriptive(), "descriptive"
+        if variants.commanded and not _offset_shown(failure_type, measured):
+            options, which = variants.commanded, "commanded"
+            values = placeholder_values(key, context)
+        else:
+            values = placeholder_values(key, self._realised(context))
+        index = self._pick(options, f"{key}.{which}", context)
+        return options[index].format_map(values), f"{key}.{which}.{index}"
+
+    def _variants_of(self, key: str) -> Variants:
+        if key == "success":
+            return self.success
+        if key == "after_failure":
+            return self.after_failure
+        variants = self.variants(key)
+        assert variants is not None
+        return variants
+
+    @staticmethod
+    def _realised(context: AnswerContext) -> AnswerContext:
+        realised = {k: v for k, v in context.measured.items() if k in ("delta_m", "delta_rad") and v is not None}
+        return dataclasses.replace(context, params={**context.params, **realised}) if realised else context
+
+    @staticmethod
+    def _pick(options: Sequence[str], salt: str, context: AnswerContext) -> int:
+        if len(options) == 1:
+            return 0
+        seed = context.seed if context.seed is not None else stable_index(
+            seed=0, subtask=0, count=2**31, salt="|".join(context.subtask_texts) or context.subtask_text)
+        return stable_index(seed=seed, subtask=context.subtask or 0, count=len(options), salt=salt)
 
     def terse(self, *, label: str, failure_type: str, context: AnswerContext) -> str:
         """The terse variant of :meth:`answer`."""
@@ -476,14 +591,31 @@ def load_templates(path: str | Path | None = None) -> TemplateSet:
         problems = "; ".join(_describe_error(error) for error in exc.errors())
         raise TemplateError(f"{source}: {problems}") from None
 
+    def as_list(value: str | list[str] | None) -> tuple[str, ...]:
+        return () if value is None else ((value,) if isinstance(value, str) else tuple(value))
+
+    def checked(key: str, key_path: str, texts: tuple[str, ...]) -> tuple[str, ...]:
+        if not texts and key_path.endswith("descriptive"):
+            raise TemplateError(f"{source}: {key_path}: needs at least one answer")
+        for i, text in enumerate(texts):
+            _check_template(source, key_path + (f"[{i}]" if len(texts) > 1 else ""), key, text)
+        return texts
+
     def variants(key: str, key_path: str, value: _VariantsModel | None) -> Variants:
         if value is None:  # left out of the file: the type's spec brings its templates
             spec_variants = _spec_variants(key)
             assert spec_variants is not None
             return spec_variants
-        for variant in VARIANTS:
-            _check_template(source, f"{key_path}.{variant}", key, getattr(value, variant))
-        return Variants(terse=value.terse, descriptive=value.descriptive)
+        _check_template(source, f"{key_path}.terse", key, value.terse)
+        paraphrases = checked(key, f"{key_path}.descriptive", as_list(value.descriptive))
+        commanded = checked(key, f"{key_path}.commanded", as_list(value.commanded))
+        if value.cause is not None:
+            _check_cause(source, f"{key_path}.cause", key, value.cause)
+        return Variants(terse=value.terse, descriptive=paraphrases[0], paraphrases=paraphrases, commanded=commanded,
+                        cause=value.cause)
+
+    def answers(key: str, value: _AnswersModel | None, default: tuple[str, ...]) -> tuple[str, ...]:
+        return default if value is None else checked(key, f"{key}.descriptive", as_list(value.descriptive))
 
     return TemplateSet(
         name=model.name,
@@ -491,6 +623,8 @@ def load_templates(path: str | Path | None = None) -> TemplateSet:
         source=source,
         success=variants("success", "success", model.success),
         after_failure=variants("after_failure", "after_failure", model.after_failure),
+        earlier_cause=answers("earlier_cause", model.earlier_cause, _DEFAULT_EARLIER),
+        observed=answers("observed", model.observed, _DEFAULT_OBSERVED),
         failures=MappingProxyType(
             {
                 name: variants(name, f"failures.{name}", getattr(model.failures, name))

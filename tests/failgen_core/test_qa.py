@@ -148,7 +148,8 @@ def test_success_answer_parses_yes(path: Path) -> None:
     descriptive, terse = templates.answer_pair(label="yes", failure_type="none", context=context)
     assert answer_label(descriptive) == answer_label(terse) == "yes"
     if path == DEFAULT_TEMPLATES_PATH:
-        assert descriptive == "Yes, the robot managed to lift the red block."
+        options = {t.format(subtask_text="lift the red block") for t in templates.success.all_descriptive()}
+        assert "Yes, the robot managed to lift the red block." in options and descriptive in options
 
 
 def test_after_failure_blames_the_earlier_sub_task() -> None:
@@ -156,10 +157,10 @@ def test_after_failure_blames_the_earlier_sub_task() -> None:
     context = failure_context("grasp", subtask_text=SUBTASK_TEXTS[3], subtask=3, failed_subtask=1)
     assert context.after_failure
     descriptive, terse = templates.answer_pair(label="no", failure_type="grasp", context=context)
-    assert (
-        descriptive
-        == "No, the robot could not place it in the tray because it had already failed to grasp the red block."
-    )
+    options = {t.format(subtask_text="place it in the tray", failed_subtask_text="grasp the red block")
+               for t in templates.after_failure.all_descriptive()}
+    assert "No, the robot could not place it in the tray because it had already failed to grasp the red block." in options
+    assert descriptive in options
     assert answer_label(terse) == "no"
     # At the failed sub-task itself the failure type's own answer is used.
     own = templates.answer(label="no", failure_type="grasp", context=failure_context("grasp"))
