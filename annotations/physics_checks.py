@@ -24,7 +24,10 @@ recorded before generator 0.2; a task recipe is missing), it is not a finding: t
 from __future__ import annotations
 
 import json
+import math
+import re
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +44,19 @@ RULES: dict[str, str] = {
     "physics_slip_nothing_held": "an injected release let go of nothing, or of an object still resting on its support",
     "physics_wrong_object_held": "a wrong-object injection re-anchored onto the body already in the hand",
     "physics_unexplained_motion": "a perturbed keyframe ended far from any intended pose with nothing in contact",
+    "physics_angle_claim": "a stated rotation differs from the twist about the named axis at the keyframe it describes",
+    "physics_cause_not_named": "a failure answer describes a perturbation at an earlier sub-task without naming it",
+    "physics_unmeasured_clause": "a clause the recording contradicts (a close never commanded, an unmeasured "
+                                 "'although', 'off its support' of a fixture, 'approaching')",
+    "physics_offset_claim": "a stated offset or distance the recording contradicts (under 1 cm or not the largest "
+                            "axis; a drawer distance not measured to its moving part)",
+}
+# Which rule of ``failatlas check`` each claim kind of :func:`answer_claims` reports under.
+CLAIM_RULES: dict[str, str] = {
+    "stated_angle": "physics_angle_claim", "asked_subtask": "physics_cause_not_named",
+    "close_commanded": "physics_unmeasured_clause", "although_clause": "physics_unmeasured_clause",
+    "fixture_support": "physics_unmeasured_clause", "translation_head": "physics_offset_claim",
+    "drawer_distance": "physics_offset_claim",
 }
 TABLE_TOP_Z_M = 0.0
 # The held-body rule of each failure type whose spec names one (a view: follows later registrations);
@@ -56,7 +72,8 @@ def _labels_sql() -> str:
     from store.effective import effective_sql
 
     e = effective_sql("q")
-    return f"SELECT q.qa_id, q.episode_id, q.subtask, {e.label} AS label FROM qa q WHERE {e.included}"
+    return (f"SELECT q.qa_id, q.episode_id, q.subtask, {e.label} AS label, {e.explanation} AS explanation "
+            f"FROM qa q WHERE {e.included}")
 
 
 def _task_specs(root: Path) -> dict[str, Any]:
@@ -142,6 +159,109 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
     return out
 
 
+_DEGREES = re.compile(r"(\d+) degrees")
+_FROM_CENTRE = re.compile(r"ended (\d+(?:\.\d+)?) (cm|mm) from the centre of the ([a-z ]+?), not")
+
+
+def _subtask_texts(task: Any, k: int) -> list[str]:
+    return [t.strip().rstrip(".").lower() for t in task.keyframes[k].subtask]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of one answer, recomputed from the recording."""
+
+    kind: str  # a key of CLAIM_RULES without the "physics_" prefix
+    qa_id: str
+    contradicted: bool
+    message: str
+
+
+def answer_claims(rec: Any, outcome: Any, ep: Mapping[str, Any], qas: list[Mapping[str, Any]]) -> list[Claim]:
+    """The checkable claims of an episode's "no" answers, each recomputed from its recording.
+
+    Args:
+        rec: The episode's Recording.
+        outcome: ``measure(rec)``.
+        ep: The episode row (failure_type, failure_keyframe, failed_subtask, params).
+        qas: Its QA rows (qa_id, subtask, label, explanation).
+    """
+    from failgen_core.outcomes import RecordedScene, body_geometry
+    from failgen_core.outcomes.explain import _reference_point
+    from failgen_core.rotations import twist_between
+
+    task = rec.task
+    out: list[Claim] = []
+
+    def claim(kind: str, qa: Mapping[str, Any], contradicted: bool, message: str) -> None:
+        out.append(Claim(kind, qa["qa_id"], bool(contradicted), message))
+
+    ftype, injected = ep["failure_type"], ep["failure_keyframe"]
+    fixtures = {f.name for f in task.fixtures}
+    geometry = body_geometry(task)
+    for qa in qas:
+        k, text = int(qa["subtask"]), qa["explanation"]
+        if qa["label"] != "no":
+            continue
+        own = ftype != "none" and k == ep["failed_subtask"]
+        kf = rec.keyframes[k]
+        if "closed without holding" in text or "gripper closed" in text:
+            claim("close_commanded", qa, kf.get("gripper_action") != "close",
+                  f"says the gripper closed at sub-task {k}, where the command was '{kf.get('gripper_action')}'")
+        if "although an earlier sub-task had achieved it" in text:
+            check = outcome.subtasks[k].first_failure() if k < len(outcome.subtasks) else None
+            achieved = check is not None and any(c.ok and c.rule == "term:" + check.rule.split(":", 1)[1]
+                                                 for s in outcome.subtasks[:k] for c in s.checks)
+            claim("although_clause", qa, not achieved, "says an earlier sub-task had achieved the condition; "
+                  "no earlier sub-task's check measured it true")
+        if "off its support" in text or "approaching the" in text:
+            params = json.loads(ep["params"] or "{}")
+            claim("fixture_support", qa, "approaching the" in text or params.get("object") in fixtures,
+                  "says 'off its support' of a fixture, or 'approaching' at a sub-task that is not an approach")
+        match = _FROM_CENTRE.search(text)
+        if match:
+            name = next((f.name for f in task.fixtures if f.description == match.group(3) and f.kind == "drawer"), None)
+            if name is not None:
+                stated = float(match.group(1)) / (100 if match.group(2) == "cm" else 1000)
+                end = rec.final_step if k == len(rec.keyframes) - 1 else int(kf["end_step"])
+                scene = RecordedScene(rec, geometry, end)
+                obj = next((o.name for o in task.objects if o.description in text), None)
+                if obj is not None:
+                    pos = scene.body_pose(obj)[0]
+                    ref = _reference_point(scene, name)
+                    true = math.hypot(pos[0] - ref[0], pos[1] - ref[1])
+                    claim("drawer_distance", qa, abs(true - stated) > 0.011,
+                          f"states {stated * 100:.1f} cm from the drawer; its moving part is {true * 100:.1f} cm away")
+        if not own or injected is None:
+            continue
+        injected = int(injected)
+        if injected < k:
+            named = any(t in text.lower() for t in _subtask_texts(task, injected))
+            claim("asked_subtask", qa, not named, f"the perturbation acted at sub-task {injected}, "
+                  f"before the asked sub-task {k}, and the answer does not name it")
+        described = injected if injected <= k else k
+        if ftype.startswith("rotation_"):
+            stated = _DEGREES.search(text)
+            if stated:
+                d = rec.keyframes[described]
+                twist = math.degrees(twist_between(np.array(d["reached_quat"]), np.array(d["expected_quat"]), ftype[-1]))
+                claim("stated_angle", qa, abs(abs(twist) - int(stated.group(1))) > 1.5,
+                      f"states {stated.group(1)} degrees; the twist about {ftype[-1]} at sub-task {described} "
+                      f"is {abs(twist):.0f}")
+        if ftype.startswith("translation_") and injected == k:
+            d = rec.keyframes[k]
+            offset = np.array(d["reached_pos"]) - np.array(d["expected_pos"])
+            axis = "xyz".index(ftype[-1])
+            shown = abs(offset[axis]) >= 0.01 and abs(offset[axis]) >= np.max(np.abs(offset))
+            realised_head = "target was shifted" not in text and "aimed" not in text
+            claim("translation_head", qa, realised_head and not shown,
+                  f"blames the realised offset {np.round(offset * 100, 1).tolist()} cm, under 1 cm or not the "
+                  "largest along its axis")
+
+
+    return out
+
+
 def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tuple[list[Any], dict[str, str]]:
     """Findings of the selected physics rules over every episode of the store's dataset.
 
@@ -167,8 +287,12 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
     tasks = _task_specs(root)
     episodes = cur.execute(_EPISODES_SQL).fetchall()
     qa_by_episode: dict[str, list[tuple[str, int, str]]] = {}
-    for qa_id, eid, subtask, label in cur.execute(_labels_sql()).fetchall():
+    texts: dict[str, str] = {}
+    for qa_id, eid, subtask, label, explanation in cur.execute(_labels_sql()).fetchall():
         qa_by_episode.setdefault(eid, []).append((qa_id, int(subtask), label))
+        texts[qa_id] = explanation or ""
+    failed_by_episode = dict(cur.execute("SELECT episode_id, failed_subtask FROM episode").fetchall())
+    claim_rules = {kind for kind, rule in CLAIM_RULES.items() if rule in selected}
     by_shard: dict[str, list[tuple[Any, ...]]] = {}
     for e in episodes:
         by_shard.setdefault(e[2], []).append(e[:2] + e[3:])
@@ -210,6 +334,14 @@ def physics_findings(store: StoreLike, cur: Any, selected: Iterable[str]) -> tup
                                else "measured: every sub-task succeeded")
                         out.append(Finding("physics_label_contradiction", qa_id,
                                            f"label '{label}' on sub-task {k}, but the recorded state says '{want}'; {why}"))
+            if claim_rules:
+                row = {"failure_type": failure_type, "failure_keyframe": _keyframe, "params": params_text,
+                       "failed_subtask": failed_by_episode.get(eid)}
+                rows = [{"qa_id": q, "subtask": k, "label": label, "explanation": texts.get(q, "")}
+                        for q, k, label in qas]
+                for c in answer_claims(rec, outcome, row, rows):
+                    if c.contradicted and c.kind in claim_rules:
+                        out.append(Finding(CLAIM_RULES[c.kind], c.qa_id, c.message))
             if "physics_target_below_table" in selected:
                 for kf in rec.keyframes:
                     z = float(kf["target_pos"][2])

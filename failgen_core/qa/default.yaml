@@ -21,16 +21,16 @@ success:
   terse: "Yes, it succeeded."
   descriptive:
     - "Yes, the robot managed to {subtask_text}."
-    - "Yes, the frames show the robot {subtask_text} as asked."
-    - "Yes, this sub-task worked: the robot did {subtask_text}."
-    - "Yes, the robot completed the step: {subtask_text}."
+    - "Yes, the frames show that the robot was able to {subtask_text}."
+    - "Yes, this sub-task worked: the robot managed to {subtask_text} as asked."
+    - "Yes, the robot was able to {subtask_text}, as the frames show."
 
 after_failure:
   terse: "No, an earlier sub-task had already failed."
   descriptive:
     - "No, the robot could not {subtask_text} because it had already failed to {failed_subtask_text}."
     - "No, it had already failed to {failed_subtask_text}, so it could not {subtask_text}."
-    - "No, after the failure to {failed_subtask_text}, the robot was in no state to {subtask_text}."
+    - "No, once it had failed to {failed_subtask_text}, the robot was unable to {subtask_text}."
 
 earlier_cause:
   descriptive:
@@ -55,7 +55,7 @@ failures:
     terse: "No, the {object} slipped out of the gripper."
     descriptive:
       - "No, the gripper let go of the {object} {fail_after_steps} into the motion: {outcome}, so the robot failed to {subtask_text}."
-      - "No, {fail_after_steps} into the motion the gripper released the {object}: {outcome}, so it failed to {subtask_text}."
+      - "No, {fail_after_steps} into the motion the gripper let go of the {object}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper let go of the {object} {fail_after_steps} into the motion and {outcome}."
     cause: "the gripper let go of the {object} {fail_after_steps} into the motion"
   translation_x:
@@ -128,5 +128,5 @@ failures:
     descriptive:
       - "No, the robot went for the {alternative} instead of the {original}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot handled the {alternative} instead of the {original}: {outcome}, so it failed to {subtask_text}."
-      - "No, the robot failed to {subtask_text}: it went for the {alternative}, not the {original}, and {outcome}."
+      - "No, the robot failed to {subtask_text}: it went for the {alternative} instead of the {original}, and {outcome}."
     cause: "the robot went for the {alternative} instead of the {original}"
