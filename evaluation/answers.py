@@ -15,7 +15,7 @@ from evaluation.parsing import AnswerParser
 from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from failgen_core.qa.templates import TemplateError, TemplateSet, load_templates, neutral_values
 
-__all__ = ["answer_parser", "dataset_templates", "subtask_clause", "template_answer"]
+__all__ = ["answer_parser", "dataset_templates", "failure_sentences", "subtask_clause", "template_answer"]
 
 _QUESTION_CLAUSE = re.compile(r"Did the robot successfully (.+?)\? Answer yes or no", re.DOTALL)
 
@@ -33,11 +33,25 @@ def dataset_templates(root: Path) -> TemplateSet:
     return load_templates(None)
 
 
+def failure_sentences(templates: TemplateSet, failure_type: str) -> tuple[str, ...]:
+    """Every answer template that names ``failure_type``: the terse one, each descriptive and
+    commanded paraphrase, and each ``earlier_cause`` answer with the type's cause clause in it.
+
+    The seed picks any of these for an answer, so a parser must know them all.
+    """
+    variants = templates.variants(failure_type)
+    if variants is None:
+        raise ValueError(f"template set {templates.name!r} has no answers for failure type {failure_type!r}")
+    sentences = [variants.terse, *variants.all_descriptive(), *variants.commanded]
+    if variants.cause:
+        # The cause clause may itself hold braces ({object}); splicing it in keeps them placeholders.
+        sentences += [answer.replace("{cause}", variants.cause) for answer in templates.earlier_cause]
+    return tuple(dict.fromkeys(sentences))
+
+
 def answer_parser(templates: TemplateSet) -> AnswerParser:
-    """A parser that recognises this template set's failure sentences."""
-    return AnswerParser.from_templates(
-        {t: (templates.template(t, "terse"), templates.template(t, "descriptive")) for t in FAILURE_TYPES}
-    )
+    """A parser that recognises every failure sentence of this template set (:func:`failure_sentences`)."""
+    return AnswerParser.from_templates({t: failure_sentences(templates, t) for t in FAILURE_TYPES})
 
 
 def subtask_clause(question: str) -> str:

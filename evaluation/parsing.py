@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-from failgen_core.dataset.vocabulary import keyword_failure_type
+from failgen_core.dataset.vocabulary import TYPE_PRIORITY, keyword_failure_type, named_failure_types
 
 __all__ = ["LABEL_RULE", "AnswerParser", "aha_word", "parse_label", "parse_failure_type"]
 
@@ -66,6 +66,15 @@ class AnswerParser:
                    if any(_compiled_template(s).fullmatch(stripped) for s in sentences)]
         if len(matched) == 1:
             return matched[0]
+        if len(matched) > 1:
+            # Paraphrases of sibling types can share their wording ("the gripper was {distance}
+            # {direction} of where it should have been" is both an x and a y answer): the words the
+            # slots were filled with decide, among the matched types only, so a measured outcome
+            # that happens to name another type ("3 cm to the left of its target") cannot win.
+            named = named_failure_types(stripped, mask_subtasks=True)
+            among = [t for t in TYPE_PRIORITY if t in matched and t in named]
+            if among:
+                return among[0]
         return keyword_failure_type(stripped)
 
 

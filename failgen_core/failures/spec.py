@@ -381,7 +381,8 @@ _TRANSLATION_PATTERNS: Mapping[str, tuple[str, ...]] = {
           r"forward \(away", r"backward \(toward"),
     "y": (r"\b(?:mm|cm|m) to the (?:left|right)\b", r"too far (?:to the )?(?:left|right|sideways)\b",
           r"to the (?:left|right) of where", r"(?:left|right) of where it should"),
-    "z": (r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height"),
+    "z": (r"too far (?:up|down)\b", r"too (?:high|low)\b", r"wrong height",
+          r"(?:moved|shifted) (?:\d+(?:\.\d+)? (?:mm|cm|m)|less than 1 mm) (?:up|down)\b"),
 }
 _ROTATION_PATTERNS: Mapping[str, tuple[str, ...]] = {
     "x": (r"\broll\b(?! (?:off|away|over|out))", r"\brolled (?:by )?(?:\d|less than)"),
@@ -504,7 +505,7 @@ register_spec(FailureTypeSpec(
     summary="re-anchors the listed keyframes from original onto alternative with the same relative pose",
     patterns=(
         r"wrong (?:object|item|block|cube|target)", r"\b(?:distractor|different object|another object)\b",
-        r"\bwent for the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
+        r"\b(?:went for|handled) the\b.{0,80}\binstead of the\b", r"instead of the (?:target|correct|intended|right|requested)",
     ),
     placeholders=("original", "alternative"), fill=_object_values,
     held_body_rule="physics_wrong_object_held",
