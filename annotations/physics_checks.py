@@ -159,7 +159,10 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
     return out
 
 
-_DEGREES = re.compile(r"(\d+) degrees")
+# The gripper's stated turn: its templates put a direction after the angle ("pitched 53 degrees
+# clockwise") or say "off by N degrees". Other angles of an answer are measured outcomes ("the peg lay
+# across the socket, tilted 90 degrees from its axis") and are not the turn.
+_DEGREES = re.compile(r"\b(\d+) degrees? (?:clockwise|counter-clockwise)\b|\boff by (\d+) degrees?\b")
 _FROM_CENTRE = re.compile(r"ended (\d+(?:\.\d+)?) (cm|mm) from the centre of the ([a-z ]+?), not")
 
 
@@ -243,10 +246,11 @@ def answer_claims(rec: Any, outcome: Any, ep: Mapping[str, Any], qas: list[Mappi
         if ftype.startswith("rotation_"):
             stated = _DEGREES.search(text)
             if stated:
+                degrees = int(stated.group(1) or stated.group(2))
                 d = rec.keyframes[described]
                 twist = math.degrees(twist_between(np.array(d["reached_quat"]), np.array(d["expected_quat"]), ftype[-1]))
-                claim("stated_angle", qa, abs(abs(twist) - int(stated.group(1))) > 1.5,
-                      f"states {stated.group(1)} degrees; the twist about {ftype[-1]} at sub-task {described} "
+                claim("stated_angle", qa, abs(abs(twist) - degrees) > 1.5,
+                      f"states {degrees} degrees; the twist about {ftype[-1]} at sub-task {described} "
                       f"is {abs(twist):.0f}")
         if ftype.startswith("translation_") and injected == k:
             d = rec.keyframes[k]

@@ -156,3 +156,17 @@ def test_offset_claim_a_realised_head_needs_a_shown_offset() -> None:
     assert _verdicts(_claims(sideways, realised.format("1.5 cm"), **kw), "translation_head") == [True]
     assert _verdicts(_claims(shown, realised.format("4.5 cm"), **kw), "translation_head") == [False]
     assert _verdicts(_claims(short, commanded, **kw), "translation_head") == [False]
+
+
+def test_angle_claim_skips_the_measured_tilt_of_the_outcome() -> None:
+    """An outcome's own angle ("tilted 90 degrees from its axis") comes first but is not the gripper's turn."""
+    rec = _recording(turn=("y", math.radians(53)))
+    text = ("No, it failed to lift the red bar: the red peg lay across the white socket, tilted 90 degrees from its "
+            "axis, not inserted, because when the robot was to grasp the red bar, the gripper was pitched {} "
+            "degrees clockwise.")
+    assert _verdicts(_claims(rec, text.format(53), failure_type="rotation_y", keyframe=1, failed=1, subtask=1),
+                     "stated_angle") == [False]
+    assert _verdicts(_claims(rec, text.format(80), failure_type="rotation_y", keyframe=1, failed=1, subtask=1),
+                     "stated_angle") == [True]
+    assert _verdicts(_claims(rec, "No, the gripper's pitch was off by 53 degrees.", failure_type="rotation_y",
+                             keyframe=1, failed=1, subtask=1), "stated_angle") == [False]
