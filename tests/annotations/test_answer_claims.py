@@ -85,7 +85,7 @@ def test_angle_claim_is_the_twist_about_the_named_axis(pitch_deg: float) -> None
 def test_angle_claim_reads_the_keyframe_the_answer_describes() -> None:
     """A head about a later sub-task than the perturbed one states the asked sub-task's twist (0 here)."""
     rec = _recording(turn=("y", math.radians(54)), at=1)
-    head_of_k1 = ("No, the gripper was pitched 54 degrees: the red bar was only 0.0 cm above where it started, so "
+    head_of_k1 = ("No, the gripper was pitched 54 degrees clockwise: the red bar was only 0.0 cm above where it started, so "
                   "it failed to lift the red bar.")
     # Perturbed at k1, asked at k2, named as the cause: the stated angle is the cause's, measured at k1.
     assert _verdicts(_claims(rec, head_of_k1 + " The cause came earlier, when the robot was to grasp the red bar.",
