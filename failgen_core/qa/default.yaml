@@ -37,11 +37,13 @@ earlier_cause:
     - "No, {outcome}. The cause came earlier, when the robot was to {cause_subtask_text}: {cause}. So it failed to {subtask_text}."
     - "No, it failed to {subtask_text}: {outcome}, because when the robot was to {cause_subtask_text}, {cause}."
     - "No, {outcome}; this goes back to the sub-task \"{cause_subtask_text}\", where {cause}, so the robot failed to {subtask_text}."
+    - "No, the robot could not {subtask_text}: {outcome}. That goes back to an earlier sub-task, \"{cause_subtask_text}\", in which {cause}."
 
 observed:
   descriptive:
     - "No, {outcome}, so the robot failed to {subtask_text}."
     - "No, the robot failed to {subtask_text}: {outcome}."
+    - "No, the robot could not {subtask_text}: {outcome}."
 
 failures:
   grasp:
@@ -50,6 +52,7 @@ failures:
       - "No, the gripper reached the {object} but never closed its fingers, so it failed to {subtask_text}."
       - "No, the fingers never closed on the {object}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper came to the {object} but its fingers never closed."
+      - "No, the gripper got to the {object}, yet its fingers never closed, so the robot could not {subtask_text}."
     cause: "the gripper never closed its fingers on the {object}"
   slip:
     terse: "No, the {object} slipped out of the gripper."
@@ -57,6 +60,7 @@ failures:
       - "No, the gripper let go of the {object} {fail_after_steps} into the motion: {outcome}, so the robot failed to {subtask_text}."
       - "No, {fail_after_steps} into the motion the gripper let go of the {object}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper let go of the {object} {fail_after_steps} into the motion and {outcome}."
+      - "No, the gripper lost its hold on the {object} {fail_after_steps} into the motion: {outcome}, so the robot could not {subtask_text}."
     cause: "the gripper let go of the {object} {fail_after_steps} into the motion"
   translation_x:
     terse: "No, the gripper's target was shifted {distance} along the x axis."
@@ -64,9 +68,11 @@ failures:
       - "No, the gripper ended up {distance} {direction} of where it should have been: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper stopped {distance} {direction} of its proper position along x: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was {distance} {direction} of where it should have been, and {outcome}."
+      - "No, the robot could not {subtask_text}: the gripper came to rest {distance} {direction} of its target along x, and {outcome}."
     commanded:
       - "No, the gripper's target was shifted {distance} {direction} along x, and {outcome}, so it failed to {subtask_text}."
       - "No, the robot aimed {distance} {direction} of the right spot along x: {outcome}, so it failed to {subtask_text}."
+      - "No, the gripper was sent {distance} {direction} of the right spot along x; {outcome}, so the robot could not {subtask_text}."
     cause: "the gripper ended up {distance} {direction} of where it should have been"
   translation_y:
     terse: "No, the gripper's target was shifted {distance} along the y axis."
@@ -74,9 +80,11 @@ failures:
       - "No, the gripper ended up {distance} {direction} of where it should have been next to the {object}: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper stopped {distance} {direction} of its proper position: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was {distance} {direction} of where it should have been, and {outcome}."
+      - "No, the robot could not {subtask_text}: the gripper came to rest {distance} {direction} of its target, and {outcome}."
     commanded:
       - "No, the gripper's target was shifted {distance} {direction}, and {outcome}, so it failed to {subtask_text}."
       - "No, the robot aimed {distance} {direction} of the right spot: {outcome}, so it failed to {subtask_text}."
+      - "No, the gripper was sent {distance} {direction} of the right spot; {outcome}, so the robot could not {subtask_text}."
     cause: "the gripper ended up {distance} {direction} of where it should have been"
   translation_z:
     terse: "No, the gripper's target was shifted {distance} along the z axis."
@@ -84,9 +92,11 @@ failures:
       - "No, the gripper went {distance} too far {direction}, to the wrong height: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper ended {distance} too far {direction}, at the wrong height: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was at the wrong height, {distance} too far {direction}, and {outcome}."
+      - "No, the robot could not {subtask_text}: the gripper came to rest {distance} too far {direction}, at the wrong height, and {outcome}."
     commanded:
       - "No, the gripper's target was moved {distance} {direction}, and {outcome}, so it failed to {subtask_text}."
       - "No, the robot aimed for the wrong height ({distance} {direction}): {outcome}, so it failed to {subtask_text}."
+      - "No, the gripper was sent to the wrong height, {distance} {direction}; {outcome}, so the robot could not {subtask_text}."
     cause: "the gripper went {distance} too far {direction}, to the wrong height"
   rotation_x:
     terse: "No, the gripper's roll was off by {angle}."
@@ -94,6 +104,7 @@ failures:
       - "No, the gripper was rolled {angle} {rotation_direction} from the right orientation: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper's roll was {angle} {rotation_direction} off: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was rolled {angle} {rotation_direction}, and {outcome}."
+      - "No, the robot could not {subtask_text}: its gripper sat at a roll {angle} {rotation_direction} off the right orientation, and {outcome}."
     cause: "the gripper was rolled {angle} {rotation_direction}"
   rotation_y:
     terse: "No, the gripper's pitch was off by {angle}."
@@ -101,6 +112,7 @@ failures:
       - "No, the gripper was pitched {angle} {rotation_direction}: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper's pitch was {angle} {rotation_direction} off: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was pitched {angle} {rotation_direction}, and {outcome}."
+      - "No, the robot could not {subtask_text}: its gripper sat at a pitch {angle} {rotation_direction} off the right orientation, and {outcome}."
     cause: "the gripper was pitched {angle} {rotation_direction}"
   rotation_z:
     terse: "No, the gripper's yaw was off by {angle}."
@@ -108,6 +120,7 @@ failures:
       - "No, the gripper was turned {angle} {rotation_direction} about the vertical axis: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper's yaw was {angle} {rotation_direction} off: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was yawed {angle} {rotation_direction}, and {outcome}."
+      - "No, the robot could not {subtask_text}: its gripper sat at a yaw {angle} {rotation_direction} off the right orientation, and {outcome}."
     cause: "the gripper was yawed {angle} {rotation_direction} about the vertical axis"
   no_rotation:
     terse: "No, the gripper did not turn to the new orientation."
@@ -115,6 +128,7 @@ failures:
       - "No, the gripper kept the orientation it had for the step \"{previous_subtask}\" instead of turning: {outcome}, so it failed to {subtask_text}."
       - "No, the gripper did not rotate and kept its orientation from \"{previous_subtask}\": {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper kept the orientation of \"{previous_subtask}\" instead of turning, and {outcome}."
+      - "No, the robot could not {subtask_text}: the gripper never turned from the orientation of \"{previous_subtask}\", and {outcome}."
     cause: "the gripper kept the orientation it had for \"{previous_subtask}\" instead of turning"
   wrong_sequence:
     terse: "No, the robot did the steps in the wrong order."
@@ -122,6 +136,7 @@ failures:
       - "No, the robot tried to \"{second_subtask}\" before it had done \"{first_subtask}\": {outcome}, so it failed to {subtask_text}."
       - "No, the steps were done in the wrong order, \"{second_subtask}\" before \"{first_subtask}\": {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: it did \"{second_subtask}\" before it had done \"{first_subtask}\", and {outcome}."
+      - "No, the robot could not {subtask_text}: the steps came out of order, \"{second_subtask}\" done before \"{first_subtask}\", and {outcome}."
     cause: "the robot did \"{second_subtask}\" before it had done \"{first_subtask}\""
   wrong_object:
     terse: "No, the robot handled the wrong object."
@@ -129,4 +144,5 @@ failures:
       - "No, the robot went for the {alternative} instead of the {original}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot handled the {alternative} instead of the {original}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: it went for the {alternative} instead of the {original}, and {outcome}."
+      - "No, the robot could not {subtask_text}, because it went for the {alternative} instead of the {original}: {outcome}."
     cause: "the robot went for the {alternative} instead of the {original}"

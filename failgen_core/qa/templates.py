@@ -541,9 +541,16 @@ class TemplateSet:
     def _pick(options: Sequence[str], salt: str, context: AnswerContext) -> int:
         if len(options) == 1:
             return 0
-        seed = context.seed if context.seed is not None else stable_index(
-            seed=0, subtask=0, count=2**31, salt="|".join(context.subtask_texts) or context.subtask_text)
-        return stable_index(seed=seed, subtask=context.subtask or 0, count=len(options), salt=salt)
+        if context.seed is None:
+            seed = stable_index(seed=0, subtask=0, count=2**31, salt="|".join(context.subtask_texts) or context.subtask_text)
+            return stable_index(seed=seed, subtask=context.subtask or 0, count=len(options), salt=salt)
+        # Successive seeds of one failure (same type, perturbed keyframe and asked sub-task) write the
+        # same measured slots; stepping through the paraphrases from a start drawn per (key, keyframe,
+        # sub-task) gives them different sentences until the paraphrases run out, where independent
+        # draws would repeat one early.
+        start = stable_index(seed=0, subtask=context.subtask or 0, count=len(options),
+                             salt=f"{salt}|{context.measured.get('keyframe')}")
+        return (start + context.seed) % len(options)
 
     def terse(self, *, label: str, failure_type: str, context: AnswerContext) -> str:
         """The terse variant of :meth:`answer`."""

@@ -52,7 +52,7 @@ def test_the_stated_twist_is_the_measured_twist_at_the_asked_subtask(pitch_deg: 
     templates = load_templates()
     at_grasp = failure_context("rotation_y", measured=measured)
     text = templates.answer(label="no", failure_type="rotation_y", context=at_grasp)
-    assert "pitched 93 degrees" in text or "pitch was 93 degrees" in text, text
+    assert re.search(r"\bpitch(?:ed| was)? 93 degrees", text), text
     later = dataclasses.replace(at_grasp, subtask=2, failed_subtask=2, subtask_text="lift the red block")
     text = templates.answer(label="no", failure_type="rotation_y", context=later)
     assert "grasp the red block" in text and "93 degrees" in text and "lift the red block" in text, text
