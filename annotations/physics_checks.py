@@ -163,6 +163,9 @@ def _shard_recordings(folder: Path, tasks: dict[str, Any], episodes: list[tuple[
 # clockwise") or say "off by N degrees". Other angles of an answer are measured outcomes ("the peg lay
 # across the socket, tilted 90 degrees from its axis") and are not the turn.
 _DEGREES = re.compile(r"\b(\d+) degrees? (?:clockwise|counter-clockwise)\b|\boff by (\d+) degrees?\b")
+# A translation answer that states the commanded offset, not the realised one (the templates'
+# "commanded" answers: "the gripper's target was shifted", "the robot aimed", "the gripper was sent").
+_COMMANDED = re.compile(r"\btarget was (?:shifted|moved)\b|\baimed\b|\bwas sent\b")
 _FROM_CENTRE = re.compile(r"ended (\d+(?:\.\d+)?) (cm|mm) from the centre of the ([a-z ]+?), not")
 
 
@@ -257,7 +260,7 @@ def answer_claims(rec: Any, outcome: Any, ep: Mapping[str, Any], qas: list[Mappi
             offset = np.array(d["reached_pos"]) - np.array(d["expected_pos"])
             axis = "xyz".index(ftype[-1])
             shown = abs(offset[axis]) >= 0.01 and abs(offset[axis]) >= np.max(np.abs(offset))
-            realised_head = "target was shifted" not in text and "aimed" not in text
+            realised_head = not _COMMANDED.search(text)
             claim("translation_head", qa, realised_head and not shown,
                   f"blames the realised offset {np.round(offset * 100, 1).tolist()} cm, under 1 cm or not the "
                   "largest along its axis")

@@ -170,3 +170,20 @@ def test_angle_claim_skips_the_measured_tilt_of_the_outcome() -> None:
                      "stated_angle") == [True]
     assert _verdicts(_claims(rec, "No, the gripper's pitch was off by 53 degrees.", failure_type="rotation_y",
                              keyframe=1, failed=1, subtask=1), "stated_angle") == [False]
+
+
+@pytest.mark.parametrize("ftype", ["translation_x", "translation_y", "translation_z"])
+def test_offset_claim_knows_every_commanded_paraphrase(ftype: str) -> None:
+    """Each packaged "commanded" answer reads as commanded (never blamed on the realised offset); no
+    descriptive one does."""
+    from failgen_core.qa.templates import load_templates
+
+    variants = load_templates().failures[ftype]
+    slots = {"distance": "5 cm", "direction": "up", "outcome": "the red bar was only 0.0 cm above where it started",
+             "subtask_text": "grasp the red bar", "object": "red bar", "axis": ftype[-1]}
+    short = _recording(reached_offset=(0.0, 0.0, 0.004))
+    kw: dict[str, Any] = {"failure_type": ftype, "keyframe": 1, "failed": 1, "subtask": 1}
+    for template in variants.commanded:
+        assert _verdicts(_claims(short, template.format_map(slots), **kw), "translation_head") == [False], template
+    for template in variants.all_descriptive():
+        assert _verdicts(_claims(short, template.format_map(slots), **kw), "translation_head") == [True], template
