@@ -38,12 +38,14 @@ earlier_cause:
     - "No, it failed to {subtask_text}: {outcome}, because when the robot was to {cause_subtask_text}, {cause}."
     - "No, {outcome}; this goes back to the sub-task \"{cause_subtask_text}\", where {cause}, so the robot failed to {subtask_text}."
     - "No, the robot could not {subtask_text}: {outcome}. That goes back to an earlier sub-task, \"{cause_subtask_text}\", in which {cause}."
+    - "No, {outcome}, so the robot could not {subtask_text}; the cause was at the earlier sub-task \"{cause_subtask_text}\", where {cause}."
 
 observed:
   descriptive:
     - "No, {outcome}, so the robot failed to {subtask_text}."
     - "No, the robot failed to {subtask_text}: {outcome}."
     - "No, the robot could not {subtask_text}: {outcome}."
+    - "No, the frames show that {outcome}, so the robot could not {subtask_text}."
 
 failures:
   grasp:
@@ -53,6 +55,7 @@ failures:
       - "No, the fingers never closed on the {object}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper came to the {object} but its fingers never closed."
       - "No, the gripper got to the {object}, yet its fingers never closed, so the robot could not {subtask_text}."
+      - "No, the robot could not {subtask_text}: when the gripper reached the {object}, its fingers never closed."
     cause: "the gripper never closed its fingers on the {object}"
   slip:
     terse: "No, the {object} slipped out of the gripper."
@@ -61,6 +64,7 @@ failures:
       - "No, {fail_after_steps} into the motion the gripper let go of the {object}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper let go of the {object} {fail_after_steps} into the motion and {outcome}."
       - "No, the gripper lost its hold on the {object} {fail_after_steps} into the motion: {outcome}, so the robot could not {subtask_text}."
+      - "No, the robot could not {subtask_text}: {fail_after_steps} into the motion the gripper let go of the {object}, and {outcome}."
     cause: "the gripper let go of the {object} {fail_after_steps} into the motion"
   translation_x:
     terse: "No, the gripper's target was shifted {distance} along the x axis."
@@ -69,6 +73,7 @@ failures:
       - "No, the gripper stopped {distance} {direction} of its proper position along x: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was {distance} {direction} of where it should have been, and {outcome}."
       - "No, the robot could not {subtask_text}: the gripper came to rest {distance} {direction} of its target along x, and {outcome}."
+      - "No, {outcome}: the gripper was {distance} {direction} of where it should have been along x, so the robot could not {subtask_text}."
     commanded:
       - "No, the gripper's target was shifted {distance} {direction} along x, and {outcome}, so it failed to {subtask_text}."
       - "No, the robot aimed {distance} {direction} of the right spot along x: {outcome}, so it failed to {subtask_text}."
@@ -81,6 +86,7 @@ failures:
       - "No, the gripper stopped {distance} {direction} of its proper position: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was {distance} {direction} of where it should have been, and {outcome}."
       - "No, the robot could not {subtask_text}: the gripper came to rest {distance} {direction} of its target, and {outcome}."
+      - "No, {outcome}: the gripper was {distance} {direction} of where it should have been, so the robot could not {subtask_text}."
     commanded:
       - "No, the gripper's target was shifted {distance} {direction}, and {outcome}, so it failed to {subtask_text}."
       - "No, the robot aimed {distance} {direction} of the right spot: {outcome}, so it failed to {subtask_text}."
@@ -93,6 +99,7 @@ failures:
       - "No, the gripper ended {distance} too far {direction}, at the wrong height: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was at the wrong height, {distance} too far {direction}, and {outcome}."
       - "No, the robot could not {subtask_text}: the gripper came to rest {distance} too far {direction}, at the wrong height, and {outcome}."
+      - "No, {outcome}: the gripper was at the wrong height, {distance} too far {direction}, so the robot could not {subtask_text}."
     commanded:
       - "No, the gripper's target was moved {distance} {direction}, and {outcome}, so it failed to {subtask_text}."
       - "No, the robot aimed for the wrong height ({distance} {direction}): {outcome}, so it failed to {subtask_text}."
@@ -105,6 +112,7 @@ failures:
       - "No, the gripper's roll was {angle} {rotation_direction} off: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was rolled {angle} {rotation_direction}, and {outcome}."
       - "No, the robot could not {subtask_text}: its gripper sat at a roll {angle} {rotation_direction} off the right orientation, and {outcome}."
+      - "No, {outcome}: the gripper was rolled {angle} {rotation_direction} from the right orientation, so the robot could not {subtask_text}."
     cause: "the gripper was rolled {angle} {rotation_direction}"
   rotation_y:
     terse: "No, the gripper's pitch was off by {angle}."
@@ -113,6 +121,7 @@ failures:
       - "No, the gripper's pitch was {angle} {rotation_direction} off: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was pitched {angle} {rotation_direction}, and {outcome}."
       - "No, the robot could not {subtask_text}: its gripper sat at a pitch {angle} {rotation_direction} off the right orientation, and {outcome}."
+      - "No, {outcome}: the gripper was pitched {angle} {rotation_direction}, so the robot could not {subtask_text}."
     cause: "the gripper was pitched {angle} {rotation_direction}"
   rotation_z:
     terse: "No, the gripper's yaw was off by {angle}."
@@ -121,6 +130,7 @@ failures:
       - "No, the gripper's yaw was {angle} {rotation_direction} off: {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper was yawed {angle} {rotation_direction}, and {outcome}."
       - "No, the robot could not {subtask_text}: its gripper sat at a yaw {angle} {rotation_direction} off the right orientation, and {outcome}."
+      - "No, {outcome}: the gripper was yawed {angle} {rotation_direction} about the vertical axis, so the robot could not {subtask_text}."
     cause: "the gripper was yawed {angle} {rotation_direction} about the vertical axis"
   no_rotation:
     terse: "No, the gripper did not turn to the new orientation."
@@ -129,6 +139,7 @@ failures:
       - "No, the gripper did not rotate and kept its orientation from \"{previous_subtask}\": {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: the gripper kept the orientation of \"{previous_subtask}\" instead of turning, and {outcome}."
       - "No, the robot could not {subtask_text}: the gripper never turned from the orientation of \"{previous_subtask}\", and {outcome}."
+      - "No, {outcome}: the gripper did not turn and still had its orientation from \"{previous_subtask}\", so the robot could not {subtask_text}."
     cause: "the gripper kept the orientation it had for \"{previous_subtask}\" instead of turning"
   wrong_sequence:
     terse: "No, the robot did the steps in the wrong order."
@@ -137,6 +148,7 @@ failures:
       - "No, the steps were done in the wrong order, \"{second_subtask}\" before \"{first_subtask}\": {outcome}, so the robot failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: it did \"{second_subtask}\" before it had done \"{first_subtask}\", and {outcome}."
       - "No, the robot could not {subtask_text}: the steps came out of order, \"{second_subtask}\" done before \"{first_subtask}\", and {outcome}."
+      - "No, {outcome}: the robot did \"{second_subtask}\" before \"{first_subtask}\", in the wrong order, so it could not {subtask_text}."
     cause: "the robot did \"{second_subtask}\" before it had done \"{first_subtask}\""
   wrong_object:
     terse: "No, the robot handled the wrong object."
@@ -145,4 +157,5 @@ failures:
       - "No, the robot handled the {alternative} instead of the {original}: {outcome}, so it failed to {subtask_text}."
       - "No, the robot failed to {subtask_text}: it went for the {alternative} instead of the {original}, and {outcome}."
       - "No, the robot could not {subtask_text}, because it went for the {alternative} instead of the {original}: {outcome}."
+      - "No, {outcome}: the robot went for the {alternative} instead of the {original}, so it could not {subtask_text}."
     cause: "the robot went for the {alternative} instead of the {original}"

@@ -544,12 +544,15 @@ class TemplateSet:
         if context.seed is None:
             seed = stable_index(seed=0, subtask=0, count=2**31, salt="|".join(context.subtask_texts) or context.subtask_text)
             return stable_index(seed=seed, subtask=context.subtask or 0, count=len(options), salt=salt)
-        # Successive seeds of one failure (same type, perturbed keyframe and asked sub-task) write the
-        # same measured slots; stepping through the paraphrases from a start drawn per (key, keyframe,
-        # sub-task) gives them different sentences until the paraphrases run out, where independent
-        # draws would repeat one early.
+        # Successive seeds of one failure (same task, type, perturbed keyframe and asked sub-task)
+        # write the same measured slots; stepping through the paraphrases from a start drawn per
+        # (key, keyframe, sub-task, task) gives them different sentences until the paraphrases run
+        # out, where independent draws would repeat one early. The task is known by its bodies and
+        # sub-task count (the sub-task texts themselves change with the seed): composed tasks share
+        # sub-tasks ("pick up the green bar"), and their starts differ.
+        task = "|".join(sorted(context.object_descriptions)) + f"|{len(context.subtask_texts)}"
         start = stable_index(seed=0, subtask=context.subtask or 0, count=len(options),
-                             salt=f"{salt}|{context.measured.get('keyframe')}")
+                             salt=f"{salt}|{context.measured.get('keyframe')}|{task}")
         return (start + context.seed) % len(options)
 
     def terse(self, *, label: str, failure_type: str, context: AnswerContext) -> str:

@@ -108,3 +108,18 @@ def test_answer_context_without_seed_still_picks_deterministically() -> None:
     templates = load_templates()
     assert templates.answer(label="yes", failure_type="none", context=context) == \
         templates.answer(label="yes", failure_type="none", context=context)
+
+
+@pytest.mark.parametrize("failure_type", list(FAILURE_TYPES))
+def test_successive_seeds_of_one_failure_write_different_sentences(failure_type: str) -> None:
+    """Seeds 0..n-1 of the same failure (same slots) use n different paraphrases; two tasks that share
+    a sub-task start at different paraphrases for most body sets."""
+    templates = load_templates()
+    count = len(templates.failures[failure_type].all_descriptive())
+    base = failure_context(failure_type, measured={"keyframe": 1, "outcome": OUTCOME})
+    ids = [templates.answer_choice(label="no", failure_type=failure_type,
+                                   context=dataclasses.replace(base, seed=s))[1] for s in range(count)]
+    assert len(set(ids)) == count, ids
+    starts = {templates.answer_choice(label="no", failure_type=failure_type, context=dataclasses.replace(
+        base, seed=0, object_descriptions={f"body_{i}": "a body", "red_block": "red block"}))[1] for i in range(12)}
+    assert len(starts) > 1
