@@ -153,6 +153,9 @@ class KeyframeSpec(_Strict):
     # The measured outcome's reach tolerance for this keyframe (default 2 cm), with the reason a
     # nominal demonstration cannot end nearer its target (e.g. a body the hand carries stops it).
     reach_tolerance_m: float | None = Field(default=None, gt=0, le=0.2)
+    # How far (degrees) a nominal demonstration may end from this keyframe's target orientation
+    # (default 5); it too needs reach_why.
+    reach_tolerance_deg: float | None = Field(default=None, gt=0, le=180)
     reach_why: str | None = None
     subtask: list[str]  # 1-3 paraphrases of "move to this keyframe and do its action"
 
@@ -165,8 +168,9 @@ class KeyframeSpec(_Strict):
 
     @model_validator(mode="after")
     def _reach_reason(self) -> KeyframeSpec:
-        if self.reach_tolerance_m is not None and not (self.reach_why or "").strip():
-            raise ValueError("reach_tolerance_m needs reach_why: say why the demonstration cannot end nearer")
+        for name in ("reach_tolerance_m", "reach_tolerance_deg"):
+            if getattr(self, name) is not None and not (self.reach_why or "").strip():
+                raise ValueError(f"{name} needs reach_why: say why the demonstration cannot end nearer")
         return self
 
     @field_validator("subtask")

@@ -218,10 +218,11 @@ def test_wrong_object_alternatives_are_never_carried_and_prefer_lookalikes(task_
 
 
 def test_every_nominal_demo_passes_its_outcome_rules_and_reaches_its_targets(world: Any) -> None:
-    """Seed 0 of every library task: no measured failure, every keyframe within 1 cm of its target
-    (or of the tolerance its task file gives, with the reason)."""
+    """Seed 0 of every library task: no measured failure, every keyframe within 1 cm and 5 degrees of
+    its target (or of the tolerances its task file gives, with the reason)."""
     from failgen_core.episode import run_episode
     from failgen_core.outcomes import recording_from_rollout
+    from failgen_core.rotations import geodesic_angle
     from failgen_core.tasks.library import sampled_task_names
 
     for name in sampled_task_names():  # the hand-written tasks and one composed task per family
@@ -234,7 +235,9 @@ def test_every_nominal_demo_passes_its_outcome_rules_and_reaches_its_targets(wor
             tolerance = spec.reach_tolerance_m or 0.01
             miss = float(np.linalg.norm(np.array(kf["reached_pos"]) - np.array(kf["expected_pos"])))
             assert miss <= tolerance, (name, kf["k"], miss)
-            assert spec.reach_tolerance_m is None or spec.reach_why
+            turned = math.degrees(geodesic_angle(np.array(kf["reached_quat"]), np.array(kf["expected_quat"])))
+            assert turned <= (spec.reach_tolerance_deg or 5.0), (name, kf["k"], turned)
+            assert (spec.reach_tolerance_m is None and spec.reach_tolerance_deg is None) or spec.reach_why
         rollout.release()
 
 

@@ -47,7 +47,9 @@ keyframes:
   offset: [0, 0, -0.035]
   rpy: [3.14159265, 0, -0.4]
   reach_tolerance_m: 0.03
-  reach_why: the pushed door swings on ahead of the fingers, which then move on without touching it
+  reach_tolerance_deg: 10
+  reach_why: the pushed door swings on ahead of the fingers, which then move on without touching it; the hand's housing stays
+    against the door, which turns it up to 6 degrees from its target orientation (measured)
   subtask: [push the green crate door part of the way shut, start closing the door]
 - anchor: crate
   point: door_arc
@@ -55,8 +57,10 @@ keyframes:
   normal: 0.008
   offset: [0, 0, -0.035]
   reach_tolerance_m: 0.12
+  reach_tolerance_deg: 40
   reach_why: the hand's housing meets the shut door's top edge while the fingers are still 7-11 cm short of their target just
-    off the door's face (measured); the door is shut by then
+    off the door's face (measured); the door is shut by then, and pressed against that edge the hand ends 23-34 degrees from
+    its target orientation (measured)
   subtask: [push the green crate door shut, close the green crate door]
 - anchor: gripper
   offset: [-0.03, 0, 0.1]

@@ -447,11 +447,15 @@ def close_door(p: DoorParams, bodies: dict[str, BodyInfo]) -> StepPlan:
             angle=_r(a), normal=0.012, offset=[0, 0, z], rpy=turn),
         _kf(f.name, [f"push the {d} part of the way shut", "start closing the door"], point="door_arc",
             angle=_r(a / 2), normal=0.008, offset=[0, 0, z], rpy=[PI, 0, _r(-a / 2)], reach_tolerance_m=0.03,
-            reach_why="the pushed door swings on ahead of the fingers, which then move on without touching it"),
+            reach_tolerance_deg=10,
+            reach_why="the pushed door swings on ahead of the fingers, which then move on without touching it; "
+                      "the hand's housing stays against the door, which turns it up to 6 degrees from its target "
+                      "orientation (measured)"),
         _kf(f.name, [f"push the {d} shut", f"close the {d}"], point="door_arc", angle=0.0, normal=0.008,
-            offset=[0, 0, z], reach_tolerance_m=0.12,
+            offset=[0, 0, z], reach_tolerance_m=0.12, reach_tolerance_deg=40,
             reach_why="the hand's housing meets the shut door's top edge while the fingers are still 7-11 cm "
-                      "short of their target just off the door's face (measured); the door is shut by then"),
+                      "short of their target just off the door's face (measured); the door is shut by then, and "
+                      "pressed against that edge the hand ends 23-34 degrees from its target orientation (measured)"),
         _kf("gripper", ["move the gripper up", f"retreat from the {d}"], offset=[-0.03, 0, 0.1]),
     ]
     return StepPlan(kfs, [(f.name, {"joint_below": {"fixture": f.name, "value": 0.15}})],
