@@ -77,6 +77,7 @@ class ExportOptions:
     images: str = "link"  # link (fall back to copy), copy, none; ignored by hf (images are embedded)
     with_image_bytes: bool = False  # parquet: add an image_bytes column
     require: str | None = None  # "adjudicated": leave out batch disagreements no reviewer settled
+    exclude_suspects: int | None = None  # leave out the N most suspect pairs of the latest suspects run
 
 
 @dataclass(frozen=True)
@@ -340,6 +341,7 @@ class _Selection:
     rejected: dict[str, int]  # rejected pairs left out, per part
     sums: dict[str, str | None]  # grid path -> the checksum its writer recorded
     unsettled: pa.Table  # pairs left out by ``require="adjudicated"``
+    suspects: pa.Table  # pairs left out by ``exclude_suspects``
     revision: int
     last_event: int
 
@@ -358,6 +360,8 @@ def _check_options(options: ExportOptions) -> Any:
         raise ExportError(f"unknown export format {options.format!r}; expected one of {', '.join(FORMATS)}")
     if options.images not in IMAGE_MODES:
         raise ExportError(f"unknown image mode {options.images!r}; expected one of {', '.join(IMAGE_MODES)}")
+    if options.exclude_suspects is not None and options.exclude_suspects < 0:
+        raise ExportError(f"--exclude-suspects needs a count of 0 or more, got {options.exclude_suspects}")
     if options.require is not None and options.require not in REQUIREMENTS:
         raise ExportError(f"unknown requirement {options.require!r}; expected one of {', '.join(REQUIREMENTS)}")
     try:
@@ -385,9 +389,20 @@ def _select_split(store: StoreLike, ref: Any, options: ExportOptions, say: Calla
             open_ids = pa.array(sorted(unsettled_ids(store)), pa.string())
             out = pc.is_in(rows.column("qa_id"), value_set=open_ids)
             unsettled, rows = rows.filter(out), rows.filter(pc.invert(out))
+        suspects = rows.slice(0, 0)
+        if options.exclude_suspects:
+            from store.suspects import SuspectError, suspect_ids
+
+            try:
+                top = suspect_ids(store, options.exclude_suspects)
+            except SuspectError as exc:
+                raise ExportError(f"--exclude-suspects: {exc}") from None
+            out = pc.is_in(rows.column("qa_id"), value_set=pa.array(top, pa.string()))
+            suspects, rows = rows.filter(out), rows.filter(pc.invert(out))
+            say(f"leaving out {suspects.num_rows:,} of the {len(top):,} most suspect pairs (in this split)")
         last_event = cur.execute("SELECT coalesce(max(event_id), 0) FROM annotation_event").fetchall()[0][0]
         revision = store.revision()  # under the same store lock as the selection: no write in between
-    return _Selection(ref, version, params, rows, rejected, sums, unsettled, revision, int(last_event))
+    return _Selection(ref, version, params, rows, rejected, sums, unsettled, suspects, revision, int(last_event))
 
 
 def _ship_images(store: StoreLike, rows: pa.Table, tmp: Path, *, image_mode: str, ships: bool,
@@ -459,6 +474,8 @@ def _manifest(store: StoreLike, options: ExportOptions, sel: _Selection, shipped
             # require="adjudicated": disagreements of assignment batches without an adjudication
             "unadjudicated": {p: int(pc.sum(pc.equal(sel.unsettled.column("split"), p)).as_py() or 0)
                               for p in parts},
+            # exclude_suspects: the most suspect pairs of the latest suspects run (failatlas suspects)
+            "suspects": {p: int(pc.sum(pc.equal(sel.suspects.column("split"), p)).as_py() or 0) for p in parts},
         },
         "files": {key: {"path": rel, "sha256": _sha256(tmp / rel)} for key, rel in sorted(files.items())},
     }

@@ -17,7 +17,8 @@ BUG_EXIT = 70  # EX_SOFTWARE: an unexpected exception (a bug)
 USER_ERROR_EXIT = 2  # bad input or a refused operation (also argparse's code)
 
 # Modules of explorer.commands, in the order their verbs appear in --help.
-COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation", "team", "rerun", "imports", "lake", "evaluate", "serve")
+COMMAND_MODULES = ("tasks", "generate", "store_cmds", "curation", "team", "rerun", "imports", "lake", "evaluate", "suspects",
+                   "serve")
 
 
 def build_parser() -> argparse.ArgumentParser:

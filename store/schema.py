@@ -345,10 +345,55 @@ def _v10_team(cur: duckdb.DuckDBPyConnection) -> None:
         cur.execute(ddl)
 
 
+# Suspect labels (evaluation.suspects): a run per (folds, seed) or name, each pair's combined score,
+# rank, per-signal scores and reasons; the embeddings "find similar" searches (grid: the baseline's
+# encoder, 64 floats; text: all-MiniLM-L6-v2, 384 floats, one row per distinct explanation).
+GRID_EMBEDDING_DIM = 64
+TEXT_EMBEDDING_DIM = 384
+_V11_SUSPECTS = [
+    """CREATE TABLE suspect_run (
+  run_id VARCHAR PRIMARY KEY,      -- md5 of the name (store.suspects.suspect_run_id)
+  name VARCHAR NOT NULL UNIQUE,
+  folds INTEGER NOT NULL,
+  seed INTEGER NOT NULL,
+  created_at TIMESTAMP NOT NULL,
+  pairs BIGINT NOT NULL,           -- QA pairs scored
+  seconds DOUBLE,                  -- wall time of the run
+  settings VARCHAR                 -- JSON: signal weights, training settings, thresholds
+)""",
+    """CREATE TABLE suspect_score (
+  run_id VARCHAR NOT NULL,
+  qa_id VARCHAR NOT NULL,
+  rank INTEGER NOT NULL,           -- 1 = most suspect
+  score DOUBLE NOT NULL,           -- combined score in [0, 1]
+  signals VARCHAR NOT NULL,        -- JSON {signal: score}
+  reasons VARCHAR NOT NULL,        -- JSON list of "signal: why"
+  PRIMARY KEY (run_id, qa_id)
+)""",
+    f"""CREATE TABLE grid_embedding (
+  qa_id VARCHAR PRIMARY KEY,
+  text_key VARCHAR,                -- md5 of the explanation embedded for this pair (text_embedding)
+  question_key VARCHAR,            -- md5 of the question
+  vec FLOAT[{GRID_EMBEDDING_DIM}] NOT NULL
+)""",
+    f"""CREATE TABLE text_embedding (
+  text_key VARCHAR PRIMARY KEY,    -- md5 of the text
+  vec FLOAT[{TEXT_EMBEDDING_DIM}] NOT NULL
+)""",
+    "CREATE TABLE embedding_info (kind VARCHAR PRIMARY KEY, model VARCHAR, created_at TIMESTAMP, settings VARCHAR)",
+]
+
+
+def _v11_suspects(cur: duckdb.DuckDBPyConnection) -> None:
+    """Suspect labels: suspect runs and scores; grid and text embeddings for "find similar"."""
+    for ddl in _V11_SUSPECTS:
+        cur.execute(ddl)
+
+
 # MIGRATIONS[i] takes a store from version i to version i + 1.
 MIGRATIONS: list[Callable[[duckdb.DuckDBPyConnection], None]] = [
     _v1, _v2, _v3, _v4, _v5_predictions, _v6, _v7_labels_in_qa, _v8_stored_mode, _v9_grid_checksums,
-    _v10_team,
+    _v10_team, _v11_suspects,
 ]
 SCHEMA_VERSION = len(MIGRATIONS)
 

@@ -32,8 +32,9 @@ from failgen_core.dataset.vocabulary import FAILURE_TYPES
 from failgen_core.qa.templates import TemplateSet
 from store.predictions import PredictionRecord
 
-__all__ = ["CLASSES", "BaselineSettings", "BaselinePredictor", "CameraCountError", "TrainReport", "grid_features",
-           "item_layout", "train_baseline"]
+__all__ = ["CLASSES", "BaselineSettings", "BaselinePredictor", "CameraCountError", "TrainReport", "class_probabilities",
+           "fit_network", "grid_embeddings", "grid_features", "item_layout", "item_tensors", "train_baseline",
+           "training_classes"]
 
 CLASSES: tuple[str, ...] = ("yes", "after_failure", *FAILURE_TYPES)
 _SUBTASK_RE = re.compile(r"sub-task (\d+) of (\d+)")
@@ -199,31 +200,20 @@ def _seed_everything(seed: int, threads: int) -> None:
     torch.use_deterministic_algorithms(True)
 
 
-def train_baseline(
-    items: Sequence[EvalItem], out: str | Path, *, settings: BaselineSettings = BaselineSettings(),
-    templates_name: str = "default", split: str | None = None, progress: bool = False,
-) -> TrainReport:
-    """Train the baseline on ``items`` and write a checkpoint to ``out``.
+def fit_network(x: Any, pos: Any, y: Any, *, settings: BaselineSettings = BaselineSettings(),
+                progress: bool = False) -> tuple[Any, float, Any]:
+    """Train a fresh network on feature tensors (from :func:`item_tensors`) and class indices.
 
-    Raises:
-        EvaluationError: no items, or unreadable grid images.
+    Seeds everything from ``settings.seed`` first, so the same tensors give the same weights.
+
+    Returns:
+        The trained network (in eval mode), the mean loss of the last epoch and the class counts.
     """
     import torch
     from torch import nn
 
-    if not items:
-        raise EvaluationError("no training items: the split part is empty")
-    start = time.perf_counter()
     _seed_everything(settings.seed, settings.threads)
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(items), desc="grids", unit="item")
-    x, pos = _tensors(items, settings.cell_px, (lambda n: bar.update(1)) if bar else None)
-    if bar:
-        bar.close()
-    y = torch.tensor([CLASSES.index(_training_class(it)) for it in items], dtype=torch.long)
+    n = int(x.shape[0])
     counts = torch.bincount(y, minlength=len(CLASSES)).float()
     # Inverse-frequency class weights (to a power): the 11 failure types are rare next to yes / after_failure.
     weights = torch.where(counts > 0, (counts.sum() / counts.clamp(min=1)) ** settings.class_weight_power,
@@ -231,11 +221,11 @@ def train_baseline(
     weights = weights / weights[counts > 0].mean()
     model = _network(x.shape[1], settings.width, len(CLASSES))
     optim = torch.optim.AdamW(model.parameters(), lr=settings.lr, weight_decay=settings.weight_decay)
-    steps = settings.epochs * ((len(items) + settings.batch_size - 1) // settings.batch_size)
+    steps = settings.epochs * ((n + settings.batch_size - 1) // settings.batch_size)
     sched = torch.optim.lr_scheduler.OneCycleLR(optim, max_lr=settings.lr, total_steps=max(steps, 1))
     loss_fn = nn.CrossEntropyLoss(weight=weights, label_smoothing=0.05)
     gen = torch.Generator().manual_seed(settings.seed)
-    epochs = range(settings.epochs)
+    epochs: Any = range(settings.epochs)
     if progress:
         from tqdm import tqdm
 
@@ -243,9 +233,9 @@ def train_baseline(
     last_loss = float("nan")
     for _ in epochs:
         model.train()
-        order = torch.randperm(len(items), generator=gen)
+        order = torch.randperm(n, generator=gen)
         total, seen = 0.0, 0
-        for start_ix in range(0, len(items), settings.batch_size):
+        for start_ix in range(0, n, settings.batch_size):
             idx = order[start_ix : start_ix + settings.batch_size]
             xb = x[idx].float() / 255.0
             if torch.rand(1, generator=gen).item() < 0.5:  # mirror augmentation (scenes are near-symmetric)
@@ -262,9 +252,73 @@ def train_baseline(
         if progress and hasattr(epochs, "set_postfix"):
             epochs.set_postfix(loss=f"{last_loss:.3f}")
     model.eval()
+    return model, last_loss, counts
+
+
+def class_probabilities(model: Any, x: Any, pos: Any, *, batch: int = 256) -> np.ndarray:
+    """Softmax probabilities of :data:`CLASSES` for each item, shape (items, classes)."""
+    import torch
+
+    model.eval()
     with torch.no_grad():
-        pred = torch.cat([model(x[i : i + 256].float() / 255.0, pos[i : i + 256]).argmax(1)
-                          for i in range(0, len(items), 256)])
+        parts = [torch.softmax(model(x[i : i + batch].float() / 255.0, pos[i : i + batch]), dim=1)
+                 for i in range(0, int(x.shape[0]), batch)]
+    return torch.cat(parts).numpy() if parts else np.zeros((0, len(CLASSES)), dtype=np.float32)
+
+
+def grid_embeddings(model: Any, x: Any, *, batch: int = 256) -> np.ndarray:
+    """The network's pooled convolutional features of each item's cells (its grid encoder), L2-normalised."""
+    import torch
+
+    model.eval()
+    with torch.no_grad():
+        parts = [model.features(x[i : i + batch].float() / 255.0) for i in range(0, int(x.shape[0]), batch)]
+    if not parts:
+        return np.zeros((0, 4 * BaselineSettings().width), dtype=np.float32)
+    out = torch.cat(parts).numpy().astype(np.float32)
+    return out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
+
+
+def item_tensors(items: Sequence[EvalItem], *, cell_px: int, progress: Callable[[int], None] | None = None,
+                 rows: int | None = None) -> tuple[Any, Any]:
+    """The network inputs of ``items``: cell planes (uint8) and sub-task positions (see :func:`grid_features`)."""
+    return _tensors(items, cell_px, progress, rows)
+
+
+def training_classes(items: Sequence[EvalItem]) -> Any:
+    """The class index (into :data:`CLASSES`) each item is learnt as, as a tensor."""
+    import torch
+
+    return torch.tensor([CLASSES.index(_training_class(it)) for it in items], dtype=torch.long)
+
+
+def train_baseline(
+    items: Sequence[EvalItem], out: str | Path, *, settings: BaselineSettings = BaselineSettings(),
+    templates_name: str = "default", split: str | None = None, progress: bool = False,
+) -> TrainReport:
+    """Train the baseline on ``items`` and write a checkpoint to ``out``.
+
+    Raises:
+        EvaluationError: no items, or unreadable grid images.
+    """
+    import torch
+
+    if not items:
+        raise EvaluationError("no training items: the split part is empty")
+    start = time.perf_counter()
+    _seed_everything(settings.seed, settings.threads)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(items), desc="grids", unit="item")
+    x, pos = _tensors(items, settings.cell_px, (lambda n: bar.update(1)) if bar else None)
+    if bar:
+        bar.close()
+    y = torch.tensor([CLASSES.index(_training_class(it)) for it in items], dtype=torch.long)
+    model, last_loss, counts = fit_network(x, pos, y, settings=settings, progress=progress)
+    pred = class_probabilities(model, x, pos).argmax(1)
+    pred = torch.from_numpy(pred)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     class_counts = {c: int(counts[i]) for i, c in enumerate(CLASSES)}

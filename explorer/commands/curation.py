@@ -99,7 +99,8 @@ def _split(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     """Export a split (or one part) of the curated labels as llava, vqa, parquet or hf."""
     options = exports.ExportOptions(format=args.format, split=args.split, images=args.images,
-                                    with_image_bytes=args.with_image_bytes, require=args.require)
+                                    with_image_bytes=args.with_image_bytes, require=args.require,
+                                    exclude_suspects=args.exclude_suspects)
     with open_verb_store(args) as store:
         result = exports.export(store, options, Path(args.out), force=args.force,
                                 progress=lambda msg: print(msg, file=sys.stderr))
@@ -108,6 +109,8 @@ def _export(args: argparse.Namespace) -> int:
     rejected = sum(m["left_out"]["rejected"].values())
     unsettled = sum(m["left_out"]["unadjudicated"].values())
     also = f", {unsettled:,} disagreements not adjudicated" if args.require else ""
+    if args.exclude_suspects:
+        also += f", {sum(m['left_out']['suspects'].values()):,} suspect labels"
     print(f"exported {result.rows:,} QA pairs ({parts}) as {args.format} to {result.out_dir}; left out "
           f"{rejected:,} rejected, {m['left_out']['missing_image']:,} with a missing or unreadable image{also}",
           file=sys.stderr)
@@ -243,6 +246,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--require", choices=exports.REQUIREMENTS, default=None,
                    help="adjudicated: leave out pairs an assignment batch's annotators disagree on and no "
                         "reviewer has settled (failatlas adjudicate)")
+    p.add_argument("--exclude-suspects", type=int, default=None, metavar="TOP_N",
+                   help="leave out the TOP_N most suspect pairs of the latest suspects run (failatlas suspects)")
     p.set_defaults(func=_run(_export))
 
     p = subparsers.add_parser("corrections", help="import or export label corrections as JSONL")

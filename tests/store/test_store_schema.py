@@ -188,7 +188,7 @@ def test_store_of_the_previous_version_with_labels_migrates_to_identical_results
     labels_before = conn.execute("SELECT * FROM current_label ORDER BY qa_id").fetchall()
     conn.close()
     with Store.open(path) as st:
-        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 10
+        assert st.migrated_from == 6 and st.info()["schema_version"] == SCHEMA_VERSION == 11
         assert st.sql("SELECT * FROM qa_effective ORDER BY qa_id").rows == view_before
         assert st.sql("SELECT * FROM current_label ORDER BY qa_id").rows == labels_before
         assert st.sql("SELECT count(*) FROM duckdb_tables() WHERE table_name = 'current_label'").rows == [(0,)]
