@@ -372,13 +372,18 @@ _V11_SUSPECTS = [
 )""",
     f"""CREATE TABLE grid_embedding (
   qa_id VARCHAR PRIMARY KEY,
+  rid BIGINT NOT NULL,             -- the pair's qa rowid when embedded (checked against qa_id on read)
   text_key VARCHAR,                -- md5 of the explanation embedded for this pair (text_embedding)
   question_key VARCHAR,            -- md5 of the question
   vec FLOAT[{GRID_EMBEDDING_DIM}] NOT NULL
 )""",
+    # One row per distinct explanation (template answers repeat), with the pairs that carry it.
     f"""CREATE TABLE text_embedding (
   text_key VARCHAR PRIMARY KEY,    -- md5 of the text
-  vec FLOAT[{TEXT_EMBEDDING_DIM}] NOT NULL
+  vec FLOAT[{TEXT_EMBEDDING_DIM}] NOT NULL,
+  qa_ids VARCHAR[] NOT NULL,
+  rids BIGINT[] NOT NULL,
+  question_keys VARCHAR[] NOT NULL
 )""",
     "CREATE TABLE embedding_info (kind VARCHAR PRIMARY KEY, model VARCHAR, created_at TIMESTAMP, settings VARCHAR)",
 ]

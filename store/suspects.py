@@ -224,46 +224,66 @@ def suspect_ids(source: CursorSource, top_n: int, *, run: str | None = None) -> 
     return [r.qa_id for r in suspect_rows(source, run=run, limit=top_n)]
 
 
-def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.ndarray, text_keys: Sequence[str],
+def _fixed(values: np.ndarray, dim: int) -> pa.FixedSizeListArray:
+    return pa.FixedSizeListArray.from_arrays(pa.array(values.astype(np.float32).ravel(), pa.float32()), dim)
+
+
+def _lists(values: Sequence[Any], groups: list[np.ndarray], typ: pa.DataType) -> pa.ListArray:
+    order = np.concatenate(groups) if groups else np.zeros(0, np.int64)
+    offsets = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int32)
+    return pa.ListArray.from_arrays(pa.array(offsets, pa.int32()), pa.array([values[i] for i in order], typ))
+
+
+def _insert(cur: duckdb.DuckDBPyConnection, table_name: str, table: pa.Table, casts: Mapping[str, str]) -> None:
+    cur.register("_emb_rows", table)
+    try:
+        cols = ", ".join(f"{c}::{casts[c]}" if c in casts else c for c in table.column_names)
+        cur.execute(f"INSERT INTO {table_name} ({', '.join(table.column_names)}) SELECT {cols} FROM _emb_rows")
+    finally:
+        cur.unregister("_emb_rows")
+
+
+_EMBEDDING_TABLES = ("grid_embedding", "text_embedding", "embedding_info")
+
+
+def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.ndarray, text_keys: Sequence[str | None],
                     question_keys: Sequence[str], texts: Mapping[str, np.ndarray], grid_model: str, text_model: str,
                     now: datetime | None = None) -> None:
-    """Replace the stored embeddings: a grid vector per pair, a text vector per distinct text.
+    """Replace the stored embeddings (one transaction): a grid vector per pair, a text vector per distinct text.
 
     Raises:
         SuspectError: vectors of the wrong size.
     """
-    if grid.shape != (len(qa_ids), GRID_EMBEDDING_DIM):
-        raise SuspectError(f"grid embeddings of shape {grid.shape}; expected ({len(qa_ids)}, {GRID_EMBEDDING_DIM})")
+    n = len(qa_ids)
+    if grid.shape != (n, GRID_EMBEDDING_DIM):
+        raise SuspectError(f"grid embeddings of shape {grid.shape}; expected ({n}, {GRID_EMBEDDING_DIM})")
     keys = list(texts)
-    text_mat = np.stack([texts[k] for k in keys]).astype(np.float32) if keys else np.zeros((0, TEXT_EMBEDDING_DIM),
-                                                                                           np.float32)
+    text_mat = (np.stack([texts[k] for k in keys]).astype(np.float32) if keys
+                else np.zeros((0, TEXT_EMBEDDING_DIM), np.float32))
     if text_mat.shape[1] != TEXT_EMBEDDING_DIM:
         raise SuspectError(f"text embeddings of {text_mat.shape[1]} floats; expected {TEXT_EMBEDDING_DIM}")
-    grid_table = pa.table({
-        "qa_id": pa.array(list(qa_ids), pa.string()),
-        "text_key": pa.array(list(text_keys), pa.string()),
-        "question_key": pa.array(list(question_keys), pa.string()),
-        "vec": pa.FixedSizeListArray.from_arrays(pa.array(grid.astype(np.float32).ravel(), pa.float32()),
-                                                 GRID_EMBEDDING_DIM),
-    })
-    text_table = pa.table({
-        "text_key": pa.array(keys, pa.string()),
-        "vec": pa.FixedSizeListArray.from_arrays(pa.array(text_mat.ravel(), pa.float32()), TEXT_EMBEDDING_DIM),
-    })
     created = now or datetime.now().replace(microsecond=0)
     with source.transaction() as cur:
-        cur.execute("DELETE FROM grid_embedding")
-        cur.execute("DELETE FROM text_embedding")
-        cur.register("_grid_emb", grid_table)
-        cur.register("_text_emb", text_table)
-        try:
-            cur.execute(f"INSERT INTO grid_embedding SELECT qa_id, text_key, question_key, "
-                        f"vec::FLOAT[{GRID_EMBEDDING_DIM}] FROM _grid_emb")
-            cur.execute(f"INSERT INTO text_embedding SELECT text_key, vec::FLOAT[{TEXT_EMBEDDING_DIM}] FROM _text_emb")
-        finally:
-            cur.unregister("_grid_emb")
-            cur.unregister("_text_emb")
-        cur.execute("DELETE FROM embedding_info")
+        rowid_of = dict(cur.execute("SELECT qa_id, rowid FROM qa").fetchall())
+        rids = [int(rowid_of.get(q, -1)) for q in qa_ids]
+        for table_name in _EMBEDDING_TABLES:
+            cur.execute(f"DELETE FROM {table_name}")
+        _insert(cur, "grid_embedding", pa.table({
+            "qa_id": pa.array(list(qa_ids), pa.string()), "rid": pa.array(rids, pa.int64()),
+            "text_key": pa.array(list(text_keys), pa.string()),
+            "question_key": pa.array(list(question_keys), pa.string()), "vec": _fixed(grid, GRID_EMBEDDING_DIM),
+        }), {"vec": f"FLOAT[{GRID_EMBEDDING_DIM}]"})
+        if keys:
+            by_text: dict[str, list[int]] = {k: [] for k in keys}
+            for i, k in enumerate(text_keys):
+                if k in by_text:
+                    by_text[k].append(i)
+            groups = [np.array(by_text[k], dtype=np.int64) for k in keys]
+            _insert(cur, "text_embedding", pa.table({
+                "text_key": pa.array(keys, pa.string()), "vec": _fixed(text_mat, TEXT_EMBEDDING_DIM),
+                "qa_ids": _lists(list(qa_ids), groups, pa.string()), "rids": _lists(rids, groups, pa.int64()),
+                "question_keys": _lists(list(question_keys), groups, pa.string()),
+            }), {"vec": f"FLOAT[{TEXT_EMBEDDING_DIM}]"})
         cur.execute("INSERT INTO embedding_info VALUES ('grid', ?, ?, '{}'), ('text', ?, ?, '{}')",
                     [grid_model, created, text_model, created])
 
@@ -271,20 +291,32 @@ def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.nda
 _EFF = effective_sql("q")
 
 
-def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 10,
-               text_vector: np.ndarray | None = None) -> list[Neighbour]:
+def _details(cur: duckdb.DuckDBPyConnection, hits: Sequence[tuple[str, int, float]]) -> list[Neighbour]:
+    """Neighbour records of ``(qa_id, rowid, similarity)`` hits, in order; read by rowid, by id where it moved."""
+    cols = (f"q.qa_id, {_EFF.label}, coalesce({_EFF.failure_type}, 'none'), q.question, {_EFF.explanation}, "
+            "q.task, q.subtask")
+    rows = {r[0]: r for r in cur.execute(f"SELECT {cols} FROM qa q WHERE rowid = ANY(?::BIGINT[])",
+                                         [[h[1] for h in hits]]).fetchall()}
+    moved = [h[0] for h in hits if h[0] not in rows]
+    if moved:  # the qa table was rewritten since the embeddings were made (ingest, recluster)
+        rows.update({r[0]: r for r in cur.execute(f"SELECT {cols} FROM qa q WHERE list_contains(?, q.qa_id)",
+                                                  [moved]).fetchall()})
+    out = []
+    for qa_id, _, sim in hits:
+        r = rows.get(qa_id)
+        if r is not None:
+            out.append(Neighbour(qa_id=qa_id, similarity=round(float(sim), 6), label=r[1], failure_type=r[2],
+                                 question=r[3], explanation=r[4] or "", task=r[5], subtask=int(r[6])))
+    return out
+
+
+def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 10) -> list[Neighbour]:
     """The ``k`` pairs nearest to ``qa_id`` by grid or by explanation, nearest first (the pair itself left out).
 
-    By grid, pairs of equal grid similarity (to 4 decimals) are ordered by the similarity of their
-    explanations, so a pair's exact duplicate (same cells, same answer) comes first. By text, the
-    distinct explanations are searched first and their pairs then ordered by grid similarity.
-
-    Args:
-        source: the store.
-        qa_id: the pair to search from.
-        by: ``grid`` or ``text``.
-        k: how many pairs.
-        text_vector: the embedding of ``qa_id``'s explanation when it has none stored (edited after the run).
+    An exact search: one ``array_cosine_similarity`` scan of the pairs' grid vectors, or of the
+    distinct explanations' text vectors. Among pairs of equal similarity (to 4 decimals) those with
+    the same question, then (by grid) the same explanation come first, so a pair's exact
+    duplicate leads the list.
 
     Raises:
         SuspectError: an unknown ``by``, an unknown pair, or no embeddings (run ``failatlas suspects``).
@@ -292,42 +324,34 @@ def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 1
     if by not in SIMILAR_BY:
         raise SuspectError(f"unknown similarity {by!r}; expected one of {', '.join(SIMILAR_BY)}")
     with source.cursor() as cur:
-        own = cur.execute("SELECT g.vec, g.text_key, t.vec FROM grid_embedding g LEFT JOIN text_embedding t "
-                          "USING (text_key) WHERE g.qa_id = ?", [qa_id]).fetchone()
+        own = cur.execute("SELECT vec, text_key, question_key FROM grid_embedding WHERE qa_id = ?", [qa_id]).fetchone()
         if own is None:
             known = cur.execute("SELECT count(*) FROM qa WHERE qa_id = ?", [qa_id]).fetchone()
             if not known or not known[0]:
                 raise SuspectError(f"no QA pair {qa_id!r} in this store")
             raise SuspectError(f"QA {qa_id} has no stored embedding; run `failatlas suspects ROOT` to embed the "
                                "dataset (pairs ingested since the last run have none)")
-        grid_vec, _, own_text = own
-        tvec = list(map(float, text_vector)) if text_vector is not None else own_text
-        cols = (f"q.qa_id, {{sim}} AS sim, {_EFF.label}, coalesce({_EFF.failure_type}, 'none'), q.question, "
-                f"{_EFF.explanation}, q.task, q.subtask")
+        grid_vec, own_text, own_question = own
         if by == "grid":
-            text_sim = (f"coalesce(array_cosine_similarity(t.vec, ?::FLOAT[{TEXT_EMBEDDING_DIM}]), 0)"
-                        if tvec is not None else "0")
-            sql = (f"WITH near AS (SELECT qa_id, text_key, array_cosine_similarity(vec, ?::FLOAT[{GRID_EMBEDDING_DIM}]) "
-                   f"AS sim FROM grid_embedding WHERE qa_id <> ? ORDER BY round(sim, 4) DESC LIMIT ?) "
-                   f"SELECT {cols.format(sim='n.sim')}, {text_sim} AS tsim FROM near n "
-                   f"JOIN qa q USING (qa_id) LEFT JOIN text_embedding t ON t.text_key = n.text_key "
-                   "ORDER BY round(n.sim, 4) DESC, tsim DESC, q.qa_id LIMIT ?")
-            # Ties at the cut are widened: k * 4 candidates (at least 64) are re-ordered by text.
-            params: list[Any] = [list(map(float, grid_vec)), qa_id, max(4 * k, 64)]
-            if tvec is not None:
-                params.append(list(map(float, tvec)))
-            params.append(k)
+            dim = GRID_EMBEDDING_DIM
+            # A plain top-N scan first; the tie-breaks then order its few candidates (4 k + 64 of them,
+            # so up to 64 pairs tied with the k-th are still seen).
+            sql = (f"WITH near AS (SELECT qa_id, rid, question_key, text_key, array_cosine_similarity(vec, "
+                   f"?::FLOAT[{dim}]) AS sim FROM grid_embedding WHERE qa_id <> ? ORDER BY sim DESC LIMIT ?) "
+                   "SELECT qa_id, rid, sim FROM near ORDER BY round(sim, 4) DESC, (question_key = ?) DESC, "
+                   "(text_key IS NOT DISTINCT FROM ?) DESC, qa_id LIMIT ?")
+            hits = cur.execute(sql, [list(map(float, grid_vec)), qa_id, 4 * k + 64, own_question, own_text,
+                                     k]).fetchall()
         else:
-            if tvec is None:
+            trow = cur.execute("SELECT vec FROM text_embedding WHERE text_key = ?", [own_text]).fetchone()
+            if trow is None:
                 raise SuspectError(f"QA {qa_id} has no stored text embedding; run `failatlas suspects ROOT` again")
-            sql = (f"WITH texts AS (SELECT text_key, array_cosine_similarity(vec, ?::FLOAT[{TEXT_EMBEDDING_DIM}]) AS sim "
-                   f"FROM text_embedding ORDER BY sim DESC LIMIT ?), "
-                   f"near AS (SELECT g.qa_id, t.sim, array_cosine_similarity(g.vec, ?::FLOAT[{GRID_EMBEDDING_DIM}]) "
-                   f"AS gsim FROM grid_embedding g JOIN texts t USING (text_key) WHERE g.qa_id <> ? "
-                   f"ORDER BY t.sim DESC, gsim DESC LIMIT ?) "
-                   f"SELECT {cols.format(sim='n.sim')}, n.gsim FROM near n JOIN qa q USING (qa_id) "
-                   "ORDER BY n.sim DESC, n.gsim DESC, q.qa_id")
-            params = [list(map(float, tvec)), max(k, 16), list(map(float, grid_vec)), qa_id, k]
-        rows = cur.execute(sql, params).fetchall()
-    return [Neighbour(qa_id=r[0], similarity=float(r[1]), label=r[2], failure_type=r[3], question=r[4],
-                      explanation=r[5] or "", task=r[6], subtask=int(r[7])) for r in rows]
+            dim = TEXT_EMBEDDING_DIM
+            # The nearest texts first (enough of them to hold k pairs but the query's own), then their pairs.
+            sql = (f"WITH t AS (SELECT qa_ids, rids, question_keys, array_cosine_similarity(vec, ?::FLOAT[{dim}]) "
+                   "AS sim FROM text_embedding ORDER BY sim DESC LIMIT ?), "
+                   "p AS (SELECT sim, unnest(qa_ids) AS qa_id, unnest(rids) AS rid, unnest(question_keys) AS qk FROM t) "
+                   "SELECT qa_id, rid, sim FROM p WHERE qa_id <> ? ORDER BY round(sim, 4) DESC, (qk = ?) DESC, qa_id "
+                   "LIMIT ?")
+            hits = cur.execute(sql, [list(map(float, trow[0])), k + 1, qa_id, own_question, k]).fetchall()
+        return _details(cur, [(h[0], int(h[1]), float(h[2])) for h in hits])

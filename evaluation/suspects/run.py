@@ -15,7 +15,7 @@ from evaluation.predictors.baseline import BaselineSettings
 from evaluation.suspects.duplicates import DUPLICATE_SIMILARITY, duplicate_signal
 from evaluation.suspects.model import out_of_fold
 from evaluation.suspects.signals import SIGNAL_WEIGHTS, SignalScores, SuspectsError, combine, rules_signal
-from evaluation.suspects.textmeta import EpisodeMeta, text_signal
+from evaluation.suspects.textmeta import EpisodeMeta, metadata_confirms, text_signal
 from store import Store
 from store.suspects import (
     SuspectRow,
@@ -84,7 +84,7 @@ def run_suspects(store: Store, *, folds: int = 5, seed: int = 0, name: str | Non
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(items) + folds + 3, desc="suspects", unit="step")
+        bar = tqdm(total=len(items) + folds + 3, desc="suspects", unit="step", mininterval=1.0)
     state = {"grids": 0, "folds": 0}
 
     def tick(stage: str, done: int, total: int) -> None:
@@ -112,7 +112,8 @@ def run_suspects(store: Store, *, folds: int = 5, seed: int = 0, name: str | Non
     seconds["signals"] = time.perf_counter() - t
     if bar is not None:
         bar.update(1)
-    rows = combine(qa_ids, [signals[s] for s in ("rules", "text", "duplicates", "model")])
+    confirmed = {it.qa_id for it in items if metadata_confirms(it, meta.get(it.episode_id))}
+    rows = combine(qa_ids, [signals[s] for s in ("rules", "text", "duplicates", "model")], confirmed=confirmed)
     t = time.perf_counter()
     texts: dict[str, np.ndarray] = {}
     keys = [text_key(it.explanation) for it in items]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping, Sequence, Set
 from dataclasses import dataclass, field
 
 from failgen_core.errors import FailAtlasError
@@ -29,8 +29,13 @@ class SignalScores:
     reasons: dict[str, list[str]] = field(default_factory=dict)  # qa_id -> why, strongest first
 
 
+LEARNT_SIGNALS = ("model", "duplicates")
+CONFIRMED_FACTOR = 0.35  # learnt signals on a pair the recorded metadata confirms count this much
+
+
 def combine(qa_ids: Sequence[str], signals: Sequence[SignalScores], *,
-            weights: Mapping[str, float] = SIGNAL_WEIGHTS, reason_floor: float = 0.2) -> list[SuspectRow]:
+            weights: Mapping[str, float] = SIGNAL_WEIGHTS, reason_floor: float = 0.2,
+            confirmed: Set[str] = frozenset()) -> list[SuspectRow]:
     """Rank pairs by the noisy-OR of their weighted signal scores, most suspect first.
 
     combined = 1 - prod(1 - weight_s * score_s). Ties (most pairs score 0 on the rules) fall to the
@@ -41,6 +46,8 @@ def combine(qa_ids: Sequence[str], signals: Sequence[SignalScores], *,
         signals: the signals' scores.
         weights: weight of each signal in [0, 1].
         reason_floor: a signal's reason is listed when its score reaches this.
+        confirmed: pairs whose label the episode's recorded failure gives: the learnt signals
+            (:data:`LEARNT_SIGNALS`) count :data:`CONFIRMED_FACTOR` of their weight on them.
 
     Raises:
         SuspectsError: a signal without a weight.
@@ -56,9 +63,10 @@ def combine(qa_ids: Sequence[str], signals: Sequence[SignalScores], *,
         for sig in signals:
             s = min(max(float(sig.scores.get(qa_id, 0.0)), 0.0), 1.0)
             per[sig.name] = round(s, 6)
-            keep *= 1.0 - weights[sig.name] * s
+            w = weights[sig.name] * (CONFIRMED_FACTOR if sig.name in LEARNT_SIGNALS and qa_id in confirmed else 1.0)
+            keep *= 1.0 - w * s
             if s >= reason_floor:
-                reasons.extend((weights[sig.name] * s, f"{sig.name}: {r}") for r in sig.reasons.get(qa_id, []))
+                reasons.extend((w * s, f"{sig.name}: {r}") for r in sig.reasons.get(qa_id, []))
         reasons.sort(key=lambda t: -t[0])
         rows.append((1.0 - keep, per.get("model", 0.0), qa_id, per, tuple(r for _, r in reasons)))
     rows.sort(key=lambda r: (-round(r[0], 9), -r[1], r[2]))

@@ -20,7 +20,7 @@ from evaluation.items import EvalItem
 from evaluation.parsing import AnswerParser, parse_label
 from evaluation.suspects.signals import SignalScores
 
-__all__ = ["EpisodeMeta", "text_signal"]
+__all__ = ["EpisodeMeta", "metadata_confirms", "text_signal"]
 
 _PHRASE = re.compile(r"\b(?:managed to|could not|failed to) (.+?)(?= because\b|[.:;]|$)", re.IGNORECASE)
 _BLAMED = re.compile(r"because it had already failed to (.+?)(?:[.:;]|$)", re.IGNORECASE)
@@ -83,6 +83,21 @@ def _quantity_problem(item: EvalItem, meta: EpisodeMeta) -> str | None:
     return None
 
 
+def metadata_confirms(item: EvalItem, meta: EpisodeMeta | None) -> bool:
+    """Whether the episode's recorded failure (type and failed sub-task) gives exactly this pair's label and type.
+
+    Such a pair is less suspect when only the learnt signals (model, near-duplicates) doubt it: a
+    failure can be invisible in the cells at the grid's resolution, the recorded state is not.
+    """
+    if meta is None or meta.failure_type == "unknown" or item.failure_type != meta.failure_type:
+        return False
+    if meta.failure_type == "none":
+        return item.label == "yes"
+    if meta.failed_subtask is None:
+        return False
+    return item.label == ("no" if item.subtask >= meta.failed_subtask else "yes")
+
+
 def text_signal(items: Sequence[EvalItem], episodes: Mapping[str, EpisodeMeta], *, parser: AnswerParser,
                 all_objects: frozenset[str] = frozenset()) -> SignalScores:
     """Score each pair by its strongest contradiction between answer text and episode metadata.
@@ -111,7 +126,7 @@ def text_signal(items: Sequence[EvalItem], episodes: Mapping[str, EpisodeMeta], 
         if recorded not in ("unknown",) and it.label == "no" and it.failure_type not in ("none", recorded) \
                 and recorded != "none":
             found.append((0.9, f"the label's failure type is {it.failure_type}; the episode recorded {recorded}"))
-        if it.label == "no" and word == "no" and recorded not in ("unknown",):
+        if it.names_failure and word == "no" and recorded not in ("unknown",):
             described = parser.failure_type(text)
             if described is not None and described != recorded:
                 found.append((0.85, f"the explanation describes a {described} failure; the episode recorded "
