@@ -347,11 +347,18 @@ def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 1
             if trow is None:
                 raise SuspectError(f"QA {qa_id} has no stored text embedding; run `failatlas suspects ROOT` again")
             dim = TEXT_EMBEDDING_DIM
-            # The nearest texts first (enough of them to hold k pairs but the query's own), then their pairs.
+            # The nearest texts first (enough of them to hold k pairs but the query's own), then their
+            # pairs; ties are ordered by the question, then by grid similarity among 4 k + 64 candidates.
             sql = (f"WITH t AS (SELECT qa_ids, rids, question_keys, array_cosine_similarity(vec, ?::FLOAT[{dim}]) "
                    "AS sim FROM text_embedding ORDER BY sim DESC LIMIT ?), "
                    "p AS (SELECT sim, unnest(qa_ids) AS qa_id, unnest(rids) AS rid, unnest(question_keys) AS qk FROM t) "
-                   "SELECT qa_id, rid, sim FROM p WHERE qa_id <> ? ORDER BY round(sim, 4) DESC, (qk = ?) DESC, qa_id "
-                   "LIMIT ?")
-            hits = cur.execute(sql, [list(map(float, trow[0])), k + 1, qa_id, own_question, k]).fetchall()
+                   "SELECT qa_id, rid, sim, qk = ? AS same_q FROM p WHERE qa_id <> ? "
+                   "ORDER BY round(sim, 4) DESC, same_q DESC, qa_id LIMIT ?")
+            cands = cur.execute(sql, [list(map(float, trow[0])), k + 1, own_question, qa_id, 4 * k + 64]).fetchall()
+            gsim = dict(cur.execute(
+                f"SELECT qa_id, array_cosine_similarity(vec, ?::FLOAT[{GRID_EMBEDDING_DIM}]) FROM grid_embedding "
+                "WHERE qa_id IN (SELECT unnest(?::VARCHAR[]))", [list(map(float, grid_vec)), [c[0] for c in cands]]
+            ).fetchall()) if cands else {}
+            cands.sort(key=lambda c: (-round(c[2], 4), not c[3], -round(gsim.get(c[0]) or -1.0, 4), c[0]))
+            hits = cands[:k]
         return _details(cur, [(h[0], int(h[1]), float(h[2])) for h in hits])
