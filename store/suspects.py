@@ -44,6 +44,8 @@ __all__ = [
     "latest_suspect_run",
     "neighbours",
     "save_embeddings",
+    "search_text",
+    "suspect_page",
     "save_suspect_run",
     "suspect_ids",
     "suspect_rows",
@@ -201,7 +203,10 @@ def suspect_rows(source: CursorSource, *, run: str | None = None, limit: int | N
     info = _resolve_run(source, run)
     sql = "SELECT qa_id, rank, score, signals, reasons FROM suspect_score WHERE run_id = ?"
     params: list[Any] = [info.run_id]
-    if qa_ids is not None:
+    if qa_ids is not None and len(qa_ids) == 1:  # a point lookup on the primary key
+        sql += " AND qa_id = ?"
+        params.append(qa_ids[0])
+    elif qa_ids is not None:
         sql += " AND list_contains(?, qa_id)"
         params.append(list(qa_ids))
     sql += " ORDER BY rank"
@@ -361,4 +366,44 @@ def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 1
             ).fetchall()) if cands else {}
             cands.sort(key=lambda c: (-round(c[2], 4), not c[3], -round(gsim.get(c[0]) or -1.0, 4), c[0]))
             hits = cands[:k]
+        return _details(cur, [(h[0], int(h[1]), float(h[2])) for h in hits])
+
+
+def suspect_page(source: CursorSource, *, run: str | None = None, limit: int = 25, offset: int = 0,
+                 unreviewed_only: bool = False) -> tuple[SuspectRunInfo, list[dict[str, Any]]]:
+    """One page of a run's pairs, most suspect first, with what a list shows of each pair.
+
+    Each row: qa_id, rank, score, reasons (list), task, subtask, label, failure_type, review_status.
+
+    Raises:
+        SuspectError: no such run (or no run at all).
+    """
+    info = _resolve_run(source, run)
+    where = f" AND {_EFF.review_status} = 'unreviewed'" if unreviewed_only else ""
+    sql = (f"SELECT s.qa_id, s.rank, s.score, s.reasons, q.task, q.subtask, {_EFF.label}, "
+           f"coalesce({_EFF.failure_type}, 'none'), {_EFF.review_status} FROM suspect_score s "
+           f"JOIN qa q USING (qa_id) WHERE s.run_id = ?{where} ORDER BY s.rank LIMIT ? OFFSET ?")
+    with source.cursor() as cur:
+        rows = cur.execute(sql, [info.run_id, int(limit), int(offset)]).fetchall()
+    keys = ("qa_id", "rank", "score", "reasons", "task", "subtask", "label", "failure_type", "review_status")
+    out = [dict(zip(keys, r, strict=True)) for r in rows]
+    for row in out:
+        row["reasons"] = json.loads(row["reasons"])
+    return info, out
+
+
+def search_text(source: CursorSource, vector: Sequence[float], *, k: int = 10) -> list[Neighbour]:
+    """The pairs whose explanations are nearest to a text's embedding (``vector``, 384 floats), nearest first.
+
+    Raises:
+        SuspectError: a vector of the wrong size.
+    """
+    if len(vector) != TEXT_EMBEDDING_DIM:
+        raise SuspectError(f"a text embedding has {TEXT_EMBEDDING_DIM} floats, got {len(vector)}")
+    sql = (f"WITH t AS (SELECT qa_ids, rids, array_cosine_similarity(vec, ?::FLOAT[{TEXT_EMBEDDING_DIM}]) AS sim "
+           "FROM text_embedding ORDER BY sim DESC LIMIT ?), "
+           "p AS (SELECT sim, unnest(qa_ids) AS qa_id, unnest(rids) AS rid FROM t) "
+           "SELECT qa_id, rid, sim FROM p ORDER BY sim DESC, qa_id LIMIT ?")
+    with source.cursor() as cur:
+        hits = cur.execute(sql, [list(map(float, vector)), k, k]).fetchall()
         return _details(cur, [(h[0], int(h[1]), float(h[2])) for h in hits])

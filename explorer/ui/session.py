@@ -17,6 +17,7 @@ from explorer.ui.pair import PairPanel
 from explorer.ui.queue import QueuePanel
 from explorer.ui.scene import EpisodeScene
 from explorer.ui.state import ClientState
+from explorer.ui.suspects import SimilarPanel, SuspectsPanel
 from explorer.ui.timeline import Timeline
 from explorer.viewing.episodes import nominal_of
 from explorer.viewing.numbering import step_text
@@ -44,6 +45,7 @@ class ClientSession:
         with tabs.add_tab("Browse"):
             self.queue = QueuePanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
             self.browse = BrowsePanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
+            self.suspects = SuspectsPanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
         with tabs.add_tab("Replay"):
             self.timeline = Timeline(gui, self.scene, on_toggle_nominal=self.toggle_nominal)
             self.replay_note = gui.add_markdown("")
@@ -54,6 +56,8 @@ class ClientSession:
         with self.pair_panel.add_tab("Pair"):
             self.pair = PairPanel(gui, ctx, self.state, notify=self.notify, on_saved=self._saved,
                                   on_select=self.select)
+        with self.pair_panel.add_tab("Similar"):
+            self.similar = SimilarPanel(gui, ctx, self.state, on_select=self.select, notify=self.notify)
         gui.main_panel.dock_left()
         gui.main_panel.set_width(CONTROL_WIDTH_PX)
         self.pair_panel.dock_right()
@@ -83,6 +87,8 @@ class ClientSession:
         self.pair.show(qa_id)
         self.browse.mark_selected(qa_id)
         self.queue.selected()
+        self.suspects.mark_selected(qa_id)
+        self.similar.show(qa_id)
         flush = getattr(self.client, "flush", None)
         if flush is not None:  # the grid leaves now, ahead of the scene's batch (built next, sent as one)
             flush()
