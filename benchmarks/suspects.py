@@ -38,8 +38,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 KINDS = ("flip", "type", "explanation")
 
 
-def plant(store: Any, *, rate: float, seed: int) -> dict[str, str]:
-    """Plant label errors in ``rate`` of the included pairs; returns qa_id -> kind."""
+def plant(store: Any, *, rate: float, seed: int, coherent: bool = False) -> dict[str, str]:
+    """Plant label errors in ``rate`` of the included pairs; returns qa_id -> kind.
+
+    With ``coherent``, a flipped label also gets an answer that agrees with it: the explanation of
+    a pair of the same task and sub-task (another episode) that carries the flipped-to label, when
+    there is one, so the answer text no longer gives the flip away.
+    """
     from annotations.corrections import Change, apply_changes
     from evaluation.items import load_items
     from failgen_core.dataset.vocabulary import FAILURE_TYPES
@@ -59,8 +64,13 @@ def plant(store: Any, *, rate: float, seed: int) -> dict[str, str]:
         changes.append(Change(qa_id=it.qa_id, action="edit", failure_type=new))
         planted[it.qa_id] = "type"
     rest = [it for it in order if it.qa_id not in planted]
+    answers: dict[tuple[str, int, str], str] = {}
+    for it in order:
+        answers.setdefault((it.task, it.subtask, it.label), it.explanation)
     for it in rest[: per_kind["flip"]]:
-        changes.append(Change(qa_id=it.qa_id, action="edit", label="no" if it.label == "yes" else "yes"))
+        new_label = "no" if it.label == "yes" else "yes"
+        text = answers.get((it.task, it.subtask, new_label)) if coherent else None
+        changes.append(Change(qa_id=it.qa_id, action="edit", label=new_label, explanation=text))
         planted[it.qa_id] = "flip"
     rest = [it for it in rest if it.qa_id not in planted]
     want = per_kind["explanation"]
@@ -100,7 +110,7 @@ def planted_run(args: argparse.Namespace) -> dict[str, Any]:
         if store.stats()["qa"] == 0:
             store.ingest()
         ingest_s = time.perf_counter() - t0
-        planted = plant(store, rate=args.rate, seed=args.seed)
+        planted = plant(store, rate=args.rate, seed=args.seed, coherent=args.coherent)
         t = time.perf_counter()
         findings = check_findings(store)
         check_s = time.perf_counter() - t
@@ -133,6 +143,7 @@ def planted_run(args: argparse.Namespace) -> dict[str, Any]:
                       **{f"suspects_{k2}": round(v, 1) for k2, v in report.seconds.items()}}
     out["load_1min"] = round(os.getloadavg()[0], 2)
     out["folds"], out["epochs"], out["seed"], out["rate"] = args.folds, args.epochs, args.seed, args.rate
+    out["coherent"] = args.coherent
     return out
 
 
@@ -213,6 +224,8 @@ def main() -> int:
     p.add_argument("--epochs", type=int, default=6)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--progress", action="store_true", help="show the suspects progress bar")
+    p.add_argument("--coherent", action="store_true",
+                   help="flipped labels get an answer that agrees with them (the text does not give them away)")
     p.add_argument("--similar", action="store_true", help="time find-similar on a synthetic store instead")
     p.add_argument("--rows", type=int, default=200_000, help="--similar: pairs (grid embeddings)")
     p.add_argument("--texts", type=int, default=20_000, help="--similar: distinct explanations (text embeddings)")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -65,7 +66,7 @@ def episode_folds(episode_ids: Sequence[str], folds: int, *, seed: int) -> np.nd
 
 
 def out_of_fold(items: Sequence[EvalItem], *, folds: int = 5, seed: int = 0,
-                settings: BaselineSettings | None = None,
+                settings: BaselineSettings | None = None, workers: int = 2,
                 progress: Callable[[str, int, int], None] | None = None) -> OutOfFold:
     """Train the baseline ``folds`` times, each on all episodes but one fold's, and predict that fold.
 
@@ -74,6 +75,7 @@ def out_of_fold(items: Sequence[EvalItem], *, folds: int = 5, seed: int = 0,
         folds: k.
         seed: seeds the fold assignment and every model.
         settings: training settings (default: the baseline's, with ``seed``).
+        workers: threads reading the grid images (decoding and resizing release the GIL).
         progress: called as ``progress(stage, done, total)``.
 
     Raises:
@@ -82,8 +84,8 @@ def out_of_fold(items: Sequence[EvalItem], *, folds: int = 5, seed: int = 0,
     start = time.perf_counter()
     settings = settings or BaselineSettings(seed=seed)
     fold = episode_folds([it.episode_id for it in items], folds, seed=seed)
-    x, pos = item_tensors(items, cell_px=settings.cell_px,
-                          progress=(lambda n: progress("grids", n, len(items))) if progress else None)
+    x, pos = _features(items, cell_px=settings.cell_px, workers=workers,
+                       progress=(lambda n: progress("grids", n, len(items))) if progress else None)
     y = training_classes(items)
     probs = np.zeros((len(items), len(CLASSES)), dtype=np.float64)
     embeddings = None
@@ -99,6 +101,36 @@ def out_of_fold(items: Sequence[EvalItem], *, folds: int = 5, seed: int = 0,
     assert embeddings is not None
     return OutOfFold(probs=probs, labels=y.numpy(), fold=fold, embeddings=embeddings,
                      seconds=time.perf_counter() - start)
+
+
+def _features(items: Sequence[EvalItem], *, cell_px: int, workers: int,
+              progress: Callable[[int], None] | None) -> tuple[Any, Any]:
+    """:func:`item_tensors` of all items, read in chunks by ``workers`` threads (the same tensors, in order)."""
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    import torch
+
+    chunk = 64
+    parts = [items[i : i + chunk] for i in range(0, len(items), chunk)]
+    done = [0]
+    lock = threading.Lock()
+
+    def read(part: Sequence[EvalItem]) -> tuple[Any, Any]:
+        out = item_tensors(part, cell_px=cell_px)
+        if progress is not None:
+            with lock:
+                done[0] += len(part)
+                progress(done[0])
+        return out
+
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+        results = list(pool.map(read, parts))
+    rows = sorted({int(x.shape[1]) for x, _ in results})
+    if len(rows) > 1:
+        raise SuspectsError(f"grids of different camera counts in one dataset ({', '.join(str(r // 12) for r in rows)} "
+                            "rows): the baseline reads one camera set")
+    return torch.cat([x for x, _ in results]), torch.cat([p for _, p in results])
 
 
 def _describe(cls: str) -> str:

@@ -50,9 +50,10 @@ def test_out_of_fold_never_scores_a_pair_with_a_model_that_saw_its_episode(
 
     real_tensors = suspects_model.item_tensors
 
+    number = {e: i for i, e in enumerate(sorted({it.episode_id for it in items}))}
+
     def tensors(its, **kw):  # noqa: ANN001, ANN003, ANN202 - mark each pair's input with its episode's number
         x, pos = real_tensors(its, **kw)
-        number = {e: i for i, e in enumerate(sorted({it.episode_id for it in its}))}
         x[:, 0, 0, 0] = torch_tensor([number[it.episode_id] for it in its])
         return x, pos
 
