@@ -13,7 +13,7 @@ from evaluation.answers import answer_parser, dataset_templates
 from evaluation.items import load_items
 from evaluation.predictors.baseline import BaselineSettings
 from evaluation.suspects.duplicates import DUPLICATE_SIMILARITY, duplicate_signal
-from evaluation.suspects.model import out_of_fold
+from evaluation.suspects.model import model_signal, out_of_fold
 from evaluation.suspects.signals import SIGNAL_WEIGHTS, SignalScores, SuspectsError, combine, rules_signal
 from evaluation.suspects.textmeta import EpisodeMeta, metadata_confirms, text_signal
 from store import Store
@@ -98,8 +98,6 @@ def run_suspects(store: Store, *, folds: int = 5, seed: int = 0, name: str | Non
     seconds["out_of_fold"] = oof.seconds
     qa_ids = [it.qa_id for it in items]
     t = time.perf_counter()
-    from evaluation.suspects.model import model_signal
-
     signals = {"model": model_signal(qa_ids, oof)}
     signals["duplicates"] = duplicate_signal(
         qa_ids, questions=[it.question for it in items], embeddings=oof.embeddings,

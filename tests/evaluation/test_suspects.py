@@ -165,3 +165,33 @@ def test_suspects_and_similar_cli(eval_root: Path, tmp_path: Path, capsys: pytes
     exported = {row["id"] for part in ("train", "test") if (out_dir / f"{part}.json").exists()
                 for row in json.loads((out_dir / f"{part}.json").read_text())}
     assert planted not in exported
+
+
+def test_text_against_metadata_flags_contradictions_only() -> None:
+    from evaluation.answers import answer_parser
+    from evaluation.items import EvalItem
+    from evaluation.suspects.textmeta import EpisodeMeta, metadata_confirms, text_signal
+    from failgen_core.qa.templates import load_templates
+
+    question = "The robot has just carried out sub-task 2 of 3. Did the robot successfully grasp the red bar? " \
+               "Answer yes or no, and if not, explain why."
+
+    def item(qa_id: str, explanation: str, *, label: str = "no", failure_type: str = "grasp") -> EvalItem:
+        return EvalItem(qa_id, "ep", "pick_and_lift", 1, question, label, failure_type, explanation, Path("g.png"),
+                        ("front",), None, names_failure=label == "no")
+
+    meta = {"ep": EpisodeMeta("grasp", 1, frozenset({"red bar"}), {})}
+    good = "No, the gripper reached the red bar but never closed its fingers: it stayed open, so it failed to grasp the red bar."
+    items = [
+        item("ok", good),
+        item("word", good.replace("No,", "Yes,", 1)),
+        item("type", good, failure_type="slip"),
+        item("subtask", good.replace("failed to grasp the red bar", "failed to open the drawer")),
+        item("object", good.replace("reached the red bar", "reached the blue peg")),
+    ]
+    sig = text_signal(items, meta, parser=answer_parser(load_templates(None)),
+                      all_objects=frozenset({"red bar", "blue peg"}))
+    assert "ok" not in sig.scores and set(sig.scores) == {"word", "type", "subtask", "object"}
+    assert "answers 'yes'" in sig.reasons["word"][0] and "recorded grasp" in sig.reasons["type"][0]
+    assert "open the drawer" in sig.reasons["subtask"][0] and "blue peg" in sig.reasons["object"][0]
+    assert metadata_confirms(items[0], meta["ep"]) and not metadata_confirms(items[2], meta["ep"])
