@@ -147,6 +147,26 @@ def planted_run(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+def _synthetic_vectors(rng: Any, n: int, dim: int, source: Path | None, table: str) -> Any:
+    """``n`` unit vectors: a real store's embeddings (``source``) repeated with noise, else 2,000 noisy clusters.
+
+    Uniform random vectors would be unlike any embedding (no neighbours at all); real ones repeat
+    near-duplicates, which is what the search is for.
+    """
+    import numpy as np
+
+    if source is not None:
+        import duckdb
+
+        with duckdb.connect(str(source), read_only=True) as con:
+            base = np.asarray([r[0] for r in con.execute(f"SELECT vec FROM {table}").fetchall()], dtype=np.float32)
+    else:
+        base = rng.standard_normal((2000, dim)).astype(np.float32)
+    base /= np.linalg.norm(base, axis=1, keepdims=True)
+    out = base[rng.integers(0, len(base), n)] + rng.standard_normal((n, dim)).astype(np.float32) * (0.3 / dim ** 0.5)
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
 def similar_run(args: argparse.Namespace) -> dict[str, Any]:
     """Time neighbours() on a synthetic store of ``args.rows`` grid and ``args.texts`` text embeddings."""
     import numpy as np
@@ -163,10 +183,8 @@ def similar_run(args: argparse.Namespace) -> dict[str, Any]:
             qa_ids = [f"{i:016x}" for i in range(n)]
             keys = [f"t{i:08d}" for i in range(nt)]
             text_of = rng.integers(0, nt, n)
-            grid = rng.standard_normal((n, GRID_EMBEDDING_DIM)).astype(np.float32)
-            grid /= np.linalg.norm(grid, axis=1, keepdims=True)
-            texts = rng.standard_normal((nt, TEXT_EMBEDDING_DIM)).astype(np.float32)
-            texts /= np.linalg.norm(texts, axis=1, keepdims=True)
+            grid = _synthetic_vectors(rng, n, GRID_EMBEDDING_DIM, args.vectors_from, "grid_embedding")
+            texts = _synthetic_vectors(rng, nt, TEXT_EMBEDDING_DIM, args.vectors_from, "text_embedding")
             t = time.perf_counter()
             given = {"qa_id": qa_ids, "episode_id": [q[:12] for q in qa_ids], "task": ["synthetic"] * n,
                      "explanation": [keys[j] for j in text_of], "label": ["yes"] * n, "failure_type": ["none"] * n,
@@ -198,11 +216,11 @@ def similar_run(args: argparse.Namespace) -> dict[str, Any]:
                     if r >= 2:  # the first two warm the caches
                         times.append((time.perf_counter() - t) * 1000)
                     assert len(found) == 10
-                    if by == "grid":  # the inverted file is approximate: how much of the exact top 10 it finds
+                    if by == "grid":  # the sketch scan is approximate: how much of the exact top 10 it finds
                         sims = grid @ grid[i]
                         sims[i] = -2
-                        exact = set(np.argsort(-sims)[:10].tolist())
-                        overlap.append(len(exact & {int(f.qa_id, 16) for f in found}) / 10)
+                        kth = np.sort(sims)[-10]
+                        overlap.append(sum(1 for f in found if sims[int(f.qa_id, 16)] >= kth - 1e-6) / 10)
                 times.sort()
                 out[by] = {"p50_ms": round(times[len(times) // 2], 1), "p95_ms": round(times[int(len(times) * 0.95)], 1),
                            "max_ms": round(times[-1], 1)}
@@ -230,6 +248,8 @@ def main() -> int:
     p.add_argument("--rows", type=int, default=200_000, help="--similar: pairs (grid embeddings)")
     p.add_argument("--texts", type=int, default=20_000, help="--similar: distinct explanations (text embeddings)")
     p.add_argument("--reps", type=int, default=30, help="--similar: timed queries per kind")
+    p.add_argument("--vectors-from", type=Path, default=None,
+                   help="--similar: a store whose embeddings seed the synthetic ones (read only)")
     args = p.parse_args()
     if args.similar:
         result = similar_run(args)

@@ -350,6 +350,10 @@ def _v10_team(cur: duckdb.DuckDBPyConnection) -> None:
 # encoder, 64 floats; text: all-MiniLM-L6-v2, 384 floats, one row per distinct explanation).
 GRID_EMBEDDING_DIM = 64
 TEXT_EMBEDDING_DIM = 384
+# A search scans short sketches (the leading principal components of the vectors) for candidates
+# and re-ranks those with the full vectors: a fraction of the floats read per row.
+GRID_SKETCH_DIM = 16
+TEXT_SKETCH_DIM = 32
 _V11_SUSPECTS = [
     """CREATE TABLE suspect_run (
   run_id VARCHAR PRIMARY KEY,      -- md5 of the name (store.suspects.suspect_run_id)
@@ -375,16 +379,20 @@ _V11_SUSPECTS = [
   rid BIGINT NOT NULL,             -- the pair's qa rowid when embedded (checked against qa_id on read)
   text_key VARCHAR,                -- md5 of the explanation embedded for this pair (text_embedding)
   question_key VARCHAR,            -- md5 of the question
-  vec FLOAT[{GRID_EMBEDDING_DIM}] NOT NULL
+  vec FLOAT[{GRID_EMBEDDING_DIM}] NOT NULL,
+  sketch FLOAT[{GRID_SKETCH_DIM}] NOT NULL
 )""",
     # One row per distinct explanation (template answers repeat), with the pairs that carry it.
     f"""CREATE TABLE text_embedding (
   text_key VARCHAR PRIMARY KEY,    -- md5 of the text
   vec FLOAT[{TEXT_EMBEDDING_DIM}] NOT NULL,
+  sketch FLOAT[{TEXT_SKETCH_DIM}] NOT NULL,
   qa_ids VARCHAR[] NOT NULL,
-  rids BIGINT[] NOT NULL,
+  rids BIGINT[] NOT NULL,          -- the pairs' qa rowids
+  grid_rows BIGINT[] NOT NULL,     -- the pairs' grid_embedding rowids
   question_keys VARCHAR[] NOT NULL
 )""",
+    # settings: JSON with the sketch basis (the principal components a query is projected on)
     "CREATE TABLE embedding_info (kind VARCHAR PRIMARY KEY, model VARCHAR, created_at TIMESTAMP, settings VARCHAR)",
 ]
 

@@ -30,7 +30,7 @@ import pyarrow as pa
 
 from store.effective import effective_sql
 from store.errors import StoreError
-from store.schema import GRID_EMBEDDING_DIM, TEXT_EMBEDDING_DIM
+from store.schema import GRID_EMBEDDING_DIM, GRID_SKETCH_DIM, TEXT_EMBEDDING_DIM, TEXT_SKETCH_DIM
 
 __all__ = [
     "GRID_EMBEDDING_DIM",
@@ -251,10 +251,30 @@ def _insert(cur: duckdb.DuckDBPyConnection, table_name: str, table: pa.Table, ca
 _EMBEDDING_TABLES = ("grid_embedding", "text_embedding", "embedding_info")
 
 
+def _unit(vectors: np.ndarray) -> np.ndarray:
+    v = np.asarray(vectors, dtype=np.float32)
+    return v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
+
+
+def _basis(unit: np.ndarray, dim: int) -> np.ndarray:
+    """The ``dim`` leading principal directions (uncentred, so inner products are kept) of a sample; (D, dim)."""
+    sample = unit[np.random.default_rng(0).choice(len(unit), min(len(unit), 20_000), replace=False)]
+    _, _, vt = np.linalg.svd(sample.astype(np.float64), full_matrices=False)
+    basis = np.zeros((unit.shape[1], dim), dtype=np.float32)
+    basis[:, : min(dim, vt.shape[0])] = vt[:dim].T
+    return basis
+
+
+SKETCH_CANDIDATES = 256  # sketch hits re-ranked with the full vectors (plus 4 k)
+
+
 def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.ndarray, text_keys: Sequence[str | None],
                     question_keys: Sequence[str], texts: Mapping[str, np.ndarray], grid_model: str, text_model: str,
                     now: datetime | None = None) -> None:
     """Replace the stored embeddings (one transaction): a grid vector per pair, a text vector per distinct text.
+
+    Each vector is stored L2-normalised with its sketch (its projection on the leading principal
+    directions, whose basis goes into ``embedding_info``).
 
     Raises:
         SuspectError: vectors of the wrong size.
@@ -267,6 +287,10 @@ def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.nda
                 else np.zeros((0, TEXT_EMBEDDING_DIM), np.float32))
     if text_mat.shape[1] != TEXT_EMBEDDING_DIM:
         raise SuspectError(f"text embeddings of {text_mat.shape[1]} floats; expected {TEXT_EMBEDDING_DIM}")
+    grid_unit, text_unit = _unit(grid), _unit(text_mat)
+    grid_basis = _basis(grid_unit, GRID_SKETCH_DIM) if n else np.zeros((GRID_EMBEDDING_DIM, GRID_SKETCH_DIM), np.float32)
+    text_basis = (_basis(text_unit, TEXT_SKETCH_DIM) if keys
+                  else np.zeros((TEXT_EMBEDDING_DIM, TEXT_SKETCH_DIM), np.float32))
     created = now or datetime.now().replace(microsecond=0)
     with source.transaction() as cur:
         rowid_of = dict(cur.execute("SELECT qa_id, rowid FROM qa").fetchall())
@@ -276,8 +300,9 @@ def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.nda
         _insert(cur, "grid_embedding", pa.table({
             "qa_id": pa.array(list(qa_ids), pa.string()), "rid": pa.array(rids, pa.int64()),
             "text_key": pa.array(list(text_keys), pa.string()),
-            "question_key": pa.array(list(question_keys), pa.string()), "vec": _fixed(grid, GRID_EMBEDDING_DIM),
-        }), {"vec": f"FLOAT[{GRID_EMBEDDING_DIM}]"})
+            "question_key": pa.array(list(question_keys), pa.string()), "vec": _fixed(grid_unit, GRID_EMBEDDING_DIM),
+            "sketch": _fixed(grid_unit @ grid_basis, GRID_SKETCH_DIM),
+        }), {"vec": f"FLOAT[{GRID_EMBEDDING_DIM}]", "sketch": f"FLOAT[{GRID_SKETCH_DIM}]"})
         if keys:
             by_text: dict[str, list[int]] = {k: [] for k in keys}
             for i, k in enumerate(text_keys):
@@ -285,12 +310,35 @@ def save_embeddings(source: CursorSource, *, qa_ids: Sequence[str], grid: np.nda
                     by_text[k].append(i)
             groups = [np.array(by_text[k], dtype=np.int64) for k in keys]
             _insert(cur, "text_embedding", pa.table({
-                "text_key": pa.array(keys, pa.string()), "vec": _fixed(text_mat, TEXT_EMBEDDING_DIM),
+                "text_key": pa.array(keys, pa.string()), "vec": _fixed(text_unit, TEXT_EMBEDDING_DIM),
+                "sketch": _fixed(text_unit @ text_basis, TEXT_SKETCH_DIM),
                 "qa_ids": _lists(list(qa_ids), groups, pa.string()), "rids": _lists(rids, groups, pa.int64()),
+                "grid_rows": _lists([0] * n, [g[:0] for g in groups], pa.int64()),  # set below, once committed
                 "question_keys": _lists(list(question_keys), groups, pa.string()),
-            }), {"vec": f"FLOAT[{TEXT_EMBEDDING_DIM}]"})
-        cur.execute("INSERT INTO embedding_info VALUES ('grid', ?, ?, '{}'), ('text', ?, ?, '{}')",
-                    [grid_model, created, text_model, created])
+            }), {"vec": f"FLOAT[{TEXT_EMBEDDING_DIM}]", "sketch": f"FLOAT[{TEXT_SKETCH_DIM}]"})
+        cur.execute("INSERT INTO embedding_info VALUES ('grid', ?, ?, ?), ('text', ?, ?, ?)",
+                    [grid_model, created, json.dumps({"basis": np.round(grid_basis, 6).tolist()}),
+                     text_model, created, json.dumps({"basis": np.round(text_basis, 6).tolist()})])
+    if keys:
+        # Rows appended in a transaction read back transaction-local rowids: the grid rows each
+        # text's pairs are at are read once the rows are committed.
+        with source.transaction() as cur:
+            grid_row_of = dict(cur.execute("SELECT qa_id, rowid FROM grid_embedding").fetchall())
+            grid_rows = [int(grid_row_of[q]) for q in qa_ids]
+            _update_grid_rows(cur, keys, [_group(grid_rows, g) for g in groups])
+
+
+def _group(values: Sequence[int], idx: np.ndarray) -> list[int]:
+    return [values[i] for i in idx]
+
+
+def _update_grid_rows(cur: duckdb.DuckDBPyConnection, keys: Sequence[str], rows: Sequence[list[int]]) -> None:
+    cur.register("_grid_rows", pa.table({"text_key": pa.array(list(keys), pa.string()),
+                                         "grid_rows": pa.array(list(rows), pa.list_(pa.int64()))}))
+    try:
+        cur.execute("UPDATE text_embedding t SET grid_rows = g.grid_rows FROM _grid_rows g WHERE t.text_key = g.text_key")
+    finally:
+        cur.unregister("_grid_rows")
 
 
 _EFF = effective_sql("q")
@@ -315,12 +363,34 @@ def _details(cur: duckdb.DuckDBPyConnection, hits: Sequence[tuple[str, int, floa
     return out
 
 
+def _grid_candidates(cur: duckdb.DuckDBPyConnection, vec: list[float], sketch: list[float], n: int) -> list[tuple]:
+    """(qa_id, rid, question_key, text_key, cosine) of the ``n`` pairs whose grid sketches are nearest, re-ranked exactly."""
+    rows = [r[0] for r in cur.execute(
+        f"SELECT rowid FROM grid_embedding ORDER BY array_inner_product(sketch, ?::FLOAT[{GRID_SKETCH_DIM}]) DESC "
+        "LIMIT ?", [sketch, n]).fetchall()]
+    return cur.execute(
+        f"SELECT qa_id, rid, question_key, text_key, array_cosine_similarity(vec, ?::FLOAT[{GRID_EMBEDDING_DIM}]) "
+        "FROM grid_embedding WHERE rowid = ANY(?::BIGINT[])", [vec, rows]).fetchall()
+
+
+def _text_candidates(cur: duckdb.DuckDBPyConnection, vec: list[float], sketch: list[float], n: int,
+                     keep: int) -> list[tuple]:
+    """(qa_ids, rids, grid_rows, question_keys, cosine) of the ``keep`` nearest texts among ``n`` sketch hits."""
+    rows = [r[0] for r in cur.execute(
+        f"SELECT rowid FROM text_embedding ORDER BY array_inner_product(sketch, ?::FLOAT[{TEXT_SKETCH_DIM}]) DESC "
+        "LIMIT ?", [sketch, n]).fetchall()]
+    return cur.execute(
+        f"SELECT qa_ids, rids, grid_rows, question_keys, array_cosine_similarity(vec, ?::FLOAT[{TEXT_EMBEDDING_DIM}]) "
+        "AS sim FROM text_embedding WHERE rowid = ANY(?::BIGINT[]) ORDER BY sim DESC LIMIT ?", [vec, rows, keep]).fetchall()
+
+
 def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 10) -> list[Neighbour]:
     """The ``k`` pairs nearest to ``qa_id`` by grid or by explanation, nearest first (the pair itself left out).
 
-    An exact search: one ``array_cosine_similarity`` scan of the pairs' grid vectors, or of the
-    distinct explanations' text vectors. Among pairs of equal similarity (to 4 decimals) those with
-    the same question, then (by grid) the same explanation come first, so a pair's exact
+    The search scans the stored sketches for :data:`SKETCH_CANDIDATES` + 4 ``k`` candidates and
+    ranks them by the cosine of the full vectors (by text: the distinct explanations, then their
+    pairs). Among pairs of equal similarity (to 4 decimals) those with the same question, then
+    (by grid) the same explanation, (by text) the nearest grid come first, so a pair's exact
     duplicate leads the list.
 
     Raises:
@@ -329,44 +399,36 @@ def neighbours(source: CursorSource, qa_id: str, *, by: str = "grid", k: int = 1
     if by not in SIMILAR_BY:
         raise SuspectError(f"unknown similarity {by!r}; expected one of {', '.join(SIMILAR_BY)}")
     with source.cursor() as cur:
-        own = cur.execute("SELECT vec, text_key, question_key FROM grid_embedding WHERE qa_id = ?", [qa_id]).fetchone()
+        own = cur.execute("SELECT vec, sketch, text_key, question_key FROM grid_embedding WHERE qa_id = ?",
+                          [qa_id]).fetchone()
         if own is None:
             known = cur.execute("SELECT count(*) FROM qa WHERE qa_id = ?", [qa_id]).fetchone()
             if not known or not known[0]:
                 raise SuspectError(f"no QA pair {qa_id!r} in this store")
             raise SuspectError(f"QA {qa_id} has no stored embedding; run `failatlas suspects ROOT` to embed the "
                                "dataset (pairs ingested since the last run have none)")
-        grid_vec, own_text, own_question = own
+        grid_vec, grid_sketch, own_text, own_question = (list(map(float, own[0])), list(map(float, own[1])),
+                                                         own[2], own[3])
+        n = SKETCH_CANDIDATES + 4 * k
         if by == "grid":
-            dim = GRID_EMBEDDING_DIM
-            # A plain top-N scan first; the tie-breaks then order its few candidates (4 k + 64 of them,
-            # so up to 64 pairs tied with the k-th are still seen).
-            sql = (f"WITH near AS (SELECT qa_id, rid, question_key, text_key, array_cosine_similarity(vec, "
-                   f"?::FLOAT[{dim}]) AS sim FROM grid_embedding WHERE qa_id <> ? ORDER BY sim DESC LIMIT ?) "
-                   "SELECT qa_id, rid, sim FROM near ORDER BY round(sim, 4) DESC, (question_key = ?) DESC, "
-                   "(text_key IS NOT DISTINCT FROM ?) DESC, qa_id LIMIT ?")
-            hits = cur.execute(sql, [list(map(float, grid_vec)), qa_id, 4 * k + 64, own_question, own_text,
-                                     k]).fetchall()
+            cands = [c for c in _grid_candidates(cur, grid_vec, grid_sketch, n) if c[0] != qa_id]
+            cands.sort(key=lambda c: (-round(c[4], 4), c[2] != own_question, c[3] != own_text, c[0]))
+            hits = [(c[0], int(c[1]), float(c[4])) for c in cands[:k]]
         else:
-            trow = cur.execute("SELECT vec FROM text_embedding WHERE text_key = ?", [own_text]).fetchone()
+            trow = cur.execute("SELECT vec, sketch FROM text_embedding WHERE text_key = ?", [own_text]).fetchone()
             if trow is None:
                 raise SuspectError(f"QA {qa_id} has no stored text embedding; run `failatlas suspects ROOT` again")
-            dim = TEXT_EMBEDDING_DIM
-            # The nearest texts first (enough of them to hold k pairs but the query's own), then their
-            # pairs; ties are ordered by the question, then by grid similarity among 4 k + 64 candidates.
-            sql = (f"WITH t AS (SELECT qa_ids, rids, question_keys, array_cosine_similarity(vec, ?::FLOAT[{dim}]) "
-                   "AS sim FROM text_embedding ORDER BY sim DESC LIMIT ?), "
-                   "p AS (SELECT sim, unnest(qa_ids) AS qa_id, unnest(rids) AS rid, unnest(question_keys) AS qk FROM t) "
-                   "SELECT qa_id, rid, sim, qk = ? AS same_q FROM p WHERE qa_id <> ? "
-                   "ORDER BY round(sim, 4) DESC, same_q DESC, qa_id LIMIT ?")
-            cands = cur.execute(sql, [list(map(float, trow[0])), k + 1, own_question, qa_id, 4 * k + 64]).fetchall()
+            texts = _text_candidates(cur, list(map(float, trow[0])), list(map(float, trow[1])), n, k + 1)
+            pairs = [(q, int(r), int(g), qk == own_question, float(t[4]))
+                     for t in texts for q, r, g, qk in zip(t[0], t[1], t[2], t[3], strict=True) if q != qa_id]
+            pairs.sort(key=lambda p: (-round(p[4], 4), not p[3], p[0]))
+            pairs = pairs[: 4 * k + 64]  # enough to order ties by the grid
             gsim = dict(cur.execute(
-                f"SELECT qa_id, array_cosine_similarity(vec, ?::FLOAT[{GRID_EMBEDDING_DIM}]) FROM grid_embedding "
-                "WHERE qa_id IN (SELECT unnest(?::VARCHAR[]))", [list(map(float, grid_vec)), [c[0] for c in cands]]
-            ).fetchall()) if cands else {}
-            cands.sort(key=lambda c: (-round(c[2], 4), not c[3], -round(gsim.get(c[0]) or -1.0, 4), c[0]))
-            hits = cands[:k]
-        return _details(cur, [(h[0], int(h[1]), float(h[2])) for h in hits])
+                f"SELECT rowid, array_cosine_similarity(vec, ?::FLOAT[{GRID_EMBEDDING_DIM}]) FROM grid_embedding "
+                "WHERE rowid = ANY(?::BIGINT[])", [grid_vec, [p[2] for p in pairs]]).fetchall()) if pairs else {}
+            pairs.sort(key=lambda p: (-round(p[4], 4), not p[3], -round(gsim.get(p[2], -1.0), 4), p[0]))
+            hits = [(p[0], p[1], p[4]) for p in pairs[:k]]
+        return _details(cur, hits)
 
 
 def suspect_page(source: CursorSource, *, run: str | None = None, limit: int = 25, offset: int = 0,
@@ -400,10 +462,14 @@ def search_text(source: CursorSource, vector: Sequence[float], *, k: int = 10) -
     """
     if len(vector) != TEXT_EMBEDDING_DIM:
         raise SuspectError(f"a text embedding has {TEXT_EMBEDDING_DIM} floats, got {len(vector)}")
-    sql = (f"WITH t AS (SELECT qa_ids, rids, array_cosine_similarity(vec, ?::FLOAT[{TEXT_EMBEDDING_DIM}]) AS sim "
-           "FROM text_embedding ORDER BY sim DESC LIMIT ?), "
-           "p AS (SELECT sim, unnest(qa_ids) AS qa_id, unnest(rids) AS rid FROM t) "
-           "SELECT qa_id, rid, sim FROM p ORDER BY sim DESC, qa_id LIMIT ?")
     with source.cursor() as cur:
-        hits = cur.execute(sql, [list(map(float, vector)), k, k]).fetchall()
-        return _details(cur, [(h[0], int(h[1]), float(h[2])) for h in hits])
+        info = cur.execute("SELECT settings FROM embedding_info WHERE kind = 'text'").fetchone()
+        if info is None:
+            return []
+        basis = np.asarray(json.loads(info[0])["basis"], dtype=np.float32)
+        unit = _unit(np.asarray([vector], dtype=np.float32))[0]
+        texts = _text_candidates(cur, list(map(float, unit)), list(map(float, unit @ basis)),
+                                 SKETCH_CANDIDATES + 4 * k, k)
+        pairs = [(q, int(r), float(t[4])) for t in texts for q, r in zip(t[0], t[1], strict=True)]
+        pairs.sort(key=lambda p: (-round(p[2], 4), p[0]))
+        return _details(cur, pairs[:k])
