@@ -7,11 +7,14 @@ replaces the run instead of adding one: a run is idempotent per ``(seed, folds)`
 
 Tables (migration 11, :mod:`store.schema`): ``suspect_run`` (run_id, name, folds, seed,
 created_at, pairs, seconds, settings JSON), ``suspect_score`` (run_id, qa_id, rank, score, signals
-JSON, reasons JSON), ``grid_embedding`` (qa_id, text_key, question_key, vec FLOAT[64]) and
-``text_embedding`` (text_key, vec FLOAT[384]): one text row per distinct explanation, since
-template answers repeat, which keeps the text search to the distinct texts.
+JSON, reasons JSON), ``grid_embedding`` (qa_id, qa rowid, text_key, question_key, vec FLOAT[64],
+sketch FLOAT[16]), ``text_embedding`` (text_key, vec FLOAT[384], sketch FLOAT[32], and the
+pairs carrying the text: one row per distinct explanation, since template answers repeat) and
+``embedding_info`` (models, and the sketch bases as JSON).
 
-Similarity is searched in DuckDB with ``array_cosine_similarity`` over the fixed-size arrays.
+Similarity is searched in DuckDB: ``array_inner_product`` over the short sketches (the vectors'
+leading principal components) picks candidates, ``array_cosine_similarity`` of the full vectors
+ranks them (:func:`neighbours`).
 """
 
 from __future__ import annotations
