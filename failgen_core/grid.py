@@ -558,7 +558,9 @@ class ComposedGrids:
     path ``grids/<task>/<episode>/<k>.png``; :meth:`file` composes a missing one from
     ``images/<task>/<episode>/`` into a private temporary folder and returns it. The newest
     ``max_files`` stay; older ones are deleted (a hard link made from one, e.g. by an export, keeps its
-    bytes). A dataset with its grids on disk never reaches here.
+    bytes). A reader that holds a path longer (a training run lists every item's path first) opens
+    it through :func:`ensure_grid_file`, which composes an evicted grid again under the same name.
+    A dataset with its grids on disk never reaches here.
     """
 
     def __init__(self, max_files: int = 256) -> None:
@@ -567,6 +569,7 @@ class ComposedGrids:
 
         self.max_files = max_files
         self._files: OrderedDict[tuple[str, str], Path] = OrderedDict()
+        self._issued: dict[str, tuple[str, str]] = {}  # every file handed out -> (root, rel), evicted or not
         self._lock = threading.Lock()
         self._folder: Path | None = None
 
@@ -616,6 +619,7 @@ class ComposedGrids:
         os.replace(tmp, target)
         with self._lock:
             self._files[key] = target
+            self._issued[str(target)] = key
             self._files.move_to_end(key)
             while len(self._files) > self.max_files:
                 _, old = self._files.popitem(last=False)
@@ -623,7 +627,24 @@ class ComposedGrids:
         return target
 
 
+    def ensure(self, path: str | Path) -> Path:
+        """``path``; when it is a composed grid this cache deleted since, composed again first."""
+        path = Path(path)
+        with self._lock:
+            key = self._issued.get(str(path))
+        if key is None or path.exists():
+            return path
+        again = self.file(*key)
+        return again if again is not None else path
+
+
 COMPOSED_GRIDS = ComposedGrids()
+
+
+def ensure_grid_file(path: str | Path) -> Path:
+    """Open grid paths through this: a composed grid evicted from the cache is composed again
+    (any other path is returned as it is)."""
+    return COMPOSED_GRIDS.ensure(path)
 
 
 def composed_grid_file(root: str | Path, rel: str) -> Path | None:

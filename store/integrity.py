@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from failgen_core.dataset.records import image_checksum
+from failgen_core.grid import ensure_grid_file
 
 __all__ = ["IMAGE_CHECK_MODES", "IMAGE_PROBLEM_KINDS", "ImageProblem", "check_image"]
 
@@ -76,6 +77,7 @@ def check_image(path: Path, mode: str = "quick", *, sha256: str | None = None) -
     """
     if mode == "skip":
         return None
+    path = ensure_grid_file(path)  # a composed grid evicted since its path was resolved
     try:
         size = path.stat().st_size
     except FileNotFoundError:

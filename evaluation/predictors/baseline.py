@@ -29,6 +29,7 @@ from evaluation.parsing import parse_label
 from evaluation.predictors.base import PredictOutcome
 from evaluation.predictors.grid_layout import GridLayout, GridLayoutError, grid_layout
 from failgen_core.dataset.vocabulary import FAILURE_TYPES
+from failgen_core.grid import ensure_grid_file
 from failgen_core.qa.templates import TemplateSet
 from store.predictions import PredictionRecord
 
@@ -114,7 +115,7 @@ def grid_features(item: EvalItem, *, cell_px: int, rows: int | None = None) -> n
     from PIL import Image, UnidentifiedImageError
 
     try:
-        with Image.open(item.image_path) as img:
+        with Image.open(ensure_grid_file(item.image_path)) as img:
             grid = np.asarray(img.convert("RGB"))
     except (OSError, UnidentifiedImageError) as exc:
         raise EvaluationError(f"QA {item.qa_id}: cannot read grid image {item.image_path}: {exc}") from None

@@ -19,6 +19,7 @@ from typing import Any
 from evaluation.items import EvalItem, EvaluationError
 from evaluation.parsing import AnswerParser, parse_label
 from evaluation.predictors.base import PredictOutcome
+from failgen_core.grid import ensure_grid_file
 from store.predictions import PredictionRecord
 
 __all__ = ["DEFAULT_PROMPT", "LlavaPredictor", "build_prompt"]
@@ -113,7 +114,7 @@ class LlavaPredictor:
             batch, images = [], []
             for item in items[start : start + self.batch_size]:
                 try:
-                    with Image.open(item.image_path) as img:
+                    with Image.open(ensure_grid_file(item.image_path)) as img:
                         images.append(img.convert("RGB"))
                     batch.append(item)
                 except OSError as exc:

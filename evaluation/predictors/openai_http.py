@@ -17,6 +17,7 @@ from evaluation.http import EndpointError, HttpSettings, chat_completions_url, m
 from evaluation.items import EvalItem, EvaluationError
 from evaluation.parsing import AnswerParser, parse_label
 from evaluation.predictors.base import PredictOutcome
+from failgen_core.grid import ensure_grid_file
 from store.predictions import PredictionRecord
 
 __all__ = ["OpenAIPredictor"]
@@ -54,7 +55,7 @@ class OpenAIPredictor:
 
     def _payload(self, item: EvalItem) -> dict[str, Any]:
         try:
-            data = base64.b64encode(item.image_path.read_bytes()).decode("ascii")
+            data = base64.b64encode(ensure_grid_file(item.image_path).read_bytes()).decode("ascii")
         except OSError as exc:
             raise EvaluationError(f"QA {item.qa_id}: cannot read {item.image_path}: {exc.strerror or exc}") from None
         question = item.question.removeprefix("<image>\n")

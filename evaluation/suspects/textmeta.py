@@ -98,6 +98,22 @@ def metadata_confirms(item: EvalItem, meta: EpisodeMeta | None) -> bool:
     return item.label == ("no" if item.subtask >= meta.failed_subtask else "yes")
 
 
+def _names(phrase: str, clause: str) -> bool:
+    """Whether an answer's phrase is the sub-task ``clause`` (possibly with words after it)."""
+    return phrase == clause or phrase.startswith(clause + " ")
+
+
+_FILLER = frozenset("a an and as asked at back by for from in into it its of off on onto out the then to up "
+                    "with".split())
+
+
+def _shared(phrase: str, clause: str) -> float:
+    """The share of the clause's content words that the phrase uses too."""
+    want = {w for w in re.findall(r"[a-z]+", clause) if w not in _FILLER}
+    have = {w for w in re.findall(r"[a-z]+", phrase) if w not in _FILLER}
+    return len(want & have) / len(want) if want else 1.0
+
+
 def text_signal(items: Sequence[EvalItem], episodes: Mapping[str, EpisodeMeta], *, parser: AnswerParser,
                 all_objects: frozenset[str] = frozenset()) -> SignalScores:
     """Score each pair by its strongest contradiction between answer text and episode metadata.
@@ -133,12 +149,20 @@ def text_signal(items: Sequence[EvalItem], episodes: Mapping[str, EpisodeMeta], 
                                     f"{'no failure' if recorded == 'none' else recorded}"))
         asked = clause_of[(it.episode_id, it.subtask)]
         phrases = [_norm(p) for p in _PHRASE.findall(text)]
-        if asked != "do the sub-task" and phrases and asked not in phrases:
-            found.append((0.8, f"the explanation is about '{phrases[-1]}'; the question asks about '{asked}'"))
+        if asked != "do the sub-task" and phrases and not any(_names(p, asked) for p in phrases):
+            # Answers word a sub-task in several ways ("set the bar down on the block" for "place
+            # the bar on the block and release it", "... as asked"): a phrase that names another of
+            # this episode's sub-tasks, or shares few words with the asked one, is a contradiction.
+            others = [c for (e, k), c in clause_of.items() if e == it.episode_id and k != it.subtask and c != asked]
+            other = next((c for c in others for p in phrases if _names(p, c)), None)
+            if other is None and all(_shared(p, asked) < 0.5 for p in phrases):
+                other = phrases[-1]
+            if other is not None:
+                found.append((0.8, f"the explanation is about '{other}'; the question asks about '{asked}'"))
         blamed = _BLAMED.search(text)
         if blamed and meta.failed_subtask is not None:
             failed = clause_of.get((it.episode_id, meta.failed_subtask))
-            if failed and _norm(blamed.group(1)) != failed:
+            if failed and not _names(_norm(blamed.group(1)), failed):
                 found.append((0.7, f"the explanation blames '{_norm(blamed.group(1))}'; the episode failed at "
                                    f"sub-task {meta.failed_subtask + 1}, '{failed}'"))
         if objects and meta.objects:

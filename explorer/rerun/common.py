@@ -13,6 +13,7 @@ import numpy as np
 
 from failgen_core.dataset.replay import EpisodeReplay, matrix_to_quat
 from failgen_core.errors import FailAtlasError
+from failgen_core.grid import ensure_grid_file
 
 INSTALL_HINT = "Rerun is not installed: pip install 'failatlas[rerun]' (rerun-sdk==0.41.0)"
 APPLICATION_ID = "failatlas"
@@ -114,7 +115,7 @@ def jpeg(rr: Any, path: Path, quality: int) -> Any:
     """An image file as a JPEG-encoded Rerun image."""
     from PIL import Image
 
-    with Image.open(path) as im:
+    with Image.open(ensure_grid_file(path)) as im:
         rgb = np.asarray(im.convert("RGB"))
     buf = io.BytesIO()
     Image.fromarray(rgb).save(buf, format="JPEG", quality=quality)

@@ -150,6 +150,33 @@ def test_the_cache_keeps_only_its_newest_files(pair: tuple[Path, Path]) -> None:
         forked / "images" / rows[0]["task"] / rows[0]["episode_id"], rows[0]["subtask"])
     assert composed_grid_file(forked, "grids/x/y/not-a-number.png") is None
     assert composed_grid_file(forked, "images/x/y/0.png") is None
+    # a reader that listed every path first (training, suspects) still opens the evicted ones
+    assert not paths[1].is_file()
+    again = cache.ensure(paths[1])
+    assert again == paths[1] and again.read_bytes() == compose_grid_png(
+        forked / "images" / rows[1]["task"] / rows[1]["episode_id"], rows[1]["subtask"])
+    assert cache.ensure(forked / "dataset.json") == forked / "dataset.json"  # not a composed grid: as it is
+
+
+def test_a_training_run_reads_more_grids_than_the_cache_holds(pair: tuple[Path, Path], monkeypatch: pytest.MonkeyPatch) -> None:
+    """Items list every grid's path before any is read; with a cache smaller than the dataset the
+    baseline still reads every grid (composed again when it was evicted)."""
+    from evaluation.items import load_items
+    from evaluation.predictors.baseline import grid_features
+    from failgen_core import grid as grid_module
+    from store import Store
+
+    _, forked = pair
+    monkeypatch.setattr(grid_module, "COMPOSED_GRIDS", ComposedGrids(max_files=2))
+    root = forked.parent / "forked_store"
+    shutil.copytree(forked, root)
+    with Store.open(root / "store.duckdb", root=root) as st:
+        st.ingest()
+        items = load_items(st)
+        assert len(items) > 4
+        assert sum(not it.image_path.is_file() for it in items) >= len(items) - 2  # evicted while listing
+        for it in items:
+            assert grid_features(it, cell_px=16).shape[1:] == (16, 16)
 
 
 def test_compose_matches_save_episode_grids(tmp_path: Path) -> None:
