@@ -104,6 +104,10 @@ class AdjudicationView:
 
         The role is checked where the label is written: a tab that may not adjudicate writes nothing.
         """
+        with self.pair.state.switch_lock:  # not during a switch to another pair
+            return self._adjudicate(version)
+
+    def _adjudicate(self, version: str | None) -> LabelState | None:
         pair, base = self.pair, self.pair.label_state
         if base is None:
             return None

@@ -230,33 +230,35 @@ class PairPanel:
 
     def do_save(self) -> LabelState | None:
         """Save the editor's label, failure type and explanation (based on the revision shown)."""
-        if self.label_state is None:
-            return None
-        base = self.label_state
-        label, ftype, text = self.label.value, self.failure_type.value, self.explanation.value
-        if self.state.user is not None and (label, ftype, text) == base.values:
-            # A signed-in annotator who agrees with what the pair shows records that too.
-            return self.write(lambda: corrections.annotate(
-                self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision, label=label,
-                failure_type=ftype, explanation=text, note=self.note.value or None, role=self.role(),
-            ), "Saved", action="annotate")
-        return self.write(lambda: corrections.edit(
-            self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
-            label=label if label != base.label else None,
-            failure_type=ftype if ftype != base.failure_type else None,
-            explanation=text if text != base.explanation else None,
-            note=self.note.value or None, role=self.role(),
-        ), "Saved", action="edit")
+        with self.state.switch_lock:  # not during a switch to another pair
+            if self.label_state is None:
+                return None
+            base = self.label_state
+            label, ftype, text = self.label.value, self.failure_type.value, self.explanation.value
+            if self.state.user is not None and (label, ftype, text) == base.values:
+                # A signed-in annotator who agrees with what the pair shows records that too.
+                return self.write(lambda: corrections.annotate(
+                    self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision, label=label,
+                    failure_type=ftype, explanation=text, note=self.note.value or None, role=self.role(),
+                ), "Saved", action="annotate")
+            return self.write(lambda: corrections.edit(
+                self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
+                label=label if label != base.label else None,
+                failure_type=ftype if ftype != base.failure_type else None,
+                explanation=text if text != base.explanation else None,
+                note=self.note.value or None, role=self.role(),
+            ), "Saved", action="edit")
 
     def do_review(self, action: str) -> LabelState | None:
         """Accept, reject or undo the pair (based on the revision shown)."""
-        if self.label_state is None:
-            return None
-        fn = {"accept": corrections.accept, "reject": corrections.reject, "undo": corrections.undo}[action]
-        base = self.label_state
-        return self.write(lambda: fn(self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
-                                      note=self.note.value or None, role=self.role()),
-                          action.capitalize() + "ed" if action != "undo" else "Undone", action=action)
+        with self.state.switch_lock:  # not during a switch to another pair
+            if self.label_state is None:
+                return None
+            fn = {"accept": corrections.accept, "reject": corrections.reject, "undo": corrections.undo}[action]
+            base = self.label_state
+            return self.write(lambda: fn(self.ctx.store, base.qa_id, author=self.author(), base_revision=base.revision,
+                                          note=self.note.value or None, role=self.role()),
+                              action.capitalize() + "ed" if action != "undo" else "Undone", action=action)
 
     def notify(self, title: str, body: str) -> None:
         """A short notification in this tab."""

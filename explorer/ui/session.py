@@ -82,6 +82,10 @@ class ClientSession:
 
     def select(self, qa_id: str) -> None:
         """Select a QA pair: show it, its episode in the scene at its sub-task's keyframe."""
+        with self.state.switch_lock:
+            self._select(qa_id)
+
+    def _select(self, qa_id: str) -> None:
         start = time.perf_counter()
         row = self.ctx.store.qa(qa_id)
         if row is None:

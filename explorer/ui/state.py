@@ -67,6 +67,9 @@ class ClientState:
     user: str | None = None  # the signed-in user (None without users: the typed annotator is recorded)
     role: str | None = None  # the signed-in user's role (annotations.users.ROLES)
     lock: threading.RLock = field(default_factory=threading.RLock, repr=False)
+    # Held while the tab shows another pair and while it writes: a Save that arrives during a
+    # switch waits for it, so it never mixes the editor values of two pairs.
+    switch_lock: threading.RLock = field(default_factory=threading.RLock, repr=False)
 
     @property
     def page_index(self) -> int:

@@ -41,18 +41,16 @@ def app(store) -> Iterator:
         yield running
 
 
-def _newest_session(app, count: int):
-    sessions = app.wait_for_session(60, count=count)
-    return max(sessions, key=lambda s: s.client.client_id)
-
-
 def _open(browser, app, count: int):
     context = browser.new_context(viewport=VIEWPORT)
     page = context.new_page()
     # software WebGL: the first input after the scene loads can wait ~20 s while shaders compile
     page.set_default_timeout(120_000)
+    before = set(app.sessions)
     page.goto(app.url)
-    session = _newest_session(app, count)
+    app.wait_for_session(60, count=count)
+    session = wait_until(lambda: next((s for cid, s in list(app.sessions.items()) if cid not in before), None),
+                         timeout_s=60, what="the new tab")
     page.locator("canvas").first.wait_for(state="visible", timeout=60_000)
     wait_until(lambda: session.state.qa_id is not None, what="the first pair to be shown")
     _dismiss_notices(page)
@@ -161,7 +159,9 @@ def test_browse_select_edit_reload_conflict(browser, app, store, tmp_path: Path)
     assert page.locator("b", has_text="beside").count() == 0
 
     page.reload()
-    alice2 = _newest_session(app, 1)
+    before = alice.client.client_id  # the reloaded page is a new tab, with a higher client id
+    alice2 = wait_until(lambda: next((s for s in list(app.sessions.values()) if s.client.client_id > before), None),
+                        timeout_s=60, what="the reloaded tab")
     page.locator("canvas").first.wait_for(state="visible", timeout=60_000)
     wait_until(lambda: alice2.state.qa_id is not None, what="the reloaded tab")
     _dismiss_notices(page)
@@ -246,7 +246,9 @@ def _work_queue(page, session, st, queue: list[str], *, planted: dict[str, str],
     page.get_by_text(f"done 0 of {len(queue)}").first.wait_for(timeout=30_000)
     for i, qa_id in enumerate(queue):
         wait_until(lambda q=qa_id: session.state.qa_id == q and session.pair.label_state is not None
-                   and session.pair.label_state.qa_id == q, what=f"{user}'s queue pair {i + 1}")
+                   and session.pair.label_state.qa_id == q
+                   and session.pair.explanation.value == session.pair.label_state.explanation,
+                   what=f"{user}'s queue pair {i + 1}")
         if qa_id in planted:
             flipped = "no" if session.pair.label_state.label == "yes" else "yes"
             _choose(page, "Label", f"^{flipped}$")
