@@ -22,10 +22,9 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Mapping, Sequence
-from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from datetime import datetime
-from typing import Any, Protocol
+from typing import Any
 
 import duckdb
 import numpy as np
@@ -33,6 +32,7 @@ import pyarrow as pa
 
 from store.effective import effective_sql
 from store.errors import StoreError
+from store.predictions import CursorSource
 from store.schema import GRID_EMBEDDING_DIM, GRID_SKETCH_DIM, TEXT_EMBEDDING_DIM, TEXT_SKETCH_DIM
 
 __all__ = [
@@ -61,14 +61,6 @@ SIMILAR_BY = ("grid", "text")
 
 class SuspectError(StoreError, ValueError):
     """A suspects run or similarity search that cannot be done (unknown run or pair, no embeddings)."""
-
-
-class CursorSource(Protocol):
-    """What these functions need from the Store: per-request cursors and transactions."""
-
-    def cursor(self) -> AbstractContextManager[duckdb.DuckDBPyConnection]: ...
-
-    def transaction(self) -> AbstractContextManager[duckdb.DuckDBPyConnection]: ...
 
 
 @dataclass(frozen=True)
